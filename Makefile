@@ -1,0 +1,47 @@
+# The two set-up commands of the README, plus benchmarks. Each installs what is missing,
+# configures and builds first, so they work on a fresh Debian 12 machine.
+BUILD_DIR ?= build
+JOBS ?= 2
+REPORT_DIR ?= out/report
+CMAKE_FLAGS ?=
+
+.PHONY: all deps deps-test deps-bench configure build report test bench format clean
+
+all: build
+
+deps:
+	scripts/install-deps.sh build
+
+deps-test:
+	scripts/install-deps.sh test
+
+deps-bench:
+	scripts/install-deps.sh bench
+
+$(BUILD_DIR)/build.ninja:
+	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+configure: $(BUILD_DIR)/build.ninja
+
+build: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The default nightly report on the built-in scenes, into out/report/.
+report: deps
+	$(MAKE) build
+	$(BUILD_DIR)/bin/ccm-suite run --out $(REPORT_DIR) --force
+
+# Every test, with the output of failures.
+test: deps-test
+	$(MAKE) build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+bench: deps-bench
+	$(MAKE) build
+	scripts/run-bench.sh $(BUILD_DIR)
+
+format:
+	find kernel validators renderers reports bench tests -name '*.[ch]pp' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD_DIR)

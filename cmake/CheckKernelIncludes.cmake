@@ -1,0 +1,12 @@
+# Fails when any file under ROOT includes CGAL, Embree or OpenImageIO headers.
+file(GLOB_RECURSE files ${ROOT}/*.hpp ${ROOT}/*.cpp ${ROOT}/*.h ${ROOT}/*.txt)
+set(bad "")
+foreach(f ${files})
+  file(STRINGS ${f} lines REGEX "#include[ \t]*[<\"](CGAL|embree3|OpenImageIO)/|target_link_libraries.*(CGAL|embree|OpenImageIO)")
+  if(lines)
+    list(APPEND bad "${f}: ${lines}")
+  endif()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "kernel/ must not depend on CGAL, Embree or OpenImageIO:\n${bad}")
+endif()

@@ -1,0 +1,22 @@
+#pragma once
+// The paper's Fig. 1: a closed, capped tube along +x with two bones and the joint in the
+// middle. Bending rotates the child bone about +z, so the inner elbow is on the +y side.
+#include <ccm/kernel/scene.hpp>
+
+namespace ccm {
+
+struct CylinderParams {
+  int rings = 64;               // rings along the tube (even: the joint lies between two)
+  int segments = 48;            // vertices around each ring
+  double length = 4.0;          // both bones are length / 2
+  double radius = 0.5;
+  double blend_half_width = 0.5;  // weights blend smoothly over |x - joint| < this
+  int lbs_ring_stride = 4;      // every k-th ring outside the blend zone is an LBS cluster
+  double bend_first_deg = 0.0, bend_last_deg = 150.0, bend_step_deg = 10.0;
+};
+
+// Vertex index of ring i, segment j is i * segments + j; the two cap centres follow.
+// Throws std::invalid_argument on impossible parameters, naming the parameter.
+Scene make_cylinder_scene(const CylinderParams& params = {});
+
+}  // namespace ccm

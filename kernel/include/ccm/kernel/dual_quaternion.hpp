@@ -1,0 +1,26 @@
+#pragma once
+// Unit dual quaternions for rigid transforms (Kavan et al. 2007): q = real + eps dual.
+#include <ccm/kernel/geometry_types.hpp>
+#include <span>
+
+namespace ccm {
+
+struct DualQuaternion {
+  Eigen::Vector4d real{1, 0, 0, 0};  // (w, x, y, z) of the rotation
+  Eigen::Vector4d dual{0, 0, 0, 0};  // 0.5 * translation (as pure quaternion) * real
+
+  // The rigid part of `m` (its rotation is extracted by Eigen's quaternion conversion, so a
+  // scaled matrix gives its nearest rotation's quaternion, not an error).
+  static DualQuaternion from_rigid(const Mat34& m);
+  // Applies a unit dual quaternion to a point.
+  Vec3 transform(const Vec3& p) const;
+  // The same rigid motion as a 3x4 matrix (for tests and for CCM's limb frames).
+  Mat34 to_matrix() const;
+};
+
+// Blends with the hemisphere check against `pivot` (the first influence's real part) and
+// normalises by the real part's norm: the DQS rule.
+DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
+                                      std::span<const double> weights);
+
+}  // namespace ccm

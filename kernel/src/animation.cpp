@@ -1,0 +1,35 @@
+#include <ccm/kernel/animation.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace ccm {
+
+std::vector<double> angle_sweep(double first_deg, double last_deg, double step_deg) {
+  if (!(step_deg > 0.0) || !std::isfinite(first_deg) || !std::isfinite(last_deg))
+    throw std::invalid_argument("angle sweep: step must be positive and bounds finite");
+  std::vector<double> angles;
+  // Integer stepping so that 0..150 by 10 gives exactly 0, 10, ..., 150.
+  for (int k = 0;; ++k) {
+    const double a = first_deg + k * step_deg;
+    if (a > last_deg + 1e-9) break;
+    angles.push_back(a);
+  }
+  if (angles.empty() || std::abs(angles.back() - last_deg) > 1e-9) angles.push_back(last_deg);
+  return angles;
+}
+
+Animation rotation_sweep(const std::string& name, const Skeleton& skeleton, int bone,
+                         const Vec3& axis, const std::vector<double>& angles_deg) {
+  Animation anim{name, {}};
+  for (const double a : angles_deg) {
+    Frame f;
+    f.angle_deg = a;
+    f.pose = Pose::identity(skeleton.bone_count());
+    f.pose.local[bone] = Affine(Eigen::AngleAxisd(a * M_PI / 180.0, axis.normalized()));
+    anim.frames.push_back(std::move(f));
+  }
+  return anim;
+}
+
+}  // namespace ccm

@@ -1,0 +1,21 @@
+#include <ccm/kernel/ccm_layout.hpp>
+
+#include <algorithm>
+
+namespace ccm {
+
+const char* to_string(ClusterKind kind) {
+  switch (kind) {
+    case ClusterKind::kFree: return "free";
+    case ClusterKind::kLbs: return "lbs";
+    case ClusterKind::kSample: return "sample";
+    case ClusterKind::kProcedural: return "procedural";
+  }
+  return "unknown";
+}
+
+std::size_t CcmLayout::count(ClusterKind k) const {
+  return static_cast<std::size_t>(std::count(kind.begin(), kind.end(), k));
+}
+
+}  // namespace ccm

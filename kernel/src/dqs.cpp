@@ -1,0 +1,57 @@
+#include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/errors.hpp>
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+namespace ccm {
+
+DualQuaternionSkinning::DualQuaternionSkinning(const Rig& rig) : rig_(rig) { validate_rig(rig); }
+
+std::vector<DualQuaternion> DualQuaternionSkinning::bone_dual_quaternions(
+    std::span<const Mat34> skinning) {
+  std::vector<DualQuaternion> out(skinning.size());
+  for (std::size_t i = 0; i < skinning.size(); ++i) out[i] = DualQuaternion::from_rigid(skinning[i]);
+  return out;
+}
+
+DualQuaternion DualQuaternionSkinning::blended(std::span<const Influence> influences,
+                                               std::span<const DualQuaternion> bones) {
+  // Inline blend (no temporary arrays): this is the per-vertex hot loop.
+  const DualQuaternion& first = bones[influences[0].bone];
+  DualQuaternion b;
+  b.real = influences[0].weight * first.real;
+  b.dual = influences[0].weight * first.dual;
+  for (std::size_t k = 1; k < influences.size(); ++k) {
+    const DualQuaternion& q = bones[influences[k].bone];
+    const double w = q.real.dot(first.real) < 0.0 ? -influences[k].weight : influences[k].weight;
+    b.real += w * q.real;
+    b.dual += w * q.dual;
+  }
+  const double inv = 1.0 / b.real.norm();
+  b.real *= inv;
+  b.dual *= inv;
+  return b;
+}
+
+void DualQuaternionSkinning::deform(const Pose& pose, std::span<Vec3> out) const {
+  const std::size_t n = rig_.bind_mesh.vertex_count();
+  if (out.size() != n)
+    throw InputError(fmt::format("dqs: output has {} positions, mesh has {}", out.size(), n));
+  const auto bones = bone_dual_quaternions(rig_.skeleton.skinning_matrices(pose));
+  const Vec3* bind = rig_.bind_mesh.positions.data();
+  const SkinWeights& weights = rig_.weights;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const auto& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v)
+      out[v] = blended(weights.of(v), bones).transform(bind[v]);
+  });
+}
+
+double DualQuaternionSkinning::bytes_per_vertex() const {
+  const double n = static_cast<double>(rig_.bind_mesh.vertex_count());
+  const double influences = static_cast<double>(rig_.weights.influences().size());
+  return 2.0 * sizeof(Vec3) + sizeof(std::uint32_t) + influences / n * sizeof(Influence);
+}
+
+}  // namespace ccm

@@ -1,0 +1,62 @@
+#include <ccm/kernel/dual_quaternion.hpp>
+
+namespace ccm {
+namespace {
+
+// Quaternion product of (w, x, y, z) 4-vectors.
+Eigen::Vector4d quat_mul(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  const Vec3 av = a.tail<3>(), bv = b.tail<3>();
+  Eigen::Vector4d r;
+  r[0] = a[0] * b[0] - av.dot(bv);
+  r.tail<3>() = a[0] * bv + b[0] * av + av.cross(bv);
+  return r;
+}
+
+}  // namespace
+
+DualQuaternion DualQuaternion::from_rigid(const Mat34& m) {
+  const Quat q(Eigen::Matrix3d(m.leftCols<3>()));
+  DualQuaternion dq;
+  dq.real = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()).normalized();
+  Eigen::Vector4d t(0.0, m(0, 3), m(1, 3), m(2, 3));
+  dq.dual = 0.5 * quat_mul(t, dq.real);
+  return dq;
+}
+
+Vec3 DualQuaternion::transform(const Vec3& p) const {
+  const double r0 = real[0];
+  const Vec3 rv = real.tail<3>();
+  const double d0 = dual[0];
+  const Vec3 dv = dual.tail<3>();
+  const Vec3 rotated = p + 2.0 * rv.cross(rv.cross(p) + r0 * p);
+  const Vec3 translation = 2.0 * (r0 * dv - d0 * rv + rv.cross(dv));
+  return rotated + translation;
+}
+
+Mat34 DualQuaternion::to_matrix() const {
+  Mat34 m;
+  const Quat q(real[0], real[1], real[2], real[3]);
+  m.leftCols<3>() = q.toRotationMatrix();
+  m.col(3) = transform(Vec3::Zero());
+  return m;
+}
+
+DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
+                                      std::span<const double> weights) {
+  DualQuaternion b;
+  b.real.setZero();
+  b.dual.setZero();
+  const Eigen::Vector4d& pivot = dqs[0].real;
+  for (std::size_t k = 0; k < dqs.size(); ++k) {
+    // Hemisphere check: q and -q are the same rotation; blend the one nearer the pivot.
+    const double w = dqs[k].real.dot(pivot) < 0.0 ? -weights[k] : weights[k];
+    b.real += w * dqs[k].real;
+    b.dual += w * dqs[k].dual;
+  }
+  const double norm = b.real.norm();
+  b.real /= norm;
+  b.dual /= norm;
+  return b;
+}
+
+}  // namespace ccm

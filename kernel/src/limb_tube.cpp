@@ -1,0 +1,161 @@
+#include "limb_tube.hpp"
+
+#include <ccm/kernel/errors.hpp>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace ccm::detail {
+namespace {
+
+double smoothstep(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+
+// Influences of a ring at position x: one bone away from joints, two blending within one.
+std::vector<Influence> ring_influences(const LimbSpec& spec, double x, bool& rigid) {
+  int bone = spec.joints.empty() ? 0 : spec.joints.front().parent_bone;
+  for (const LimbJointSpec& j : spec.joints) {
+    const double t = (x - (j.x - j.blend_half_width)) / (2.0 * j.blend_half_width);
+    if (t <= 0.0) break;
+    if (t < 1.0) {
+      rigid = false;
+      const double w = smoothstep(t);
+      return {{static_cast<std::uint32_t>(j.parent_bone), 1.0 - w},
+              {static_cast<std::uint32_t>(j.child_bone), w}};
+    }
+    bone = j.child_bone;
+  }
+  rigid = true;
+  return {{static_cast<std::uint32_t>(bone), 1.0}};
+}
+
+}  // namespace
+
+double segment_angle(int j, int segments) { return 2.0 * M_PI * (j + 0.5) / segments; }
+
+Rig build_limb_rig(const LimbSpec& spec) {
+  if (spec.rings < 4) throw std::invalid_argument(fmt::format("{}: rings must be >= 4", spec.name));
+  if (spec.segments < 4)
+    throw std::invalid_argument(fmt::format("{}: segments must be >= 4", spec.name));
+  if (spec.lbs_ring_stride < 1)
+    throw std::invalid_argument(fmt::format("{}: lbs_ring_stride must be >= 1", spec.name));
+  if (!(spec.length > 0.0))
+    throw std::invalid_argument(fmt::format("{}: length must be positive", spec.name));
+  for (const auto& j : spec.joints)
+    if (!(j.blend_half_width > 0.0))
+      throw std::invalid_argument(
+          fmt::format("{}: blend half width of joint '{}' must be positive", spec.name, j.name));
+
+  const int R = spec.rings, S = spec.segments;
+  const std::size_t n = static_cast<std::size_t>(R) * S + 2;
+  Rig rig;
+  rig.name = spec.name;
+  rig.limb_radius = spec.limb_radius;
+  Mesh& mesh = rig.bind_mesh;
+  mesh.positions.reserve(n);
+  std::vector<double> ring_x(R);
+  for (int i = 0; i < R; ++i) ring_x[i] = spec.length * i / (R - 1);
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < S; ++j) {
+      const Eigen::Vector2d yz = spec.section(ring_x[i], segment_angle(j, S));
+      mesh.positions.emplace_back(ring_x[i], yz.x(), yz.y());
+    }
+  const std::uint32_t start_cap = static_cast<std::uint32_t>(R) * S;
+  const std::uint32_t end_cap = start_cap + 1;
+  mesh.positions.emplace_back(0.0, 0.0, 0.0);
+  mesh.positions.emplace_back(spec.length, 0.0, 0.0);
+
+  // Outward orientation: along a ring the surface runs from +z towards +y, and
+  // (d/dx) x (d/dtheta) points out of the tube.
+  auto vid = [S](int i, int j) { return static_cast<std::uint32_t>(i * S + (j % S)); };
+  mesh.triangles.reserve(static_cast<std::size_t>(2) * (R - 1) * S + 2 * S);
+  for (int i = 0; i + 1 < R; ++i)
+    for (int j = 0; j < S; ++j) {
+      mesh.triangles.push_back({vid(i, j), vid(i + 1, j), vid(i, j + 1)});
+      mesh.triangles.push_back({vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1)});
+    }
+  for (int j = 0; j < S; ++j) {
+    mesh.triangles.push_back({start_cap, vid(0, j), vid(0, j + 1)});
+    mesh.triangles.push_back({end_cap, vid(R - 1, j + 1), vid(R - 1, j)});
+  }
+
+  rig.skeleton = Skeleton(spec.bones);
+
+  // Weights and CCM layout, ring by ring.
+  std::vector<std::vector<Influence>> influences(n);
+  CcmLayout& layout = rig.layout;
+  layout.kind.assign(n, ClusterKind::kFree);
+  layout.procedural_weight.assign(n, 0.0);
+  std::vector<bool> rigid(R);
+  for (int i = 0; i < R; ++i) {
+    bool r = false;
+    const auto inf = ring_influences(spec, ring_x[i], r);
+    rigid[i] = r;
+    for (int j = 0; j < S; ++j) influences[vid(i, j)] = inf;
+  }
+  for (int i = 0; i < R; ++i) {
+    const bool next_to_blend = (i > 0 && !rigid[i - 1]) || (i + 1 < R && !rigid[i + 1]);
+    const bool knot_ring = rigid[i] && (i == 0 || i == R - 1 || i % spec.lbs_ring_stride == 0 ||
+                                        next_to_blend);
+    if (!knot_ring) continue;
+    for (int j = 0; j < S; ++j) layout.kind[vid(i, j)] = ClusterKind::kLbs;
+  }
+  // Biceps: a smooth bump in x and in angle, so the bulge has no edge.
+  if (spec.biceps_x1 > spec.biceps_x0 && spec.biceps_half_angle > 0.0) {
+    for (int i = 0; i < R; ++i) {
+      if (!rigid[i] || ring_x[i] < spec.biceps_x0 || ring_x[i] > spec.biceps_x1) continue;
+      const double tx = (ring_x[i] - spec.biceps_x0) / (spec.biceps_x1 - spec.biceps_x0);
+      for (int j = 0; j < S; ++j) {
+        const double off = std::abs(segment_angle(j, S) - M_PI / 2.0);
+        if (off >= spec.biceps_half_angle) continue;
+        const double profile = std::sin(M_PI * tx) * std::cos(0.5 * M_PI * off / spec.biceps_half_angle);
+        layout.kind[vid(i, j)] = ClusterKind::kProcedural;
+        layout.procedural_weight[vid(i, j)] = profile * profile;
+      }
+    }
+    layout.procedural_joint = 0;
+  }
+  // The inner-elbow sample cluster: the 2 x 2 vertices nearest the first joint's inner side.
+  if (!spec.joints.empty()) {
+    const double jx = spec.joints.front().x;
+    int ring_below = 0;
+    for (int i = 0; i < R; ++i)
+      if (ring_x[i] <= jx) ring_below = i;
+    ring_below = std::clamp(ring_below, 0, R - 2);
+    const int seg_below = S / 4 - (S % 4 == 0 ? 1 : 0);
+    for (int di = 0; di < 2; ++di)
+      for (int dj = 0; dj < 2; ++dj) layout.kind[vid(ring_below + di, seg_below + dj)] = ClusterKind::kSample;
+  }
+  layout.kind[start_cap] = ClusterKind::kLbs;
+  layout.kind[end_cap] = ClusterKind::kLbs;
+  influences[start_cap] = influences[vid(0, 0)];
+  influences[end_cap] = influences[vid(R - 1, 0)];
+  for (int j = 0; j < S; ++j) {
+    SplineChain chain;
+    chain.vertices.reserve(R);
+    for (int i = 0; i < R; ++i) chain.vertices.push_back(vid(i, j));
+    layout.chains.push_back(std::move(chain));
+  }
+  rig.weights = SkinWeights::from_lists(influences, spec.bones.size(), WeightPolicy::kStrict,
+                                        spec.name);
+  for (const LimbJointSpec& j : spec.joints) {
+    Joint joint;
+    joint.name = j.name;
+    joint.parent_bone = j.parent_bone;
+    joint.child_bone = j.child_bone;
+    joint.centre = Vec3(j.x, 0.0, 0.0);
+    joint.limb_axis = Vec3::UnitX();
+    joint.bind_radius = j.bind_radius;
+    joint.region_half_width = j.blend_half_width;
+    rig.joints.push_back(joint);
+  }
+  validate_rig(rig);
+  return rig;
+}
+
+}  // namespace ccm::detail

@@ -1,0 +1,1 @@
+# renderers: filled in by its issue.

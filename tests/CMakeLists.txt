@@ -1,0 +1,27 @@
+# One GoogleTest executable per library folder; one source file per unit under test.
+include(GoogleTest)
+
+function(ccm_test_suite name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    CCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CCM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  ccm_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+endfunction()
+
+ccm_test_suite(ccm-kernel-tests kernel ccm_kernel)
+foreach(area validators renderers reports)
+  if(TARGET ccm_${area})
+    ccm_test_suite(ccm-${area}-tests ${area} ccm_${area})
+  endif()
+endforeach()
+
+# The layering rule of DESIGN.md: kernel/ never includes CGAL, Embree or OpenImageIO.
+add_test(NAME kernel_has_no_forbidden_includes
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/kernel
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckKernelIncludes.cmake)

@@ -1,0 +1,1 @@
+# validators: filled in by its issue.
