@@ -1,0 +1,33 @@
+#include <gtest/gtest.h>
+
+#include <ccm/kernel/animation.hpp>
+
+namespace ccm {
+namespace {
+
+TEST(AngleSweep, IncludesBothEndsInExactSteps) {
+  const auto a = angle_sweep(0, 150, 10);
+  ASSERT_EQ(a.size(), 16u);
+  for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k], 10.0 * k);
+}
+
+TEST(AngleSweep, KeepsTheLastAngleWhenTheStepDoesNotDivide) {
+  const auto a = angle_sweep(0, 100, 30);
+  ASSERT_EQ(a.size(), 5u);
+  EXPECT_EQ(a.back(), 100.0);
+}
+
+TEST(AngleSweep, RejectsNonPositiveStep) {
+  EXPECT_THROW(angle_sweep(0, 10, 0), std::invalid_argument);
+}
+
+TEST(RotationSweep, RotatesOnlyTheChosenBone) {
+  const Skeleton sk({Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine::Identity()}});
+  const auto anim = rotation_sweep("bend", sk, 1, Vec3::UnitZ(), {0, 90});
+  ASSERT_EQ(anim.frames.size(), 2u);
+  EXPECT_TRUE(anim.frames[1].pose.local[0].matrix().isIdentity());
+  EXPECT_TRUE((anim.frames[1].pose.local[1] * Vec3::UnitX()).isApprox(Vec3::UnitY()));
+}
+
+}  // namespace
+}  // namespace ccm

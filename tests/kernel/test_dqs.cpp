@@ -1,0 +1,99 @@
+#include <gtest/gtest.h>
+
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/dqs.hpp>
+#include <cmath>
+
+#include "rig_fixtures.hpp"
+
+namespace ccm {
+namespace {
+
+double max_distance(std::span<const Vec3> a, std::span<const Vec3> b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
+  return d;
+}
+
+TEST(DualQuaternion, RoundTripsARigidTransform) {
+  const Affine t =
+      Eigen::Translation3d(1, -2, 0.5) * Eigen::AngleAxisd(1.1, Vec3(0, 1, 1).normalized());
+  const Mat34 m = t.matrix().topRows<3>();
+  const auto dq = DualQuaternion::from_rigid(m);
+  EXPECT_TRUE(dq.to_matrix().isApprox(m, 1e-12));
+  const Vec3 p(0.3, 0.4, -0.2);
+  EXPECT_LT((dq.transform(p) - t * p).norm(), 1e-12);
+}
+
+TEST(DualQuaternionSkinning, ReproducesTheBindMeshInTheBindPose) {
+  const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
+  const DualQuaternionSkinning dqs(scene.rig);
+  std::vector<Vec3> out(scene.rig.bind_mesh.vertex_count());
+  dqs.deform(Pose::identity(2), out);
+  EXPECT_LT(max_distance(out, scene.rig.bind_mesh.positions), 1e-12);
+}
+
+TEST(DualQuaternionSkinning, RigidRootMotionMovesTheMeshRigidly) {
+  const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
+  const DualQuaternionSkinning dqs(scene.rig);
+  Pose pose = Pose::identity(2);
+  const Affine motion =
+      Eigen::Translation3d(-0.5, 2.0, 1.0) * Eigen::AngleAxisd(2.5, Vec3(1, -1, 0.5).normalized());
+  pose.local[0] = motion;
+  std::vector<Vec3> out(scene.rig.bind_mesh.vertex_count());
+  dqs.deform(pose, out);
+  std::vector<Vec3> expected;
+  for (const Vec3& p : scene.rig.bind_mesh.positions) expected.push_back(motion * p);
+  EXPECT_LT(max_distance(out, expected), 1e-9);
+}
+
+TEST(DualQuaternionSkinning, SingleWeightVertexFollowsItsBone) {
+  const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
+  const Rig& rig = scene.rig;
+  const DualQuaternionSkinning dqs(rig);
+  const Pose& pose = scene.animations[0].frames.back().pose;
+  const auto s = rig.skeleton.skinning_matrices(pose);
+  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
+  dqs.deform(pose, out);
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const auto inf = rig.weights.of(v);
+    if (inf.size() != 1) continue;
+    const Vec3 expected =
+        s[inf[0].bone].leftCols<3>() * rig.bind_mesh.positions[v] + s[inf[0].bone].col(3);
+    ASSERT_LT((out[v] - expected).norm(), 1e-9) << "vertex " << v;
+  }
+}
+
+TEST(DualQuaternionSkinning, TwistKeepsTheJointRingRadius) {
+  const double r = 0.5;
+  const Rig rig = testing::joint_ring_rig(1.0, r);
+  const DualQuaternionSkinning dqs(rig);
+  for (const double deg : {30.0, 90.0, 150.0, 179.0}) {
+    Pose pose = Pose::identity(2);
+    pose.local[1] = Affine(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitX()));
+    std::vector<Vec3> out(3);
+    dqs.deform(pose, out);
+    for (const Vec3& p : out) {
+      EXPECT_NEAR(std::hypot(p.y(), p.z()), r, 1e-6) << deg;
+      EXPECT_NEAR(p.x(), 1.0, 1e-6) << deg;
+    }
+  }
+}
+
+TEST(DualQuaternionSkinning, NegatingAnInputQuaternionGivesTheSameResult) {
+  const Rig rig = testing::joint_ring_rig();
+  Pose pose = Pose::identity(2);
+  pose.local[1] = Affine(Eigen::AngleAxisd(2.0, Vec3(0.2, 1, 0.3).normalized()));
+  auto bones = DualQuaternionSkinning::bone_dual_quaternions(rig.skeleton.skinning_matrices(pose));
+  const auto a = DualQuaternionSkinning::blended(rig.weights.of(0), bones);
+  for (auto& b : bones) {  // negate each bone in turn: q and -q are the same rigid motion
+    b.real = -b.real;
+    b.dual = -b.dual;
+    const auto c = DualQuaternionSkinning::blended(rig.weights.of(0), bones);
+    const Vec3 p = rig.bind_mesh.positions[0];
+    EXPECT_LT((a.transform(p) - c.transform(p)).norm(), 1e-12);
+  }
+}
+
+}  // namespace
+}  // namespace ccm

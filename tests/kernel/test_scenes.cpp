@@ -1,0 +1,150 @@
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/lbs.hpp>
+#include <ccm/kernel/mesh_topology.hpp>
+#include <cmath>
+#include <cstring>
+
+namespace ccm {
+namespace {
+
+void expect_closed_outward_manifold(const Mesh& mesh) {
+  const TopologyReport topo = analyse_topology(mesh);
+  EXPECT_TRUE(topo.manifold);
+  EXPECT_TRUE(topo.closed);
+  EXPECT_TRUE(topo.consistently_oriented);
+  EXPECT_EQ(topo.components, 1u);
+  EXPECT_GT(signed_volume(mesh), 0.0) << "outward orientation gives a positive volume";
+}
+
+TEST(CylinderScene, IsClosedManifoldAndOutwardOriented) {
+  expect_closed_outward_manifold(make_cylinder_scene().rig.bind_mesh);
+}
+
+TEST(CylinderScene, HasTheRequestedVertexCountAndGroups) {
+  const CylinderParams p{.rings = 40, .segments = 20};
+  const Scene s = make_cylinder_scene(p);
+  const Rig& rig = s.rig;
+  EXPECT_EQ(rig.bind_mesh.vertex_count(), 40u * 20u + 2u);
+  EXPECT_EQ(rig.bind_mesh.triangle_count(), 2u * 39u * 20u + 2u * 20u);
+  EXPECT_EQ(rig.layout.count(ClusterKind::kSample), 4u);
+  EXPECT_GT(rig.layout.count(ClusterKind::kProcedural), 0u);
+  EXPECT_GT(rig.layout.count(ClusterKind::kLbs), 0u);
+  EXPECT_GT(rig.layout.count(ClusterKind::kFree), 0u);
+  EXPECT_EQ(rig.layout.chains.size(), 20u);
+  // The sample cluster sits at the inner elbow: +y side, next to the joint.
+  for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
+    if (rig.layout.kind[v] != ClusterKind::kSample) continue;
+    const Vec3& p0 = rig.bind_mesh.positions[v];
+    EXPECT_GT(p0.y(), 0.9 * p.radius);
+    EXPECT_LT(std::abs(p0.x() - p.length / 2), 2.0 * p.length / (p.rings - 1));
+  }
+  // Biceps on the upper bone's flexion side only.
+  for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
+    if (rig.layout.kind[v] != ClusterKind::kProcedural) continue;
+    EXPECT_GT(rig.bind_mesh.positions[v].y(), 0.0);
+    EXPECT_EQ(rig.weights.dominant(v).bone, 0u);
+  }
+}
+
+TEST(CylinderScene, VolumeApproachesTheCylinder) {
+  // The polygonal prism with segments = 48 holds (48/2pi) sin(2pi/48) of the round volume.
+  const CylinderParams p{};
+  const double expected =
+      0.5 * p.segments * std::sin(2 * M_PI / p.segments) * p.radius * p.radius * p.length;
+  EXPECT_NEAR(signed_volume(make_cylinder_scene(p).rig.bind_mesh), expected, 1e-9 * expected);
+}
+
+TEST(CylinderScene, WeightsBlendSmoothlyAcrossTheJointOnly) {
+  const Scene s = make_cylinder_scene();
+  const Rig& rig = s.rig;
+  for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
+    const double x = rig.bind_mesh.positions[v].x();
+    const auto inf = rig.weights.of(v);
+    if (std::abs(x - 2.0) >= 0.5) {
+      EXPECT_EQ(inf.size(), 1u) << v;
+    }
+    double sum = 0;
+    for (const auto& i : inf) sum += i.weight;
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+}
+
+TEST(CylinderScene, ScalesToAMillionVertices) {
+  const Scene s = make_cylinder_scene({.rings = 1000, .segments = 1000});
+  EXPECT_EQ(s.rig.bind_mesh.vertex_count(), 1'000'002u);
+}
+
+TEST(CylinderScene, RejectsImpossibleParameters) {
+  EXPECT_THROW(make_cylinder_scene({.rings = 2}), std::invalid_argument);
+  EXPECT_THROW(make_cylinder_scene({.radius = -1.0}), std::invalid_argument);
+}
+
+TEST(CylinderScene, BendAnimationSweepsZeroToOneFiftyByTen) {
+  const Scene s = make_cylinder_scene();
+  ASSERT_EQ(s.animations.size(), 1u);
+  const Animation& bend = s.animations[0];
+  ASSERT_EQ(bend.frames.size(), 16u);
+  EXPECT_DOUBLE_EQ(bend.frames.back().angle_deg, 150.0);
+}
+
+TEST(ArmScene, IsClosedManifoldAndOutwardOriented) {
+  const Scene s = make_arm_scene();
+  expect_closed_outward_manifold(s.rig.bind_mesh);
+  EXPECT_EQ(s.rig.skeleton.bone_count(), 3u);
+  EXPECT_EQ(s.rig.joints.size(), 2u);
+  EXPECT_EQ(s.rig.layout.count(ClusterKind::kSample), 4u);
+  EXPECT_GT(s.rig.layout.count(ClusterKind::kProcedural), 0u);
+  ASSERT_NE(s.find_animation("twist"), nullptr);
+  EXPECT_EQ(s.find_animation("twist")->frames.size(), 13u);
+  ASSERT_NE(s.find_animation("bend+twist"), nullptr);
+}
+
+TEST(ArmScene, CrossSectionsAreEllipticAndTapered) {
+  const Scene s = make_arm_scene();
+  double shoulder_y = 0, wrist_y = 0, wrist_z = 0;
+  const ArmParams p{};
+  for (const Vec3& q : s.rig.bind_mesh.positions) {
+    if (q.x() < 1e-9) shoulder_y = std::max(shoulder_y, std::abs(q.y()));
+    if (std::abs(q.x() - (p.upper_length + p.forearm_length)) < 0.04) {
+      wrist_y = std::max(wrist_y, std::abs(q.y()));
+      wrist_z = std::max(wrist_z, std::abs(q.z()));
+    }
+  }
+  EXPECT_GT(shoulder_y, wrist_y);
+  EXPECT_LT(wrist_z, wrist_y);
+}
+
+// Bit-identical output across runs and thread counts: every vertex is computed on its own.
+std::vector<Vec3> deform_with_threads(const Deformer& d, const Rig& rig, const Pose& pose,
+                                      int threads) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
+  d.deform(pose, out);
+  return out;
+}
+
+TEST(Determinism, ScenesAndDeformersAreBitIdenticalAcrossRunsAndThreads) {
+  const Scene a = make_arm_scene({.rings = 48, .segments = 24});
+  const Scene b = make_arm_scene({.rings = 48, .segments = 24});
+  ASSERT_EQ(a.rig.bind_mesh.positions.size(), b.rig.bind_mesh.positions.size());
+  EXPECT_EQ(std::memcmp(a.rig.bind_mesh.positions.data(), b.rig.bind_mesh.positions.data(),
+                        a.rig.bind_mesh.positions.size() * sizeof(Vec3)),
+            0);
+  const Pose& pose = a.find_animation("bend+twist")->frames[7].pose;
+  const LinearBlendSkinning lbs(a.rig);
+  const DualQuaternionSkinning dqs(a.rig);
+  for (const Deformer* d :
+       {static_cast<const Deformer*>(&lbs), static_cast<const Deformer*>(&dqs)}) {
+    const auto one = deform_with_threads(*d, a.rig, pose, 1);
+    const auto two = deform_with_threads(*d, a.rig, pose, 2);
+    EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(Vec3)), 0) << d->name();
+  }
+}
+
+}  // namespace
+}  // namespace ccm
