@@ -1,5 +1,4 @@
 #include <ccm/kernel/animation.hpp>
-
 #include <cmath>
 #include <stdexcept>
 

@@ -1,6 +1,5 @@
-#include <ccm/kernel/arm_scene.hpp>
-
 #include <algorithm>
+#include <ccm/kernel/arm_scene.hpp>
 #include <cmath>
 #include <stdexcept>
 
@@ -33,7 +32,7 @@ Scene make_arm_scene(const ArmParams& p) {
   const double biceps_x0 = 0.2 * elbow, biceps_x1 = 0.75 * elbow;
   spec.section = [=](double x, double theta) {
     // Radius tapers shoulder -> elbow -> wrist, then widens slightly into the hand.
-    double r = x < elbow ? smooth_between(x, 0.0, elbow, p.shoulder_radius, p.elbow_radius)
+    double r = x < elbow   ? smooth_between(x, 0.0, elbow, p.shoulder_radius, p.elbow_radius)
                : x < wrist ? smooth_between(x, elbow, wrist, p.elbow_radius, p.wrist_radius)
                            : smooth_between(x, wrist, length, p.wrist_radius, p.hand_radius);
     double ry = r, rz = r * p.ellipticity;

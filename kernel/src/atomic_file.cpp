@@ -1,10 +1,9 @@
-#include <ccm/kernel/atomic_file.hpp>
-#include <ccm/kernel/errors.hpp>
-
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <ccm/kernel/atomic_file.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <fstream>
 
 namespace ccm {
@@ -13,8 +12,8 @@ namespace fs = std::filesystem;
 namespace {
 fs::path temporary_beside(const fs::path& target) {
   static std::atomic<unsigned> counter{0};
-  const auto name = fmt::format(".{}.tmp-{}-{}{}", target.stem().string(), ::getpid(),
-                                counter++, target.extension().string());
+  const auto name = fmt::format(".{}.tmp-{}-{}{}", target.stem().string(), ::getpid(), counter++,
+                                target.extension().string());
   return target.parent_path() / name;
 }
 }  // namespace
@@ -23,8 +22,8 @@ void write_atomically(const fs::path& target, Overwrite overwrite,
                       const std::function<void(const fs::path&)>& write) {
   std::error_code ec;
   if (overwrite == Overwrite::kNo && fs::exists(target, ec))
-    throw InputError(fmt::format("{}: already exists (pass --force to replace it)",
-                                 target.string()));
+    throw InputError(
+        fmt::format("{}: already exists (pass --force to replace it)", target.string()));
   const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   fs::create_directories(folder, ec);
   if (ec || !fs::is_directory(folder))
@@ -47,8 +46,7 @@ void write_atomically(const fs::path& target, Overwrite overwrite,
   }
 }
 
-void write_text_atomically(const fs::path& target, std::string_view contents,
-                           Overwrite overwrite) {
+void write_text_atomically(const fs::path& target, std::string_view contents, Overwrite overwrite) {
   write_atomically(target, overwrite, [&](const fs::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));

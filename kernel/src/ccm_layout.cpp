@@ -1,15 +1,18 @@
-#include <ccm/kernel/ccm_layout.hpp>
-
 #include <algorithm>
+#include <ccm/kernel/ccm_layout.hpp>
 
 namespace ccm {
 
 const char* to_string(ClusterKind kind) {
   switch (kind) {
-    case ClusterKind::kFree: return "free";
-    case ClusterKind::kLbs: return "lbs";
-    case ClusterKind::kSample: return "sample";
-    case ClusterKind::kProcedural: return "procedural";
+    case ClusterKind::kFree:
+      return "free";
+    case ClusterKind::kLbs:
+      return "lbs";
+    case ClusterKind::kSample:
+      return "sample";
+    case ClusterKind::kProcedural:
+      return "procedural";
   }
   return "unknown";
 }

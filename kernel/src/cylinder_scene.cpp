@@ -1,7 +1,6 @@
-#include <ccm/kernel/cylinder_scene.hpp>
-
 #include <fmt/format.h>
 
+#include <ccm/kernel/cylinder_scene.hpp>
 #include <cmath>
 #include <stdexcept>
 
@@ -37,9 +36,9 @@ Scene make_cylinder_scene(const CylinderParams& p) {
   Scene scene;
   scene.name = "cylinder";
   scene.rig = detail::build_limb_rig(spec);
-  scene.animations.push_back(rotation_sweep(
-      "bend", scene.rig.skeleton, 1, Vec3::UnitZ(),
-      angle_sweep(p.bend_first_deg, p.bend_last_deg, p.bend_step_deg)));
+  scene.animations.push_back(
+      rotation_sweep("bend", scene.rig.skeleton, 1, Vec3::UnitZ(),
+                     angle_sweep(p.bend_first_deg, p.bend_last_deg, p.bend_step_deg)));
   return scene;
 }
 

@@ -1,18 +1,21 @@
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/errors.hpp>
-
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/errors.hpp>
+
 namespace ccm {
 
-DualQuaternionSkinning::DualQuaternionSkinning(const Rig& rig) : rig_(rig) { validate_rig(rig); }
+DualQuaternionSkinning::DualQuaternionSkinning(const Rig& rig) : rig_(rig) {
+  validate_rig(rig);
+}
 
 std::vector<DualQuaternion> DualQuaternionSkinning::bone_dual_quaternions(
     std::span<const Mat34> skinning) {
   std::vector<DualQuaternion> out(skinning.size());
-  for (std::size_t i = 0; i < skinning.size(); ++i) out[i] = DualQuaternion::from_rigid(skinning[i]);
+  for (std::size_t i = 0; i < skinning.size(); ++i)
+    out[i] = DualQuaternion::from_rigid(skinning[i]);
   return out;
 }
 

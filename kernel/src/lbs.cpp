@@ -1,13 +1,15 @@
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
-
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/lbs.hpp>
+
 namespace ccm {
 
-LinearBlendSkinning::LinearBlendSkinning(const Rig& rig) : rig_(rig) { validate_rig(rig); }
+LinearBlendSkinning::LinearBlendSkinning(const Rig& rig) : rig_(rig) {
+  validate_rig(rig);
+}
 
 Mat34 LinearBlendSkinning::blended_matrix(std::span<const Influence> influences,
                                           std::span<const Mat34> skinning) {

@@ -1,10 +1,9 @@
 #include "limb_tube.hpp"
 
-#include <ccm/kernel/errors.hpp>
-
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/kernel/errors.hpp>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,7 +35,9 @@ std::vector<Influence> ring_influences(const LimbSpec& spec, double x, bool& rig
 
 }  // namespace
 
-double segment_angle(int j, int segments) { return 2.0 * M_PI * (j + 0.5) / segments; }
+double segment_angle(int j, int segments) {
+  return 2.0 * M_PI * (j + 0.5) / segments;
+}
 
 Rig build_limb_rig(const LimbSpec& spec) {
   if (spec.rings < 4) throw std::invalid_argument(fmt::format("{}: rings must be >= 4", spec.name));
@@ -100,8 +101,8 @@ Rig build_limb_rig(const LimbSpec& spec) {
   }
   for (int i = 0; i < R; ++i) {
     const bool next_to_blend = (i > 0 && !rigid[i - 1]) || (i + 1 < R && !rigid[i + 1]);
-    const bool knot_ring = rigid[i] && (i == 0 || i == R - 1 || i % spec.lbs_ring_stride == 0 ||
-                                        next_to_blend);
+    const bool knot_ring =
+        rigid[i] && (i == 0 || i == R - 1 || i % spec.lbs_ring_stride == 0 || next_to_blend);
     if (!knot_ring) continue;
     for (int j = 0; j < S; ++j) layout.kind[vid(i, j)] = ClusterKind::kLbs;
   }
@@ -113,7 +114,8 @@ Rig build_limb_rig(const LimbSpec& spec) {
       for (int j = 0; j < S; ++j) {
         const double off = std::abs(segment_angle(j, S) - M_PI / 2.0);
         if (off >= spec.biceps_half_angle) continue;
-        const double profile = std::sin(M_PI * tx) * std::cos(0.5 * M_PI * off / spec.biceps_half_angle);
+        const double profile =
+            std::sin(M_PI * tx) * std::cos(0.5 * M_PI * off / spec.biceps_half_angle);
         layout.kind[vid(i, j)] = ClusterKind::kProcedural;
         layout.procedural_weight[vid(i, j)] = profile * profile;
       }
@@ -129,7 +131,8 @@ Rig build_limb_rig(const LimbSpec& spec) {
     ring_below = std::clamp(ring_below, 0, R - 2);
     const int seg_below = S / 4 - (S % 4 == 0 ? 1 : 0);
     for (int di = 0; di < 2; ++di)
-      for (int dj = 0; dj < 2; ++dj) layout.kind[vid(ring_below + di, seg_below + dj)] = ClusterKind::kSample;
+      for (int dj = 0; dj < 2; ++dj)
+        layout.kind[vid(ring_below + di, seg_below + dj)] = ClusterKind::kSample;
   }
   layout.kind[start_cap] = ClusterKind::kLbs;
   layout.kind[end_cap] = ClusterKind::kLbs;
@@ -141,8 +144,8 @@ Rig build_limb_rig(const LimbSpec& spec) {
     for (int i = 0; i < R; ++i) chain.vertices.push_back(vid(i, j));
     layout.chains.push_back(std::move(chain));
   }
-  rig.weights = SkinWeights::from_lists(influences, spec.bones.size(), WeightPolicy::kStrict,
-                                        spec.name);
+  rig.weights =
+      SkinWeights::from_lists(influences, spec.bones.size(), WeightPolicy::kStrict, spec.name);
   for (const LimbJointSpec& j : spec.joints) {
     Joint joint;
     joint.name = j.name;

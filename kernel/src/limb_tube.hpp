@@ -2,7 +2,6 @@
 // Private to the kernel: the shared recipe of the generated scenes. A limb is a closed tube
 // along +x whose rings carry the same weights all round, with joints where two bones blend.
 #include <ccm/kernel/rig.hpp>
-
 #include <functional>
 
 namespace ccm::detail {
@@ -10,7 +9,7 @@ namespace ccm::detail {
 struct LimbJointSpec {
   std::string name;
   int parent_bone = 0, child_bone = 1;
-  double x = 0.0;           // joint position along the tube
+  double x = 0.0;  // joint position along the tube
   double blend_half_width = 0.0;
   double bind_radius = 0.0;
 };

@@ -1,6 +1,6 @@
-#include <ccm/kernel/mesh.hpp>
-
 #include <fmt/format.h>
+
+#include <ccm/kernel/mesh.hpp>
 
 namespace ccm {
 
@@ -10,19 +10,19 @@ void validate_mesh(const Mesh& mesh, const std::string& source) {
                                 mesh.positions.size(), mesh.triangles.size()));
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     if (!mesh.positions[v].allFinite())
-      throw MeshError(fmt::format("{}: vertex {} has a non-finite coordinate ({}, {}, {})",
-                                  source, v, mesh.positions[v].x(), mesh.positions[v].y(),
+      throw MeshError(fmt::format("{}: vertex {} has a non-finite coordinate ({}, {}, {})", source,
+                                  v, mesh.positions[v].x(), mesh.positions[v].y(),
                                   mesh.positions[v].z()));
   }
   const auto n = mesh.positions.size();
   for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
     const Triangle& t = mesh.triangles[f];
     if (t[0] >= n || t[1] >= n || t[2] >= n)
-      throw MeshError(fmt::format("{}: triangle {} refers to vertex {} but the mesh has {}",
-                                  source, f, std::max({t[0], t[1], t[2]}), n));
+      throw MeshError(fmt::format("{}: triangle {} refers to vertex {} but the mesh has {}", source,
+                                  f, std::max({t[0], t[1], t[2]}), n));
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
-      throw MeshError(fmt::format("{}: triangle {} repeats a vertex ({}, {}, {})", source, f,
-                                  t[0], t[1], t[2]));
+      throw MeshError(fmt::format("{}: triangle {} repeats a vertex ({}, {}, {})", source, f, t[0],
+                                  t[1], t[2]));
   }
 }
 

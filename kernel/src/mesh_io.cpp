@@ -1,9 +1,8 @@
-#include <ccm/kernel/atomic_file.hpp>
-#include <ccm/kernel/mesh_io.hpp>
-
 #include <fmt/format.h>
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
+#include <ccm/kernel/atomic_file.hpp>
+#include <ccm/kernel/mesh_io.hpp>
 
 #include "open_mesh_conversion.hpp"
 
@@ -18,8 +17,8 @@ Mesh read_mesh(const fs::path& path) {
   detail::OpenTriMesh om;
   OpenMesh::IO::Options options;
   if (!OpenMesh::IO::read_mesh(om, path.string(), options))
-    throw MeshError(fmt::format("{}: OpenMesh cannot read it (unknown format or malformed)",
-                                path.string()));
+    throw MeshError(
+        fmt::format("{}: OpenMesh cannot read it (unknown format or malformed)", path.string()));
   Mesh mesh = detail::from_open_mesh(om);
   validate_mesh(mesh, path.string());
   return mesh;

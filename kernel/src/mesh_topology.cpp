@@ -1,5 +1,4 @@
 #include <ccm/kernel/mesh_topology.hpp>
-
 #include <map>
 #include <numeric>
 #include <utility>

@@ -1,8 +1,7 @@
 #pragma once
 // Private to the kernel: the OpenMesh type the suite uses and conversions to flat arrays.
-#include <ccm/kernel/mesh.hpp>
-
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+#include <ccm/kernel/mesh.hpp>
 
 namespace ccm::detail {
 

@@ -1,7 +1,7 @@
+#include <fmt/format.h>
+
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/rig.hpp>
-
-#include <fmt/format.h>
 
 namespace ccm {
 
@@ -9,8 +9,8 @@ void validate_rig(const Rig& rig) {
   const std::size_t n = rig.bind_mesh.vertex_count();
   validate_mesh(rig.bind_mesh, rig.name);
   if (rig.weights.vertex_count() != n)
-    throw InputError(fmt::format("{}: {} weight rows for {} vertices", rig.name,
-                                 rig.weights.vertex_count(), n));
+    throw InputError(
+        fmt::format("{}: {} weight rows for {} vertices", rig.name, rig.weights.vertex_count(), n));
   if (rig.weights.bone_count() != rig.skeleton.bone_count())
     throw InputError(fmt::format("{}: weights use {} bones, skeleton has {}", rig.name,
                                  rig.weights.bone_count(), rig.skeleton.bone_count()));

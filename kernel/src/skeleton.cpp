@@ -1,7 +1,7 @@
+#include <fmt/format.h>
+
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/skeleton.hpp>
-
-#include <fmt/format.h>
 
 namespace ccm {
 
@@ -15,15 +15,15 @@ Skeleton::Skeleton(std::vector<Bone> bones) : bones_(std::move(bones)) {
   for (std::size_t i = 0; i < bones_.size(); ++i) {
     const int p = bones_[i].parent;
     if (p >= static_cast<int>(i) || p < -1)
-      throw SkeletonError(fmt::format("bone {} ('{}'): parent {} must be -1 or a lower index",
-                                      i, bones_[i].name, p));
+      throw SkeletonError(fmt::format("bone {} ('{}'): parent {} must be -1 or a lower index", i,
+                                      bones_[i].name, p));
     if (!bones_[i].local_bind.matrix().allFinite())
-      throw SkeletonError(fmt::format("bone {} ('{}'): non-finite bind transform", i,
-                                      bones_[i].name));
+      throw SkeletonError(
+          fmt::format("bone {} ('{}'): non-finite bind transform", i, bones_[i].name));
     world_bind_[i] = p < 0 ? bones_[i].local_bind : world_bind_[p] * bones_[i].local_bind;
     if (std::abs(world_bind_[i].linear().determinant()) < 1e-12)
-      throw SkeletonError(fmt::format("bone {} ('{}'): singular bind transform", i,
-                                      bones_[i].name));
+      throw SkeletonError(
+          fmt::format("bone {} ('{}'): singular bind transform", i, bones_[i].name));
     inverse_world_bind_[i] = world_bind_[i].inverse();
   }
 }

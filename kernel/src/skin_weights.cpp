@@ -1,8 +1,7 @@
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/skin_weights.hpp>
-
 #include <fmt/format.h>
 
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/skin_weights.hpp>
 #include <cmath>
 #include <limits>
 
@@ -23,22 +22,22 @@ SkinWeights SkinWeights::from_lists(const std::vector<std::vector<Influence>>& p
         throw WeightError(fmt::format("{}: vertex {}: bone index {} out of range ({} bones)",
                                       source, v, inf.bone, bone_count));
       if (!std::isfinite(inf.weight))
-        throw WeightError(fmt::format("{}: vertex {}: weight for bone {} is not finite", source,
-                                      v, inf.bone));
+        throw WeightError(
+            fmt::format("{}: vertex {}: weight for bone {} is not finite", source, v, inf.bone));
       if (inf.weight < 0.0)
-        throw WeightError(fmt::format("{}: vertex {}: weight {} for bone {} is negative",
-                                      source, v, inf.weight, inf.bone));
+        throw WeightError(fmt::format("{}: vertex {}: weight {} for bone {} is negative", source, v,
+                                      inf.weight, inf.bone));
       if (inf.weight == 0.0) continue;
       sum += inf.weight;
       w.influences_.push_back(inf);
     }
     if (w.influences_.size() == first)
-      throw WeightError(fmt::format("{}: vertex {}: no influence with a positive weight",
-                                    source, v));
+      throw WeightError(
+          fmt::format("{}: vertex {}: no influence with a positive weight", source, v));
     if (std::abs(sum - 1.0) > kSumTolerance) {
       if (policy == WeightPolicy::kStrict)
-        throw WeightError(fmt::format("{}: vertex {}: weights sum to {:.9g}, not 1", source, v,
-                                      sum));
+        throw WeightError(
+            fmt::format("{}: vertex {}: weights sum to {:.9g}, not 1", source, v, sum));
       if (warnings)
         warnings->add("weights_normalised",
                       fmt::format("{}: vertex {}: weights summed to {:.9g}", source, v, sum));

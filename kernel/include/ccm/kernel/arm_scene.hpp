@@ -11,8 +11,8 @@ struct ArmParams {
   int segments = 48;
   double upper_length = 3.0, forearm_length = 2.6, hand_length = 1.0;
   double shoulder_radius = 0.55, elbow_radius = 0.42, wrist_radius = 0.30, hand_radius = 0.32;
-  double ellipticity = 0.85;   // z radius over y radius
-  double biceps_height = 0.08; // extra radius at the biceps peak
+  double ellipticity = 0.85;    // z radius over y radius
+  double biceps_height = 0.08;  // extra radius at the biceps peak
   double elbow_blend_half_width = 0.45, wrist_blend_half_width = 0.35;
   int lbs_ring_stride = 4;
   double bend_first_deg = 0.0, bend_last_deg = 150.0, bend_step_deg = 10.0;

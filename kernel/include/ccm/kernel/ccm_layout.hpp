@@ -20,10 +20,10 @@ struct SplineChain {
 };
 
 struct CcmLayout {
-  std::vector<ClusterKind> kind;         // one per vertex
-  std::vector<SplineChain> chains;       // every free vertex lies on at least one chain
-  std::vector<double> procedural_weight; // per vertex, in [0, 1]: the bulge profile
-  int procedural_joint = -1;             // index into Rig::joints driving the bulge
+  std::vector<ClusterKind> kind;          // one per vertex
+  std::vector<SplineChain> chains;        // every free vertex lies on at least one chain
+  std::vector<double> procedural_weight;  // per vertex, in [0, 1]: the bulge profile
+  int procedural_joint = -1;              // index into Rig::joints driving the bulge
 
   std::size_t count(ClusterKind k) const;
 };

@@ -6,12 +6,12 @@
 namespace ccm {
 
 struct CylinderParams {
-  int rings = 64;               // rings along the tube (even: the joint lies between two)
-  int segments = 48;            // vertices around each ring
-  double length = 4.0;          // both bones are length / 2
+  int rings = 64;       // rings along the tube (even: the joint lies between two)
+  int segments = 48;    // vertices around each ring
+  double length = 4.0;  // both bones are length / 2
   double radius = 0.5;
   double blend_half_width = 0.5;  // weights blend smoothly over |x - joint| < this
-  int lbs_ring_stride = 4;      // every k-th ring outside the blend zone is an LBS cluster
+  int lbs_ring_stride = 4;        // every k-th ring outside the blend zone is an LBS cluster
   double bend_first_deg = 0.0, bend_last_deg = 150.0, bend_step_deg = 10.0;
 };
 

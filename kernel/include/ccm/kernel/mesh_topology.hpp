@@ -6,8 +6,8 @@
 namespace ccm {
 
 struct TopologyReport {
-  bool manifold = true;             // every edge has at most two faces, every vertex one fan
-  bool closed = true;               // no boundary edges
+  bool manifold = true;  // every edge has at most two faces, every vertex one fan
+  bool closed = true;    // no boundary edges
   bool consistently_oriented = true;
   std::size_t boundary_edges = 0;
   std::size_t non_manifold_elements = 0;  // faces OpenMesh refused plus non-manifold vertices

@@ -11,13 +11,13 @@
 namespace ccm {
 
 struct Joint {
-  std::string name;         // "elbow", "wrist", or an imported bone's name
-  int parent_bone = -1;     // the bone before the joint
-  int child_bone = -1;      // the bone that rotates at the joint
-  Vec3 centre = Vec3::Zero();     // bind-pose world position of the joint
-  Vec3 limb_axis = Vec3::UnitX(); // bind-pose direction along the limb at the joint
-  double bind_radius = 0.0;       // surface distance from the centre in the bind pose
-  double region_half_width = 0.0; // extent along the limb counted as "the joint region"
+  std::string name;                // "elbow", "wrist", or an imported bone's name
+  int parent_bone = -1;            // the bone before the joint
+  int child_bone = -1;             // the bone that rotates at the joint
+  Vec3 centre = Vec3::Zero();      // bind-pose world position of the joint
+  Vec3 limb_axis = Vec3::UnitX();  // bind-pose direction along the limb at the joint
+  double bind_radius = 0.0;        // surface distance from the centre in the bind pose
+  double region_half_width = 0.0;  // extent along the limb counted as "the joint region"
 };
 
 struct Rig {

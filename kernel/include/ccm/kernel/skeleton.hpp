@@ -11,7 +11,7 @@ namespace ccm {
 
 struct Bone {
   std::string name;
-  int parent = -1;                        // -1 for a root; always < own index
+  int parent = -1;                         // -1 for a root; always < own index
   Affine local_bind = Affine::Identity();  // L_i, relative to the parent's frame
 };
 
