@@ -1,0 +1,87 @@
+#pragma once
+// Cubic cardinal splines (the paper's section 3.3): Hermite segments whose tangents follow
+// eq. 1, m_k = (1 - q) (P_{k+1} - P_{k-1}) / (t_{k+1} - t_{k-1}), on a knot
+// parameterisation of exponent alpha (knot_parameterization.hpp). q = 0 with alpha = 0 is
+// the uniform Catmull-Rom spline; q = 1 gives zero tangents.
+#include <array>
+#include <ccm/kernel/geometry_types.hpp>
+#include <cstddef>
+#include <vector>
+
+namespace ccm {
+
+// The four cubic Hermite basis functions at local parameter u in [0, 1]. Binding stores
+// them per free vertex, so a frame evaluates a segment with four multiply-adds per point.
+struct HermiteBasis {
+  double start = 1.0, start_tangent = 0.0, end = 0.0, end_tangent = 0.0;
+  static HermiteBasis at(double u);
+};
+
+// One segment between P_k and P_{k+1}, its tangents already multiplied by the parameter
+// span D = t_{k+1} - t_k, so that C(u) needs no division (D may be zero on degenerate knots).
+struct HermiteSegment {
+  Vec3 start = Vec3::Zero();
+  Vec3 start_tangent = Vec3::Zero();  // D m_k
+  Vec3 end = Vec3::Zero();
+  Vec3 end_tangent = Vec3::Zero();  // D m_{k+1}
+  double span = 0.0;                // D
+
+  Vec3 position(double u) const;
+  Vec3 position(const HermiteBasis& b) const {
+    return b.start * start + b.start_tangent * start_tangent + b.end * end +
+           b.end_tangent * end_tangent;
+  }
+  Vec3 derivative(double u) const;         // dC/du
+  Vec3 second_derivative(double u) const;  // d2C/du2
+};
+
+// Paper eq. 1. Returns zero (a defined, flat tangent) when t_after == t_before, which only
+// happens when both chords around the knot vanish under a non-uniform parameterisation.
+Vec3 cardinal_tangent(const Vec3& before, const Vec3& after, double t_before, double t_after,
+                      double tension);
+
+// The knot a chain lacks beyond its end: 2 P_end - P_neighbour (DESIGN.md section 3).
+inline Vec3 phantom_knot(const Vec3& end, const Vec3& neighbour) {
+  return 2.0 * end - neighbour;
+}
+
+// The segment between knots[1] and knots[2], with knots[0] and knots[3] as outer knots.
+HermiteSegment cardinal_segment(const std::array<Vec3, 4>& knots, double alpha, double tension);
+
+// The local parameter u in [0, 1] of the point of `segment` nearest to `point`: the best of a
+// coarse sampling, refined by clamped Newton steps on |C(u) - point|^2. Always finite.
+double nearest_parameter(const HermiteSegment& segment, const Vec3& point);
+
+// An open cardinal spline through all its knots, with phantom knots at both ends.
+class CardinalSpline {
+ public:
+  // Throws std::invalid_argument for fewer than two knots, a non-finite knot, alpha outside
+  // [0, 1] or tension outside [-1, 1].
+  CardinalSpline(std::vector<Vec3> knots, double alpha, double tension);
+
+  std::size_t knot_count() const { return knots_.size(); }
+  std::size_t segment_count() const { return segments_.size(); }
+  const std::vector<Vec3>& knots() const { return knots_; }
+  const std::vector<double>& parameters() const { return parameters_; }  // t_k
+  const HermiteSegment& segment(std::size_t k) const { return segments_[k]; }
+  const Vec3& tangent(std::size_t k) const { return tangents_[k]; }  // m_k
+  // Knot intervals of zero parameter length (coincident knots under alpha > 0).
+  std::size_t degenerate_intervals() const { return degenerate_intervals_; }
+
+  // C(t) and dC/dt for t in [t_0, t_last] (clamped outside). On a zero-span segment the
+  // position is its knot and the derivative the knot's tangent.
+  Vec3 position(double t) const;
+  Vec3 derivative(double t) const;
+
+ private:
+  // The segment containing t and the local parameter in it.
+  std::size_t locate(double t, double& u) const;
+
+  std::vector<Vec3> knots_;
+  std::vector<double> parameters_;
+  std::vector<Vec3> tangents_;
+  std::vector<HermiteSegment> segments_;
+  std::size_t degenerate_intervals_ = 0;
+};
+
+}  // namespace ccm

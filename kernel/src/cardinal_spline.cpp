@@ -1,0 +1,145 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <ccm/kernel/cardinal_spline.hpp>
+#include <ccm/kernel/knot_parameterization.hpp>
+#include <cmath>
+#include <stdexcept>
+
+namespace ccm {
+
+HermiteBasis HermiteBasis::at(double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  return {2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2};
+}
+
+Vec3 HermiteSegment::position(double u) const {
+  return position(HermiteBasis::at(u));
+}
+
+Vec3 HermiteSegment::derivative(double u) const {
+  const double u2 = u * u;
+  return (6.0 * u2 - 6.0 * u) * start + (3.0 * u2 - 4.0 * u + 1.0) * start_tangent +
+         (-6.0 * u2 + 6.0 * u) * end + (3.0 * u2 - 2.0 * u) * end_tangent;
+}
+
+Vec3 HermiteSegment::second_derivative(double u) const {
+  return (12.0 * u - 6.0) * start + (6.0 * u - 4.0) * start_tangent + (-12.0 * u + 6.0) * end +
+         (6.0 * u - 2.0) * end_tangent;
+}
+
+Vec3 cardinal_tangent(const Vec3& before, const Vec3& after, double t_before, double t_after,
+                      double tension) {
+  const double dt = t_after - t_before;
+  if (!(dt > 0.0)) return Vec3::Zero();
+  return ((1.0 - tension) / dt) * (after - before);
+}
+
+HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, double tension) {
+  const double t1 = knot_interval(p[0], p[1], alpha);
+  const double t2 = t1 + knot_interval(p[1], p[2], alpha);
+  const double t3 = t2 + knot_interval(p[2], p[3], alpha);
+  HermiteSegment s;
+  s.span = t2 - t1;
+  s.start = p[1];
+  s.end = p[2];
+  s.start_tangent = s.span * cardinal_tangent(p[0], p[2], 0.0, t2, tension);
+  s.end_tangent = s.span * cardinal_tangent(p[1], p[3], t1, t3, tension);
+  return s;
+}
+
+double nearest_parameter(const HermiteSegment& segment, const Vec3& point) {
+  // Coarse sampling first: a cubic can have two local minima of the distance, and Newton
+  // from a bad start would find the wrong one.
+  constexpr int kSamples = 16;
+  double best_u = 0.0;
+  double best_d2 = (segment.position(0.0) - point).squaredNorm();
+  for (int i = 1; i <= kSamples; ++i) {
+    const double u = static_cast<double>(i) / kSamples;
+    const double d2 = (segment.position(u) - point).squaredNorm();
+    if (d2 < best_d2) best_d2 = d2, best_u = u;
+  }
+  double u = best_u;
+  for (int step = 0; step < 8; ++step) {
+    const Vec3 r = segment.position(u) - point;
+    const Vec3 d1 = segment.derivative(u);
+    const double gradient = d1.dot(r);
+    const double curvature = d1.squaredNorm() + segment.second_derivative(u).dot(r);
+    // Zero-span or flat segments have no useful second derivative: keep the sampled best.
+    if (!(curvature > 1e-300)) break;
+    const double next = std::clamp(u - gradient / curvature, 0.0, 1.0);
+    if ((segment.position(next) - point).squaredNorm() > r.squaredNorm()) break;
+    if (std::abs(next - u) < 1e-15) {
+      u = next;
+      break;
+    }
+    u = next;
+  }
+  return u;
+}
+
+CardinalSpline::CardinalSpline(std::vector<Vec3> knots, double alpha, double tension)
+    : knots_(std::move(knots)) {
+  if (knots_.size() < 2)
+    throw std::invalid_argument(
+        fmt::format("cardinal spline: needs at least 2 knots, got {}", knots_.size()));
+  if (!(alpha >= 0.0 && alpha <= 1.0))
+    throw std::invalid_argument(fmt::format("cardinal spline: alpha {} outside [0, 1]", alpha));
+  if (!(tension >= -1.0 && tension <= 1.0))
+    throw std::invalid_argument(
+        fmt::format("cardinal spline: tension {} outside [-1, 1]", tension));
+  for (std::size_t k = 0; k < knots_.size(); ++k)
+    if (!knots_[k].allFinite())
+      throw std::invalid_argument(fmt::format("cardinal spline: knot {} is not finite", k));
+
+  const std::size_t n = knots_.size();
+  parameters_ = knot_parameters(knots_, alpha);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    if (parameters_[k + 1] == parameters_[k]) ++degenerate_intervals_;
+
+  // The extended knot sequence with one phantom knot at each end.
+  std::vector<Vec3> ext(n + 2);
+  ext[0] = phantom_knot(knots_[0], knots_[1]);
+  std::copy(knots_.begin(), knots_.end(), ext.begin() + 1);
+  ext[n + 1] = phantom_knot(knots_[n - 1], knots_[n - 2]);
+  const double t_before = parameters_[0] - knot_interval(ext[0], ext[1], alpha);
+  const double t_after = parameters_[n - 1] + knot_interval(ext[n], ext[n + 1], alpha);
+
+  tangents_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double tb = k == 0 ? t_before : parameters_[k - 1];
+    const double ta = k + 1 == n ? t_after : parameters_[k + 1];
+    tangents_[k] = cardinal_tangent(ext[k], ext[k + 2], tb, ta, tension);
+  }
+  segments_.resize(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+    segments_[k] = cardinal_segment({ext[k], ext[k + 1], ext[k + 2], ext[k + 3]}, alpha, tension);
+}
+
+std::size_t CardinalSpline::locate(double t, double& u) const {
+  const std::size_t last = segments_.size() - 1;
+  t = std::clamp(t, parameters_.front(), parameters_.back());
+  // The first segment whose end parameter reaches t (zero-span segments are passed over).
+  const auto it = std::lower_bound(parameters_.begin() + 1, parameters_.end() - 1, t);
+  std::size_t k = std::min(static_cast<std::size_t>(it - parameters_.begin()) - 1, last);
+  while (k < last && segments_[k].span == 0.0) ++k;
+  const double span = segments_[k].span;
+  u = span > 0.0 ? std::clamp((t - parameters_[k]) / span, 0.0, 1.0) : 0.0;
+  return k;
+}
+
+Vec3 CardinalSpline::position(double t) const {
+  double u = 0.0;
+  const std::size_t k = locate(t, u);
+  return segments_[k].position(u);
+}
+
+Vec3 CardinalSpline::derivative(double t) const {
+  double u = 0.0;
+  const std::size_t k = locate(t, u);
+  const double span = segments_[k].span;
+  if (!(span > 0.0)) return tangents_[k];
+  return segments_[k].derivative(u) / span;
+}
+
+}  // namespace ccm
