@@ -1,1 +1,30 @@
-# bench: filled in by its issue.
+# bench: ccm-bench, one Google Benchmark executable for the whole suite (deformers, memory
+# bandwidth, validators, renderers). Run everything with `make bench` (scripts/run-bench.sh);
+# only the tiny smoke run below is part of `make test`.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_executable(ccm-bench ${bench_sources})
+target_link_libraries(ccm-bench PRIVATE ccm_kernel benchmark::benchmark TBB::tbb fmt::fmt)
+ccm_target_defaults(ccm-bench)
+
+# Validator and renderer benchmarks join the executable when their libraries are built.
+foreach(area validators renderers)
+  string(TOUPPER ${area} area_upper)
+  file(GLOB area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/*.cpp)
+  if(TARGET ccm_${area} AND area_sources)
+    target_sources(ccm-bench PRIVATE ${area_sources})
+    target_include_directories(ccm-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/${area})
+    target_link_libraries(ccm-bench PRIVATE ccm_${area})
+    target_compile_definitions(ccm-bench PRIVATE CCM_BENCH_HAVE_${area_upper})
+  endif()
+endforeach()
+
+# Smoke test: the smallest size of every benchmark runs once and checks its own output
+# (a benchmark whose check fails is reported as an error, and ccm-bench then exits 0 but
+# prints "ERROR OCCURRED", which FAIL_REGULAR_EXPRESSION catches). No figure is asserted.
+add_test(NAME bench_smoke
+  COMMAND ccm-bench --benchmark_filter=vertices:1000$|stream_copy/tbb_threads:1$|_smoke
+          --benchmark_min_time=0.001)
+set_tests_properties(bench_smoke PROPERTIES
+  ENVIRONMENT CCM_BENCH_STREAM_MIB=8
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+  TIMEOUT 300)

@@ -1,0 +1,72 @@
+#include "deformer_methods.hpp"
+
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+
+#include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/lbs.hpp>
+
+#include "output_check.hpp"
+#include "plain_skinning.hpp"
+
+namespace ccm::bench {
+namespace {
+
+// Fast kernels and the plain loops differ only by rounding (different summation order).
+constexpr double kSameResultTolerance = 1e-9;
+
+std::optional<std::string> check_against(const std::string& what, std::span<const Vec3> output,
+                                         const std::vector<Vec3>& expected) {
+  return compare_positions(what, output, expected, kSameResultTolerance);
+}
+
+// For methods with no independent plain implementation here (PSD, CCM): the result must be
+// the same whatever the thread count (the single-threaded run is the plain one), the bind
+// pose must be reproduced, and a bent pose must stay within a limb radius of plain LBS (the
+// corrections are local; a kernel that skips vertices or writes garbage lands far away).
+[[maybe_unused]] std::optional<std::string> check_by_properties(const Scene& scene,
+                                                                const Deformer& deformer,
+                                                                const Pose& pose,
+                                                                std::span<const Vec3> output) {
+  const Rig& rig = scene.rig;
+  const std::string name(deformer.name());
+  std::vector<Vec3> single_threaded(output.size());
+  {
+    tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    deformer.deform(pose, single_threaded);
+  }
+  if (auto e =
+          compare_positions(name + " vs its single-threaded run", output, single_threaded, 0.0))
+    return e;
+  std::vector<Vec3> rest(output.size());
+  deformer.deform(Pose::identity(rig.skeleton.bone_count()), rest);
+  if (auto e = compare_positions(name + " in the bind pose", rest, rig.bind_mesh.positions,
+                                 kSameResultTolerance * 1e3))
+    return e;
+  return compare_positions(name + " vs plain LBS", output, plain_linear_blend_skinning(rig, pose),
+                           rig.limb_radius);
+}
+
+std::vector<DeformerMethod> make_methods() {
+  std::vector<DeformerMethod> methods;
+  methods.push_back(
+      {"lbs", [](const Scene& s) { return std::make_unique<LinearBlendSkinning>(s.rig); },
+       [](const Scene& s, const Deformer&, const Pose& pose, std::span<const Vec3> out) {
+         return check_against("lbs vs plain LBS", out, plain_linear_blend_skinning(s.rig, pose));
+       }});
+  methods.push_back(
+      {"dqs", [](const Scene& s) { return std::make_unique<DualQuaternionSkinning>(s.rig); },
+       [](const Scene& s, const Deformer&, const Pose& pose, std::span<const Vec3> out) {
+         return check_against("dqs vs plain DQS", out, plain_dual_quaternion_skinning(s.rig, pose));
+       }});
+  return methods;
+}
+
+}  // namespace
+
+const std::vector<DeformerMethod>& deformer_methods() {
+  static const std::vector<DeformerMethod> methods = make_methods();
+  return methods;
+}
+
+}  // namespace ccm::bench
