@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Runs every benchmark of the suite and writes ONE JSON (Google Benchmark format plus a
+# "ccm_summary" key with every figure and ratio against its target), an HTML page with the
+# throughput plot, and prints the ratio table.
+#
+# Usage: scripts/run-bench.sh [BUILD_DIR] [extra ccm-bench flags...]
+#   BUILD_DIR            default: build
+#   CCM_BENCH_OUT        output folder (default: out/bench) -> bench.json, bench.html
+#   CCM_BENCH_REPS       repetitions per benchmark (default 3; the median is quoted)
+#   CCM_BENCH_MIN_TIME   seconds per repetition (default 0.2)
+#   CCM_BENCH_END_TO_END 0 skips timing `ccm-suite run` (default 1)
+set -euo pipefail
+
+build_dir="${1:-build}"
+shift || true
+out_dir="${CCM_BENCH_OUT:-out/bench}"
+reps="${CCM_BENCH_REPS:-3}"
+min_time="${CCM_BENCH_MIN_TIME:-0.2}"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+python=/usr/bin/python3
+[[ -x "$python" ]] || python=python3
+
+bench="$build_dir/bin/ccm-bench"
+if [[ ! -x "$bench" ]]; then
+  echo "run-bench.sh: $bench not found; build first (make build BUILD_DIR=$build_dir)" >&2
+  exit 1
+fi
+mkdir -p "$out_dir"
+json="$out_dir/bench.json"
+partial="$out_dir/.bench.json.partial"
+rm -f "$partial"
+
+echo "run-bench.sh: $bench, $reps repetitions of >= ${min_time}s each, into $json"
+"$bench" --benchmark_out="$partial" --benchmark_out_format=json \
+  --benchmark_repetitions="$reps" --benchmark_min_time="$min_time" \
+  --benchmark_report_aggregates_only=false --benchmark_counters_tabular=false "$@"
+
+# The default report end to end, split into the stages ccm-suite prints (lines of the form
+# "stage <name>: <seconds> s"), plus the wall time of the whole command.
+end_to_end_args=()
+suite="$build_dir/bin/ccm-suite"
+if [[ "${CCM_BENCH_END_TO_END:-1}" != 0 && -x "$suite" ]]; then
+  stages="$out_dir/.end_to_end.json"
+  report_dir="$out_dir/end-to-end-report"
+  log="$out_dir/end-to-end.log"
+  echo "run-bench.sh: timing '$suite run --out $report_dir --force'"
+  start=$(date +%s.%N)
+  if "$suite" run --out "$report_dir" --force >"$log" 2>&1; then status=0; else status=$?; fi
+  end=$(date +%s.%N)
+  "$python" - "$log" "$start" "$end" "$status" "$stages" <<'PY'
+import json, re, sys
+log, start, end, status, out = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+rows = []
+for line in open(log, errors="replace"):
+    m = re.search(r"stage\s+([\w./-]+)\s*:\s*([0-9.eE+-]+)\s*s\b", line)
+    if m:
+        rows.append({"stage": m.group(1), "seconds": float(m.group(2))})
+rows.append({"stage": "total (wall, exit status %d)" % status, "seconds": end - start})
+json.dump(rows, open(out, "w"), indent=1)
+PY
+  end_to_end_args=(--end-to-end "$stages")
+  [[ $status == 0 ]] || echo "run-bench.sh: ccm-suite run exited with $status (see $log)" >&2
+elif [[ ! -x "$suite" ]]; then
+  echo "run-bench.sh: $suite not built; the end-to-end figure is skipped" >&2
+fi
+
+"$python" "$here/../bench/tools/bench_summary.py" "$partial" --html "$out_dir/bench.html" \
+  "${end_to_end_args[@]}"
+mv -f "$partial" "$json"
+echo "run-bench.sh: wrote $json and $out_dir/bench.html"
