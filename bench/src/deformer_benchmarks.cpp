@@ -43,6 +43,7 @@ void deform_frame(benchmark::State& state, const DeformerMethod* method, int thr
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   const std::int64_t nominal = state.range(0);
   const Scene& scene = cylinder_scene(nominal);
+  method->prepare(scene);
   const Deformer& deformer = bound_deformer(*method, nominal);
   const Pose pose = bend_pose(scene, kBenchBendDeg);
   std::vector<Vec3> out(scene.rig.bind_mesh.vertex_count());
@@ -70,6 +71,7 @@ void deform_frame(benchmark::State& state, const DeformerMethod* method, int thr
 void bind_deformer(benchmark::State& state, const DeformerMethod* method) {
   const std::int64_t nominal = state.range(0);
   const Scene& scene = cylinder_scene(nominal);
+  method->prepare(scene);
   for (auto _ : state) {
     auto deformer = method->bind(scene);
     benchmark::DoNotOptimize(deformer.get());

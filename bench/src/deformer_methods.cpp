@@ -5,9 +5,22 @@
 
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/lbs.hpp>
+#include <map>
+#include <utility>
 
+#include "bench_scenes.hpp"
 #include "output_check.hpp"
 #include "plain_skinning.hpp"
+
+// PSD and CCM join as soon as the kernel provides them (they were written in parallel).
+#if __has_include(<ccm/kernel/psd.hpp>)
+#include <ccm/kernel/psd.hpp>
+#define CCM_BENCH_HAVE_PSD 1
+#endif
+#if __has_include(<ccm/kernel/ccm.hpp>)
+#include <ccm/kernel/ccm.hpp>
+#define CCM_BENCH_HAVE_CCM 1
+#endif
 
 namespace ccm::bench {
 namespace {
@@ -47,6 +60,26 @@ std::optional<std::string> check_against(const std::string& what, std::span<cons
                            rig.limb_radius);
 }
 
+#if defined(CCM_BENCH_HAVE_PSD) || defined(CCM_BENCH_HAVE_CCM)
+// Stand-in sculpted shapes: DQS at the given bends. Their quality does not matter for speed;
+// what matters is that they displace the blend zone as a sculpt would, so PSD and CCM do
+// their full per-frame work. Built once per scene, outside the timed bind.
+const std::vector<ShapeSample>& dqs_samples(const Scene& scene,
+                                            const std::vector<double>& angles_deg) {
+  static std::map<std::pair<const Scene*, std::vector<double>>, std::vector<ShapeSample>> cache;
+  auto key = std::make_pair(&scene, angles_deg);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  std::vector<ShapeSample> samples;
+  for (const double angle : angles_deg) {
+    const Pose pose = bend_pose(scene, angle);
+    samples.push_back({pose, plain_dual_quaternion_skinning(scene.rig, pose)});
+  }
+  return cache[key] = std::move(samples);
+}
+const std::vector<double> kPsdSampleBends = {45.0, 90.0, 135.0};
+const std::vector<double> kCcmSampleBends = {90.0};  // the paper's elbow: one sample
+#endif
+
 std::vector<DeformerMethod> make_methods() {
   std::vector<DeformerMethod> methods;
   methods.push_back(
@@ -59,6 +92,26 @@ std::vector<DeformerMethod> make_methods() {
        [](const Scene& s, const Deformer&, const Pose& pose, std::span<const Vec3> out) {
          return check_against("dqs vs plain DQS", out, plain_dual_quaternion_skinning(s.rig, pose));
        }});
+#ifdef CCM_BENCH_HAVE_PSD
+  methods.push_back({"psd",
+                     [](const Scene& s) {
+                       return std::make_unique<PoseSpaceDeformation>(
+                           s.rig, dqs_samples(s, kPsdSampleBends));
+                     },
+                     [](const Scene& s, const Deformer& d, const Pose& pose,
+                        std::span<const Vec3> out) { return check_by_properties(s, d, pose, out); },
+                     [](const Scene& s) { dqs_samples(s, kPsdSampleBends); }});
+#endif
+#ifdef CCM_BENCH_HAVE_CCM
+  methods.push_back({"ccm",
+                     [](const Scene& s) {
+                       return std::make_unique<ControlClusterMethod>(
+                           s.rig, CcmParams{}, dqs_samples(s, kCcmSampleBends));
+                     },
+                     [](const Scene& s, const Deformer& d, const Pose& pose,
+                        std::span<const Vec3> out) { return check_by_properties(s, d, pose, out); },
+                     [](const Scene& s) { dqs_samples(s, kCcmSampleBends); }});
+#endif
   return methods;
 }
 

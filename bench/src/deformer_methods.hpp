@@ -21,6 +21,8 @@ struct DeformerMethod {
   std::function<std::optional<std::string>(const Scene& scene, const Deformer& deformer,
                                            const Pose& pose, std::span<const Vec3> output)>
       check;
+  // Builds the method's inputs that are not bind work (PSD/CCM sample shapes), untimed.
+  std::function<void(const Scene&)> prepare = [](const Scene&) {};
 };
 
 // Every method the kernel provides in this build (PSD and CCM when their headers exist).
