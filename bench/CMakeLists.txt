@@ -18,13 +18,14 @@ foreach(area validators renderers)
   endif()
 endforeach()
 
-# Smoke test: the smallest size of every benchmark runs once and checks its own output
-# (a benchmark whose check fails is reported as an error, and ccm-bench then exits 0 but
-# prints "ERROR OCCURRED", which FAIL_REGULAR_EXPRESSION catches). No figure is asserted.
+# Smoke test: the smallest size of every benchmark runs a few iterations and checks its own
+# output once (a failed check is reported by Google Benchmark as "ERROR OCCURRED" while the
+# exit status stays 0, hence the regular expressions). No figure is asserted.
 add_test(NAME bench_smoke
-  COMMAND ccm-bench --benchmark_filter=vertices:1000$|stream_copy/tbb_threads:1$|_smoke
+  COMMAND ccm-bench "--benchmark_filter=vertices:1000/|stream_copy/tbb_threads:1/|smoke"
           --benchmark_min_time=0.001)
 set_tests_properties(bench_smoke PROPERTIES
   ENVIRONMENT CCM_BENCH_STREAM_MIB=8
-  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+  PASS_REGULAR_EXPRESSION "lbs/tbb_threads:1/vertices:1000/"
+  FAIL_REGULAR_EXPRESSION "ERROR OCCURRED|Failed to match|terminate called|ccm-bench: "
   TIMEOUT 300)
