@@ -1,0 +1,27 @@
+#pragma once
+// Images to and from disk through OpenImageIO. Writes are atomic (a temporary beside the
+// target, then a rename), so a crash never leaves a half picture that looks whole.
+#include <ccm/kernel/atomic_file.hpp>
+#include <ccm/renderers/image.hpp>
+#include <filesystem>
+
+namespace ccm::render {
+
+// 8-bit sRGB PNG for reports. Throws InputError naming the file when the image is empty,
+// the folder cannot be written, or OpenImageIO fails.
+void write_png(const Image& image, const std::filesystem::path& path,
+               Overwrite overwrite = Overwrite::kYes);
+
+// Half-float, linear EXR, for when exact values matter. Same errors.
+void write_exr(const Image& image, const std::filesystem::path& path,
+               Overwrite overwrite = Overwrite::kYes);
+
+// Reads any format OpenImageIO knows into an Image. Values are as stored: an 8-bit sRGB PNG
+// reads back as its encoded values in [0, 1], an EXR as linear values. Grey images are
+// expanded to RGB. Throws InputError naming the file.
+Image read_image(const std::filesystem::path& path);
+
+// The sRGB-encoded copy of a linear image (what write_png stores, before quantisation).
+Image encode_srgb(const Image& linear);
+
+}  // namespace ccm::render

@@ -1,0 +1,465 @@
+// The Embree 3 ray caster. Notes on the Debian build of Embree 3.13:
+// - ray masks are compiled in, so every ray carries mask = 0xFFFFFFFF or hits nothing;
+// - Embree may read a vertex with a 16-byte load, so vertices are stored as x, y, z, pad and
+//   one spare vertex is allocated past the end;
+// - denormals are flushed (FTZ/DAZ) in the render threads, as Embree asks, and restored
+//   afterwards so the caller's floating-point environment is untouched.
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+#include <pmmintrin.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <xmmintrin.h>
+
+#include <algorithm>
+#include <ccm/kernel/errors.hpp>
+#include <ccm/renderers/colour_bar.hpp>
+#include <ccm/renderers/colour_map.hpp>
+#include <ccm/renderers/mesh_renderer.hpp>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace ccm::render {
+namespace {
+
+constexpr int kTileSize = 16;    // pixels; fixed, so tiling never depends on the thread count
+constexpr int kPacketWidth = 8;  // rtcIntersect8: one packet is 8 adjacent pixels of a row
+constexpr int kAoSamples = 8;    // one rtcOccluded8 packet per shaded pixel
+
+void throw_on_device_error(RTCDevice device, const char* what) {
+  const RTCError error = rtcGetDeviceError(device);
+  if (error != RTC_ERROR_NONE)
+    throw std::runtime_error(
+        fmt::format("Embree: {} failed (error {})", what, static_cast<int>(error)));
+}
+
+// One device for the process: creating a device starts Embree's thread machinery, which is
+// far too costly per mesh. Embree devices are thread-safe.
+RTCDevice shared_device() {
+  static RTCDevice device = [] {
+    RTCDevice d = rtcNewDevice(nullptr);
+    if (!d) throw std::runtime_error("Embree: cannot create a device (unsupported CPU?)");
+    return d;
+  }();
+  return device;
+}
+
+// Sets FTZ/DAZ for the current thread and restores the previous modes on scope exit.
+class FlushDenormals {
+ public:
+  FlushDenormals()
+      : flush_zero_(_MM_GET_FLUSH_ZERO_MODE()), denormals_zero_(_MM_GET_DENORMALS_ZERO_MODE()) {
+    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+  }
+  ~FlushDenormals() {
+    _MM_SET_FLUSH_ZERO_MODE(flush_zero_);
+    _MM_SET_DENORMALS_ZERO_MODE(denormals_zero_);
+  }
+  FlushDenormals(const FlushDenormals&) = delete;
+  FlushDenormals& operator=(const FlushDenormals&) = delete;
+
+ private:
+  unsigned flush_zero_, denormals_zero_;
+};
+
+using Vec3f = Eigen::Vector3f;
+
+// A stable per-pixel hash: the ambient-occlusion pattern is rotated per pixel (no banding)
+// yet depends only on the pixel's coordinates.
+std::uint32_t pixel_hash(std::uint32_t x, std::uint32_t y) {
+  std::uint32_t h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
+  h ^= h >> 15;
+  h *= 0x2C1B3C6Du;
+  h ^= h >> 12;
+  h *= 0x297A2D39u;
+  h ^= h >> 15;
+  return h;
+}
+
+// An orthonormal basis around a unit normal (Duff et al. 2017), branch-free and stable.
+void basis_around(const Vec3f& n, Vec3f& t, Vec3f& b) {
+  const float sign = std::copysign(1.0f, n.z());
+  const float a = -1.0f / (sign + n.z());
+  const float c = n.x() * n.y() * a;
+  t = Vec3f(1.0f + sign * n.x() * n.x() * a, sign * c, -sign * n.x());
+  b = Vec3f(c, sign + n.y() * n.y() * a, -n.y());
+}
+
+float radical_inverse_base2(std::uint32_t i) {
+  i = (i << 16u) | (i >> 16u);
+  i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
+  i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
+  i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
+  i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
+  return static_cast<float>(i) * 2.3283064365386963e-10f;
+}
+
+void init_ray8(RTCRayHit8& rh, int lane, const Vec3& origin, const Vec3& direction) {
+  rh.ray.org_x[lane] = static_cast<float>(origin.x());
+  rh.ray.org_y[lane] = static_cast<float>(origin.y());
+  rh.ray.org_z[lane] = static_cast<float>(origin.z());
+  rh.ray.dir_x[lane] = static_cast<float>(direction.x());
+  rh.ray.dir_y[lane] = static_cast<float>(direction.y());
+  rh.ray.dir_z[lane] = static_cast<float>(direction.z());
+  rh.ray.tnear[lane] = 0.0f;
+  rh.ray.tfar[lane] = std::numeric_limits<float>::infinity();
+  rh.ray.time[lane] = 0.0f;
+  rh.ray.mask[lane] = 0xFFFFFFFFu;
+  rh.ray.id[lane] = 0;
+  rh.ray.flags[lane] = 0;
+  rh.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID[lane] = RTC_INVALID_GEOMETRY_ID;
+}
+
+}  // namespace
+
+struct MeshRenderer::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  RTCGeometry geometry = nullptr;
+  std::vector<Triangle> triangles;
+  std::vector<float> vertex_buffer;         // 4 floats per vertex, plus one spare vertex
+  std::vector<std::uint32_t> index_buffer;  // 3 per triangle, plus padding
+  std::vector<Vec3f> vertex_normals;        // area-weighted, recomputed by update()
+  std::vector<std::uint32_t> faces_of_vertex_offsets, faces_of_vertex;  // CSR adjacency
+  Eigen::AlignedBox3d current_bounds;
+  double bind_diagonal = 1.0;  // sets the default AO radius, equal for every frame
+
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+  }
+
+  Vec3f position(std::uint32_t v) const {
+    return Vec3f(vertex_buffer[4 * v], vertex_buffer[4 * v + 1], vertex_buffer[4 * v + 2]);
+  }
+
+  void store_positions(std::span<const Vec3> positions, const std::string& source) {
+    Eigen::AlignedBox3d box;
+    for (std::size_t v = 0; v < positions.size(); ++v) {
+      if (!positions[v].allFinite())
+        throw MeshError(fmt::format("{}: vertex {} has a non-finite position", source, v));
+      box.extend(positions[v]);
+    }
+    current_bounds = box;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t v = r.begin(); v != r.end(); ++v) {
+                          vertex_buffer[4 * v] = static_cast<float>(positions[v].x());
+                          vertex_buffer[4 * v + 1] = static_cast<float>(positions[v].y());
+                          vertex_buffer[4 * v + 2] = static_cast<float>(positions[v].z());
+                          vertex_buffer[4 * v + 3] = 0.0f;
+                        }
+                      });
+    compute_vertex_normals();
+  }
+
+  // Per vertex, the sum of its faces' area vectors in a fixed order: parallel over vertices
+  // and still deterministic.
+  void compute_vertex_normals() {
+    const std::size_t nv = vertex_normals.size();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, nv, 2048),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t v = r.begin(); v != r.end(); ++v) {
+                          Vec3f sum = Vec3f::Zero();
+                          for (std::uint32_t k = faces_of_vertex_offsets[v];
+                               k < faces_of_vertex_offsets[v + 1]; ++k) {
+                            const Triangle& t = triangles[faces_of_vertex[k]];
+                            const Vec3f a = position(t[0]);
+                            sum += (position(t[1]) - a).cross(position(t[2]) - a);
+                          }
+                          const float norm = sum.norm();
+                          vertex_normals[v] = norm > 0 ? Vec3f(sum / norm) : Vec3f::Zero();
+                        }
+                      });
+  }
+
+  void commit() {
+    rtcUpdateGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(geometry);
+    rtcCommitScene(scene);
+    throw_on_device_error(device, "scene commit");
+  }
+};
+
+MeshRenderer::MeshRenderer(const Mesh& mesh, const std::string& source)
+    : impl_(std::make_unique<Impl>()) {
+  validate_mesh(mesh, source);
+  if (mesh.triangle_count() == 0) throw MeshError(fmt::format("{}: no triangles", source));
+  Impl& s = *impl_;
+  s.device = shared_device();
+  s.triangles = mesh.triangles;
+  const std::size_t nv = mesh.vertex_count(), nt = mesh.triangle_count();
+  s.vertex_buffer.assign(4 * (nv + 1), 0.0f);
+  s.index_buffer.assign(3 * nt + 1, 0u);
+  for (std::size_t f = 0; f < nt; ++f)
+    for (int c = 0; c < 3; ++c) s.index_buffer[3 * f + c] = mesh.triangles[f][c];
+
+  s.faces_of_vertex_offsets.assign(nv + 1, 0);
+  for (const Triangle& t : mesh.triangles)
+    for (std::uint32_t v : t) ++s.faces_of_vertex_offsets[v + 1];
+  for (std::size_t v = 0; v < nv; ++v)
+    s.faces_of_vertex_offsets[v + 1] += s.faces_of_vertex_offsets[v];
+  s.faces_of_vertex.resize(3 * nt);
+  std::vector<std::uint32_t> fill(s.faces_of_vertex_offsets.begin(),
+                                  s.faces_of_vertex_offsets.end() - 1);
+  for (std::size_t f = 0; f < nt; ++f)
+    for (std::uint32_t v : mesh.triangles[f])
+      s.faces_of_vertex[fill[v]++] = static_cast<std::uint32_t>(f);
+  s.vertex_normals.assign(nv, Vec3f::Zero());
+  s.store_positions(mesh.positions, source);
+  s.bind_diagonal = std::max(s.current_bounds.diagonal().norm(), 1e-12);
+
+  s.scene = rtcNewScene(s.device);
+  rtcSetSceneBuildQuality(s.scene, RTC_BUILD_QUALITY_LOW);
+  rtcSetSceneFlags(s.scene, RTC_SCENE_FLAG_DYNAMIC);
+  s.geometry = rtcNewGeometry(s.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  rtcSetGeometryBuildQuality(s.geometry, RTC_BUILD_QUALITY_REFIT);
+  rtcSetSharedGeometryBuffer(s.geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                             s.vertex_buffer.data(), 0, 4 * sizeof(float), nv);
+  rtcSetSharedGeometryBuffer(s.geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                             s.index_buffer.data(), 0, 3 * sizeof(std::uint32_t), nt);
+  rtcCommitGeometry(s.geometry);
+  rtcAttachGeometry(s.scene, s.geometry);
+  rtcReleaseGeometry(s.geometry);  // the scene holds it now
+  rtcCommitScene(s.scene);
+  throw_on_device_error(s.device, "scene build");
+}
+
+MeshRenderer::~MeshRenderer() = default;
+MeshRenderer::MeshRenderer(MeshRenderer&&) noexcept = default;
+MeshRenderer& MeshRenderer::operator=(MeshRenderer&&) noexcept = default;
+
+void MeshRenderer::update(std::span<const Vec3> positions) {
+  if (positions.size() != vertex_count())
+    throw MeshError(fmt::format("renderer update: {} positions for a mesh of {} vertices",
+                                positions.size(), vertex_count()));
+  FlushDenormals flush;
+  impl_->store_positions(positions, "renderer update");
+  impl_->commit();
+}
+
+std::size_t MeshRenderer::vertex_count() const {
+  return impl_->vertex_normals.size();
+}
+std::size_t MeshRenderer::triangle_count() const {
+  return impl_->triangles.size();
+}
+Eigen::AlignedBox3d MeshRenderer::bounds() const {
+  return impl_->current_bounds;
+}
+
+std::optional<RayHit> MeshRenderer::intersect(const Vec3& origin, const Vec3& direction) const {
+  FlushDenormals flush;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh{};
+  rh.ray.org_x = static_cast<float>(origin.x());
+  rh.ray.org_y = static_cast<float>(origin.y());
+  rh.ray.org_z = static_cast<float>(origin.z());
+  rh.ray.dir_x = static_cast<float>(direction.x());
+  rh.ray.dir_y = static_cast<float>(direction.y());
+  rh.ray.dir_z = static_cast<float>(direction.z());
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return RayHit{rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v};
+}
+
+namespace {
+
+// Calls visit(x, y, packet, lane) for every valid pixel of every primary-ray packet, tiles in
+// parallel. The packet layout depends only on the image size, never on scheduling.
+template <typename Visit>
+void trace_primary_rays(RTCScene scene, const Camera& camera, int width, int height,
+                        const Visit& visit) {
+  const int tiles_x = (width + kTileSize - 1) / kTileSize;
+  const int tiles_y = (height + kTileSize - 1) / kTileSize;
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
+        FlushDenormals flush;
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        for (int tile = r.begin(); tile != r.end(); ++tile) {
+          const int tx = (tile % tiles_x) * kTileSize, ty = (tile / tiles_x) * kTileSize;
+          for (int y = ty; y < std::min(ty + kTileSize, height); ++y) {
+            for (int x0 = tx; x0 < std::min(tx + kTileSize, width); x0 += kPacketWidth) {
+              alignas(32) RTCRayHit8 packet;
+              alignas(32) int valid[kPacketWidth];
+              for (int lane = 0; lane < kPacketWidth; ++lane) {
+                const int x = x0 + lane;
+                valid[lane] = x < width && x < tx + kTileSize ? -1 : 0;
+                Vec3 origin, direction;
+                camera.primary_ray(std::min(x, width - 1), y, origin, direction);
+                init_ray8(packet, lane, origin, direction);
+              }
+              rtcIntersect8(valid, scene, &context, &packet);
+              for (int lane = 0; lane < kPacketWidth; ++lane)
+                if (valid[lane]) visit(x0 + lane, y, packet, lane);
+            }
+          }
+        }
+      });
+}
+
+void check_size(int width, int height) {
+  if (width <= 0 || height <= 0)
+    throw std::invalid_argument(
+        fmt::format("render size {}x{}: width and height must be positive", width, height));
+}
+
+}  // namespace
+
+std::vector<std::int64_t> MeshRenderer::face_ids(const Camera& camera, int width,
+                                                 int height) const {
+  check_size(width, height);
+  std::vector<std::int64_t> ids(static_cast<std::size_t>(width) * height, -1);
+  trace_primary_rays(impl_->scene, camera, width, height,
+                     [&](int x, int y, const RTCRayHit8& packet, int lane) {
+                       if (packet.hit.geomID[lane] != RTC_INVALID_GEOMETRY_ID)
+                         ids[static_cast<std::size_t>(y) * width + x] = packet.hit.primID[lane];
+                     });
+  return ids;
+}
+
+Image MeshRenderer::render(const Camera& camera, const RenderOptions& options,
+                           const Overlay& overlay) const {
+  check_size(options.width, options.height);
+  const Impl& s = *impl_;
+  std::vector<std::uint8_t> highlighted;
+  if (!overlay.highlighted_faces.empty()) {
+    highlighted.assign(s.triangles.size(), 0);
+    for (std::uint32_t f : overlay.highlighted_faces) {
+      if (f >= s.triangles.size())
+        throw InputError(
+            fmt::format("overlay: highlighted face {} does not exist (the mesh has "
+                        "{} faces)",
+                        f, s.triangles.size()));
+      highlighted[f] = 1;
+    }
+  }
+  const bool heat_map = !overlay.vertex_scalar.empty();
+  if (heat_map && overlay.vertex_scalar.size() != s.vertex_normals.size())
+    throw InputError(fmt::format("overlay: {} scalar values for a mesh of {} vertices",
+                                 overlay.vertex_scalar.size(), s.vertex_normals.size()));
+  if (heat_map && !(overlay.scalar_max > overlay.scalar_min))
+    throw InputError(fmt::format("overlay: scalar range [{}, {}] is empty", overlay.scalar_min,
+                                 overlay.scalar_max));
+  std::optional<ColourMap> colour_map;
+  if (heat_map) colour_map.emplace(overlay.colormap);
+  if (heat_map && options.colour_bar) require_font(options.font);  // fail before the work
+
+  const double ao_radius = options.ao_radius > 0 ? options.ao_radius : 0.1 * s.bind_diagonal;
+  const Vec3f key_direction = Vec3f(-0.4f, 0.8f, 0.45f).normalized();
+  Image image(options.width, options.height, options.background);
+
+  trace_primary_rays(
+      s.scene, camera, options.width, options.height,
+      [&](int x, int y, const RTCRayHit8& packet, int lane) {
+        if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) return;
+        const std::uint32_t face = packet.hit.primID[lane];
+        const float u = packet.hit.u[lane], v = packet.hit.v[lane], w = 1.0f - u - v;
+        const float t = packet.ray.tfar[lane];
+        const Vec3f direction(packet.ray.dir_x[lane], packet.ray.dir_y[lane],
+                              packet.ray.dir_z[lane]);
+        const Vec3f view = direction.normalized();
+        const Triangle& tri = s.triangles[face];
+        Vec3f geometric(packet.hit.Ng_x[lane], packet.hit.Ng_y[lane], packet.hit.Ng_z[lane]);
+        geometric.normalize();
+        if (geometric.dot(view) > 0) geometric = -geometric;  // two-sided
+        Vec3f normal = w * s.vertex_normals[tri[0]] + u * s.vertex_normals[tri[1]] +
+                       v * s.vertex_normals[tri[2]];
+        normal = normal.squaredNorm() > 0 ? Vec3f(normal.normalized()) : geometric;
+        if (normal.dot(geometric) < 0) normal = -normal;
+
+        Rgb colour;
+        if (!highlighted.empty() && highlighted[face]) {
+          colour = options.signal;  // unlit: unmistakable in any light
+        } else {
+          float occlusion = 1.0f;
+          if (options.ambient_occlusion) {
+            const Vec3f hit_point =
+                Vec3f(packet.ray.org_x[lane], packet.ray.org_y[lane], packet.ray.org_z[lane]) +
+                t * direction;
+            const float epsilon = static_cast<float>(1e-4 * s.bind_diagonal);
+            const Vec3f origin = hit_point + geometric * epsilon;
+            Vec3f tangent, bitangent;
+            basis_around(normal, tangent, bitangent);
+            const float rotation =
+                static_cast<float>(pixel_hash(x, y)) * 2.3283064365386963e-10f * 6.2831853f;
+            alignas(32) RTCRay8 rays;
+            alignas(32) int valid[kAoSamples];
+            for (int k = 0; k < kAoSamples; ++k) {
+              // Cosine-weighted Hammersley points, rotated per pixel.
+              const float u1 = (static_cast<float>(k) + 0.5f) / kAoSamples;
+              const float phi = 6.2831853f * radical_inverse_base2(k) + rotation;
+              const float radius = std::sqrt(u1);
+              const Vec3f d = tangent * (radius * std::cos(phi)) +
+                              bitangent * (radius * std::sin(phi)) + normal * std::sqrt(1.0f - u1);
+              valid[k] = -1;
+              rays.org_x[k] = origin.x();
+              rays.org_y[k] = origin.y();
+              rays.org_z[k] = origin.z();
+              rays.dir_x[k] = d.x();
+              rays.dir_y[k] = d.y();
+              rays.dir_z[k] = d.z();
+              rays.tnear[k] = 0.0f;
+              rays.tfar[k] = static_cast<float>(ao_radius);
+              rays.time[k] = 0.0f;
+              rays.mask[k] = 0xFFFFFFFFu;
+              rays.id[k] = 0;
+              rays.flags[k] = 0;
+            }
+            RTCIntersectContext context;
+            rtcInitIntersectContext(&context);
+            rtcOccluded8(valid, s.scene, &context, &rays);
+            int open = 0;
+            for (int k = 0; k < kAoSamples; ++k) open += rays.tfar[k] >= 0.0f ? 1 : 0;
+            occlusion = 0.3f + 0.7f * static_cast<float>(open) / kAoSamples;
+          }
+          const float light = options.ambient * occlusion +
+                              options.headlight * std::max(0.0f, -normal.dot(view)) * occlusion +
+                              options.key_light * std::max(0.0f, normal.dot(key_direction));
+          Rgb base = options.surface;
+          if (heat_map) {
+            const double value = w * overlay.vertex_scalar[tri[0]] +
+                                 u * overlay.vertex_scalar[tri[1]] +
+                                 v * overlay.vertex_scalar[tri[2]];
+            base = (*colour_map)((value - overlay.scalar_min) /
+                                 (overlay.scalar_max - overlay.scalar_min));
+            // A heat map must stay readable: less contrast from the light than plain surfaces.
+            const float readable = 0.45f + 0.55f * std::min(light, 1.0f);
+            for (int c = 0; c < 3; ++c) colour[c] = base[c] * readable;
+          } else {
+            for (int c = 0; c < 3; ++c) colour[c] = base[c] * light;
+          }
+        }
+        if (options.edges) {
+          // Distance to the nearest edge in world units: barycentric weight times the height of
+          // the triangle over the opposite edge; drawn where it is under the line width.
+          const Vec3f a = s.position(tri[0]), b = s.position(tri[1]), c = s.position(tri[2]);
+          const float double_area = (b - a).cross(c - a).norm();
+          const float bary[3] = {w, u, v};
+          const float opposite[3] = {(c - b).norm(), (c - a).norm(), (b - a).norm()};
+          float distance = std::numeric_limits<float>::infinity();
+          for (int i = 0; i < 3; ++i)
+            if (opposite[i] > 0) distance = std::min(distance, bary[i] * double_area / opposite[i]);
+          const float line =
+              static_cast<float>(options.edge_width_pixels * camera.pixel_footprint(t));
+          const float coverage = line > 0 ? std::clamp(1.0f - distance / line, 0.0f, 1.0f) : 0.0f;
+          for (int k = 0; k < 3; ++k) colour[k] = colour[k] * (1.0f - 0.75f * coverage);
+        }
+        image.set(x, y, colour);
+      });
+
+  if (heat_map && options.colour_bar)
+    draw_colour_bar(image, *colour_map, overlay.scalar_min, overlay.scalar_max,
+                    overlay.scalar_label, options.font);
+  return image;
+}
+
+}  // namespace ccm::render

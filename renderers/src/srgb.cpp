@@ -1,0 +1,20 @@
+// The sRGB transfer function (IEC 61966-2-1): images are shaded in linear light and encoded
+// only when written to 8-bit files, so lighting adds up physically.
+#include <algorithm>
+#include <cmath>
+
+#include "oiio_image_buffer.hpp"
+
+namespace ccm::render::detail {
+
+float srgb_to_linear(float encoded) {
+  const float c = std::clamp(encoded, 0.0f, 1.0f);
+  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+float linear_to_srgb(float linear) {
+  const float c = std::clamp(linear, 0.0f, 1.0f);
+  return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+}  // namespace ccm::render::detail
