@@ -1,1 +1,14 @@
-# validators: filled in by its issue.
+# validators: CGAL measures of every deformed frame, and the ARAP reference shapes.
+# CGAL stays inside validators/src (two translation units); the public headers use plain
+# ccm types only, so nothing that includes them pays CGAL's compile time.
+include(CGAL_TBB_support)  # defines CGAL::TBB_support (CGAL_LINKED_WITH_TBB) from TBB_FOUND
+if(NOT TARGET CGAL::TBB_support)
+  message(FATAL_ERROR "validators: CGAL::TBB_support unavailable (oneTBB not found?)")
+endif()
+
+ccm_folder_library(ccm_validators)
+target_link_libraries(ccm_validators
+  PUBLIC ccm_kernel
+  PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb)
+# Surface_mesh_deformation's default sparse solver and closest-rotation traits are Eigen's.
+target_compile_definitions(ccm_validators PRIVATE CGAL_EIGEN3_ENABLED)

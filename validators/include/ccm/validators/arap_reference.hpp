@@ -1,0 +1,51 @@
+#pragma once
+// Reference shapes by as-rigid-as-possible deformation (Sorkine and Alexa 2007, CGAL's
+// Surface_mesh_deformation): the vertices dominated by one bone (largest weight >= the
+// threshold) are control vertices placed rigidly by that bone; all others are solved. The
+// same reference serves any rig, generated or imported. CGAL stays behind this header.
+#include <ccm/kernel/rig.hpp>
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+namespace ccm::validators {
+
+struct ArapOptions {
+  double dominance_threshold = 0.99;  // a vertex whose largest weight is >= this is a control
+  unsigned max_iterations = 200;      // local/global iterations at most
+  // Converged when |E_k - E_k-1| / E_k < tolerance (E: the ARAP energy, cotangent weights).
+  double tolerance = 1e-6;
+};
+
+struct ReferenceShape {
+  std::vector<Vec3> positions;       // one per bind-mesh vertex
+  unsigned iterations = 0;           // local/global iterations run
+  double final_energy_change = 0.0;  // relative energy change of the last iteration
+  double final_energy = 0.0;         // ARAP energy of the result
+  bool converged = false;            // final_energy_change < tolerance within max_iterations
+};
+
+class ArapReference {
+ public:
+  // Keeps a reference to `rig`. Throws InputError naming the rig when no vertex is dominated
+  // by a bone (nothing to anchor the solve) or when CGAL cannot factor the system (a
+  // connected component without a control vertex, or a non-manifold mesh).
+  explicit ArapReference(const Rig& rig, ArapOptions options = {});
+  ~ArapReference();
+
+  // Solves (or returns the cached solution for) a pose. Every solve starts from the bind
+  // shape, so the result depends only on the pose: deterministic and order-independent.
+  // Thread-safe; concurrent solves of different poses are serialised.
+  ReferenceShape solve(const Pose& pose) const;
+
+  // Control vertices (ascending) and the bone that places each one.
+  const std::vector<std::uint32_t>& control_vertices() const;
+  const std::vector<std::uint32_t>& control_bones() const;
+  std::size_t cached_poses() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace ccm::validators

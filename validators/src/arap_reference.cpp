@@ -1,0 +1,163 @@
+// ArapReference: the one translation unit that compiles CGAL's Surface_mesh_deformation.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_deformation.h>
+#include <fmt/format.h>
+
+#include <ccm/kernel/errors.hpp>
+#include <ccm/validators/arap_reference.hpp>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "arap_energy.hpp"
+
+namespace ccm::validators {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = Kernel::Point_3;
+using SurfaceMesh = CGAL::Surface_mesh<Point>;
+using VertexIndex = SurfaceMesh::Vertex_index;
+// The original ARAP energy (Sorkine and Alexa 2007) with clamped cotangent weights: the
+// energy ArapEnergy recomputes for the convergence test.
+using Deformation =
+    CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::ORIGINAL_ARAP>;
+
+// The pose as a flat key: every local transform's matrix entries, exactly.
+std::vector<double> pose_key(const Pose& pose) {
+  std::vector<double> key;
+  key.reserve(pose.local.size() * 16);
+  for (const Affine& a : pose.local)
+    for (int i = 0; i < 16; ++i) key.push_back(a.matrix().data()[i]);
+  return key;
+}
+
+}  // namespace
+
+struct ArapReference::State {
+  State(const Rig& r, ArapOptions o) : rig(r), options(o), energy(r.bind_mesh) {}
+
+  const Rig& rig;
+  ArapOptions options;
+  detail::ArapEnergy energy;
+  SurfaceMesh mesh;  // the deformation writes its solution here; guarded by `mutex`
+  std::unique_ptr<Deformation> deformation;
+  std::vector<std::uint32_t> controls;
+  std::vector<std::uint32_t> control_bones;
+  mutable std::mutex mutex;
+  std::map<std::vector<double>, ReferenceShape> cache;
+};
+
+ArapReference::ArapReference(const Rig& rig, ArapOptions options)
+    : state_(std::make_unique<State>(rig, options)) {
+  State& s = *state_;
+  const Mesh& bind = rig.bind_mesh;
+  validate_mesh(bind, rig.name);
+  if (rig.weights.vertex_count() != bind.vertex_count())
+    throw InputError(fmt::format("{}: {} weight rows for {} vertices", rig.name,
+                                 rig.weights.vertex_count(), bind.vertex_count()));
+  for (const Vec3& p : bind.positions) s.mesh.add_vertex(Point(p.x(), p.y(), p.z()));
+  for (std::size_t t = 0; t < bind.triangles.size(); ++t) {
+    const Triangle& tri = bind.triangles[t];
+    if (s.mesh.add_face(VertexIndex(tri[0]), VertexIndex(tri[1]), VertexIndex(tri[2])) ==
+        SurfaceMesh::null_face())
+      throw InputError(fmt::format(
+          "{}: ARAP reference: triangle {} makes the mesh non-manifold; CGAL cannot deform it",
+          rig.name, t));
+  }
+  for (std::uint32_t v = 0; v < bind.vertex_count(); ++v) {
+    const Influence d = rig.weights.dominant(v);
+    if (d.weight >= options.dominance_threshold) {
+      s.controls.push_back(v);
+      s.control_bones.push_back(d.bone);
+    }
+  }
+  if (s.controls.empty())
+    throw InputError(fmt::format(
+        "{}: ARAP reference: no vertex has a bone weight >= {} (nothing to anchor the solve)",
+        rig.name, options.dominance_threshold));
+
+  s.deformation = std::make_unique<Deformation>(s.mesh);
+  s.deformation->insert_roi_vertices(s.mesh.vertices().begin(), s.mesh.vertices().end());
+  for (const std::uint32_t v : s.controls) s.deformation->insert_control_vertex(VertexIndex(v));
+  // Factor once: the system depends only on the bind shape and the control set.
+  if (!s.deformation->preprocess())
+    throw InputError(fmt::format(
+        "{}: ARAP reference: the system is singular (a connected component without a control "
+        "vertex, or degenerate faces)",
+        rig.name));
+}
+
+ArapReference::~ArapReference() = default;
+
+const std::vector<std::uint32_t>& ArapReference::control_vertices() const {
+  return state_->controls;
+}
+const std::vector<std::uint32_t>& ArapReference::control_bones() const {
+  return state_->control_bones;
+}
+std::size_t ArapReference::cached_poses() const {
+  std::lock_guard lock(state_->mutex);
+  return state_->cache.size();
+}
+
+ReferenceShape ArapReference::solve(const Pose& pose) const {
+  State& s = *state_;
+  const std::vector<Mat34> skinning = s.rig.skeleton.skinning_matrices(pose);
+  const std::vector<double> key = pose_key(pose);
+  std::lock_guard lock(s.mutex);
+  if (const auto hit = s.cache.find(key); hit != s.cache.end()) return hit->second;
+
+  const Mesh& bind = s.rig.bind_mesh;
+  // Start from the bind shape every time: the result depends on the pose only.
+  s.deformation->reset();
+  for (std::size_t k = 0; k < s.controls.size(); ++k) {
+    const std::uint32_t v = s.controls[k];
+    const Vec3 target = skinning[s.control_bones[k]] * bind.positions[v].homogeneous();
+    s.deformation->set_target_position(VertexIndex(v), Point(target.x(), target.y(), target.z()));
+  }
+
+  ReferenceShape shape;
+  shape.positions.resize(bind.vertex_count());
+  auto read_back = [&] {
+    for (std::size_t v = 0; v < shape.positions.size(); ++v) {
+      const Point& p = s.mesh.point(VertexIndex(static_cast<SurfaceMesh::size_type>(v)));
+      shape.positions[v] = Vec3(p.x(), p.y(), p.z());
+    }
+  };
+  const double rigid_floor = 1e-14 * s.energy.scale();
+  double previous = 0.0;
+  for (unsigned it = 1; it <= s.options.max_iterations; ++it) {
+    // One local/global step per call (tolerance 0: CGAL's own energy test is off), so the
+    // iterations are counted and the energy recomputed here.
+    s.deformation->deform(1, 0.0);
+    read_back();
+    const double energy = s.energy(shape.positions);
+    shape.iterations = it;
+    shape.final_energy = energy;
+    if (energy <= rigid_floor) {  // a rigid motion: nothing left to minimise
+      shape.final_energy_change = 0.0;
+      shape.converged = true;
+      break;
+    }
+    if (it > 1) {
+      shape.final_energy_change = std::abs(previous - energy) / energy;
+      if (shape.final_energy_change < s.options.tolerance) {
+        shape.converged = true;
+        break;
+      }
+    }
+    previous = energy;
+  }
+  for (const Vec3& p : shape.positions)
+    if (!p.allFinite())
+      throw InputError(
+          fmt::format("{}: ARAP reference produced a non-finite position "
+                      "(singular system for this pose)",
+                      s.rig.name));
+  s.cache.emplace(key, shape);
+  return shape;
+}
+
+}  // namespace ccm::validators
