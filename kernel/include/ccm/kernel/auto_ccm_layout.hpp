@@ -1,0 +1,53 @@
+#pragma once
+// Automatic CCM set-up for a mesh nobody labelled (DESIGN.md section 3, "Chains"): cluster
+// vertices are those dominated by one bone plus user groups; spline chains run through the
+// blend regions along geodesic paths between cluster regions; free vertices that cannot be
+// put on a chain fall back to LBS clusters and are counted.
+#include <ccm/kernel/ccm_layout.hpp>
+#include <ccm/kernel/mesh.hpp>
+#include <ccm/kernel/skin_weights.hpp>
+#include <ccm/kernel/warnings.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ccm {
+
+// A user's cluster group: listed vertices, and/or every vertex whose weight for `bone` is at
+// least `min_weight` (a weight-paint threshold). User groups override the dominance rule.
+struct UserClusterGroup {
+  std::string name;
+  ClusterKind kind = ClusterKind::kLbs;
+  std::vector<std::uint32_t> vertices;
+  int bone = -1;            // with min_weight: the weight-paint threshold selection
+  double min_weight = 1.1;  // > 1 selects nothing by weight
+  // For kProcedural: the bulge profile of each listed vertex (same order; empty means 1) and
+  // the index into Rig::joints that drives it.
+  std::vector<double> procedural_weights;
+  int procedural_joint = -1;
+};
+
+struct AutoLayoutOptions {
+  // A vertex whose largest weight is at least this is an LBS cluster vertex. Above 1 turns
+  // the rule off, so that only user groups are clusters.
+  double dominance_threshold = 0.95;
+  std::vector<UserClusterGroup> groups;
+  // A walk for an outer knot or a missing side stops after this many edges.
+  int max_walk_edges = 256;
+};
+
+struct AutoLayoutSummary {
+  std::size_t cluster_vertices = 0;
+  std::size_t free_vertices = 0;  // bound on chains
+  std::size_t chains = 0;
+  std::size_t lbs_fallback = 0;  // free vertices with no reachable cluster region
+};
+
+// Throws InputError naming `source` when a user group lists a vertex or bone that does not
+// exist. Counts "ccm_lbs_fallback" warnings for vertices that had to fall back to LBS.
+CcmLayout build_auto_ccm_layout(const Mesh& bind_mesh, const SkinWeights& weights,
+                                const AutoLayoutOptions& options, const std::string& source,
+                                WarningLog* warnings = nullptr,
+                                AutoLayoutSummary* summary = nullptr);
+
+}  // namespace ccm

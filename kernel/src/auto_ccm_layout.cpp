@@ -1,0 +1,251 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <ccm/kernel/auto_ccm_layout.hpp>
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/geodesic_distance.hpp>
+#include <map>
+#include <optional>
+
+namespace ccm {
+namespace {
+
+bool is_cluster(ClusterKind k) {
+  return k != ClusterKind::kFree;
+}
+
+// The two strongest influences of a vertex (the second has bone -1 when there is none).
+std::pair<int, int> two_strongest(std::span<const Influence> influences) {
+  int first = -1, second = -1;
+  double w1 = -1.0, w2 = -1.0;
+  for (const Influence& inf : influences) {
+    if (inf.weight > w1) {
+      second = first, w2 = w1;
+      first = static_cast<int>(inf.bone), w1 = inf.weight;
+    } else if (inf.weight > w2) {
+      second = static_cast<int>(inf.bone), w2 = inf.weight;
+    }
+  }
+  return {first, second};
+}
+
+class ChainBuilder {
+ public:
+  ChainBuilder(const Mesh& mesh, const SkinWeights& weights, const CcmLayout& layout,
+               const AutoLayoutOptions& options)
+      : mesh_(mesh), weights_(weights), layout_(layout), options_(options), graph_(mesh) {
+    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v)
+      if (layout.kind[v] == ClusterKind::kLbs) lbs_by_bone_[weights.dominant(v).bone].push_back(v);
+    std::vector<std::uint32_t> all;
+    for (std::uint32_t v = 0; v < mesh.vertex_count(); ++v)
+      if (is_cluster(layout.kind[v])) all.push_back(v);
+    any_cluster_ = geodesic_distance(graph_, all);
+  }
+
+  // The knot-to-knot run of vertices through free vertex v: cluster vertex A, the vertices
+  // between, cluster vertex B, with one further cluster vertex added outside each end when a
+  // walk finds one. Empty when v cannot be bound.
+  std::vector<std::uint32_t> chain_through(std::uint32_t v) {
+    std::vector<std::uint32_t> core = core_between_bone_regions(v);
+    if (core.empty()) core = core_by_walking(v);
+    if (core.size() < 3) return {};
+    std::vector<std::uint32_t> chain;
+    if (const auto outer = outer_knot(core[1], core[0], core)) chain.push_back(*outer);
+    chain.insert(chain.end(), core.begin(), core.end());
+    if (const auto outer = outer_knot(core[core.size() - 2], core.back(), chain))
+      chain.push_back(*outer);
+    return chain;
+  }
+
+ private:
+  // The DESIGN.md rule: the nearest LBS cluster vertex of each of v's two strongest bones by
+  // geodesic distance, joined through v. Empty when either region is unreachable or the two
+  // paths leave v in the same direction (v is not between the regions).
+  std::vector<std::uint32_t> core_between_bone_regions(std::uint32_t v) {
+    const auto [a, b] = two_strongest(weights_.of(v));
+    if (a < 0 || b < 0 || a == b) return {};
+    const GeodesicField* fa = field_of(static_cast<std::uint32_t>(a));
+    const GeodesicField* fb = field_of(static_cast<std::uint32_t>(b));
+    if (!fa || !fb || !fa->reached(v) || !fb->reached(v)) return {};
+    std::vector<std::uint32_t> to_a = fa->path_to_source(v), to_b = fb->path_to_source(v);
+    std::vector<std::uint32_t> core(to_a.rbegin(), to_a.rend());
+    core.insert(core.end(), to_b.begin() + 1, to_b.end());
+    if (!simple(core) || !knots_only_at_ends_or_inside(core)) return {};
+    return core;
+  }
+
+  // For a vertex with one bone (or whose bone regions do not bracket it): the nearest
+  // cluster vertex of any kind, then a straight walk away from it to the next one.
+  std::vector<std::uint32_t> core_by_walking(std::uint32_t v) {
+    if (!any_cluster_.reached(v)) return {};
+    std::vector<std::uint32_t> to_a = any_cluster_.path_to_source(v);  // v ... A
+    if (to_a.size() < 2) return {};
+    const Vec3 away = mesh_.positions[v] - mesh_.positions[to_a[1]];
+    std::vector<std::uint32_t> walked = walk(v, away, to_a);  // after v ... B
+    if (walked.empty()) return {};
+    std::vector<std::uint32_t> core(to_a.rbegin(), to_a.rend());
+    core.insert(core.end(), walked.begin(), walked.end());
+    if (!simple(core)) return {};
+    return core;
+  }
+
+  // The next cluster vertex beyond `end`, walking on from `before` -> `end`.
+  std::optional<std::uint32_t> outer_knot(std::uint32_t before, std::uint32_t end,
+                                          const std::vector<std::uint32_t>& avoid) {
+    const Vec3 direction = mesh_.positions[end] - mesh_.positions[before];
+    const std::vector<std::uint32_t> walked = walk(end, direction, avoid);
+    if (walked.empty()) return std::nullopt;
+    return walked.back();
+  }
+
+  // Steps from `start` to the neighbour most aligned with the running direction (within 60
+  // degrees) until it reaches a cluster vertex; the vertices stepped on, ending with that
+  // cluster vertex. Empty when the walk turns back, dead-ends or runs too long.
+  std::vector<std::uint32_t> walk(std::uint32_t start, Vec3 direction,
+                                  const std::vector<std::uint32_t>& avoid) const {
+    std::vector<std::uint32_t> path;
+    if (direction.norm() <= 0.0) return path;
+    direction.normalize();
+    std::uint32_t at = start;
+    for (int step = 0; step < options_.max_walk_edges; ++step) {
+      double best_cos = 0.5;
+      std::optional<std::uint32_t> best;
+      for (const EdgeTo& e : graph_.neighbours(at)) {
+        if (e.length <= 0.0) continue;
+        if (std::find(avoid.begin(), avoid.end(), e.vertex) != avoid.end() ||
+            std::find(path.begin(), path.end(), e.vertex) != path.end() || e.vertex == start)
+          continue;
+        const double c =
+            (mesh_.positions[e.vertex] - mesh_.positions[at]).dot(direction) / e.length;
+        if (c > best_cos) best_cos = c, best = e.vertex;
+      }
+      if (!best) return {};
+      direction = (mesh_.positions[*best] - mesh_.positions[at]).normalized();
+      at = *best;
+      path.push_back(at);
+      if (is_cluster(layout_.kind[at])) return path;
+    }
+    return {};
+  }
+
+  const GeodesicField* field_of(std::uint32_t bone) {
+    const auto sources = lbs_by_bone_.find(bone);
+    if (sources == lbs_by_bone_.end()) return nullptr;
+    auto it = fields_.find(bone);
+    if (it == fields_.end())
+      it = fields_.emplace(bone, geodesic_distance(graph_, sources->second)).first;
+    return &it->second;
+  }
+
+  static bool simple(const std::vector<std::uint32_t>& path) {
+    std::vector<std::uint32_t> sorted = path;
+    std::sort(sorted.begin(), sorted.end());
+    return std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end();
+  }
+
+  // Cluster vertices met on the way (a sample cluster in a blend region) are fine as inner
+  // knots; the ends must be cluster vertices.
+  bool knots_only_at_ends_or_inside(const std::vector<std::uint32_t>& core) const {
+    return is_cluster(layout_.kind[core.front()]) && is_cluster(layout_.kind[core.back()]);
+  }
+
+  const Mesh& mesh_;
+  const SkinWeights& weights_;
+  const CcmLayout& layout_;
+  const AutoLayoutOptions& options_;
+  MeshEdgeGraph graph_;
+  std::map<std::uint32_t, std::vector<std::uint32_t>> lbs_by_bone_;
+  std::map<std::uint32_t, GeodesicField> fields_;
+  GeodesicField any_cluster_;
+};
+
+}  // namespace
+
+CcmLayout build_auto_ccm_layout(const Mesh& mesh, const SkinWeights& weights,
+                                const AutoLayoutOptions& options, const std::string& source,
+                                WarningLog* warnings, AutoLayoutSummary* summary) {
+  const std::size_t n = mesh.vertex_count();
+  if (weights.vertex_count() != n)
+    throw InputError(
+        fmt::format("{}: {} weight rows for {} vertices", source, weights.vertex_count(), n));
+  CcmLayout layout;
+  layout.kind.assign(n, ClusterKind::kFree);
+  layout.procedural_weight.assign(n, 0.0);
+  for (std::size_t v = 0; v < n; ++v)
+    if (weights.dominant(v).weight >= options.dominance_threshold)
+      layout.kind[v] = ClusterKind::kLbs;
+
+  for (const UserClusterGroup& g : options.groups) {
+    if (g.bone >= static_cast<int>(weights.bone_count()))
+      throw InputError(fmt::format("{}: cluster group '{}': bone {} of {}", source, g.name, g.bone,
+                                   weights.bone_count()));
+    if (!g.procedural_weights.empty() && g.procedural_weights.size() != g.vertices.size())
+      throw InputError(fmt::format("{}: cluster group '{}': {} procedural weights for {} vertices",
+                                   source, g.name, g.procedural_weights.size(), g.vertices.size()));
+    std::vector<std::uint32_t> members = g.vertices;
+    std::vector<double> profile = g.procedural_weights;
+    profile.resize(members.size(), 1.0);
+    if (g.bone >= 0)
+      for (std::uint32_t v = 0; v < n; ++v)
+        for (const Influence& inf : weights.of(v))
+          if (static_cast<int>(inf.bone) == g.bone && inf.weight >= g.min_weight) {
+            members.push_back(v);
+            profile.push_back(1.0);
+          }
+    for (std::size_t k = 0; k < members.size(); ++k) {
+      const std::uint32_t v = members[k];
+      if (v >= n)
+        throw InputError(
+            fmt::format("{}: cluster group '{}' lists vertex {} of {}", source, g.name, v, n));
+      layout.kind[v] = g.kind;
+      if (g.kind == ClusterKind::kProcedural) layout.procedural_weight[v] = profile[k];
+    }
+    if (g.kind == ClusterKind::kProcedural && g.procedural_joint >= 0)
+      layout.procedural_joint = g.procedural_joint;
+  }
+
+  AutoLayoutSummary s;
+  std::vector<bool> covered(n, false);
+  std::vector<std::uint32_t> fallback;
+  {
+    ChainBuilder builder(mesh, weights, layout, options);
+    for (std::uint32_t v = 0; v < n; ++v) {
+      if (layout.kind[v] != ClusterKind::kFree || covered[v]) continue;
+      std::vector<std::uint32_t> chain = builder.chain_through(v);
+      if (chain.empty()) {
+        fallback.push_back(v);
+        continue;
+      }
+      // Free vertices between the first and last knot of the chain are bound on it.
+      const auto first_knot = std::find_if(chain.begin(), chain.end(),
+                                           [&](auto u) { return is_cluster(layout.kind[u]); });
+      const auto last_knot = std::find_if(chain.rbegin(), chain.rend(),
+                                          [&](auto u) { return is_cluster(layout.kind[u]); });
+      for (auto it = first_knot; it != last_knot.base(); ++it)
+        if (layout.kind[*it] == ClusterKind::kFree) covered[*it] = true;
+      layout.chains.push_back(SplineChain{std::move(chain)});
+    }
+  }
+  // Outer knots are walked while other vertices are still free; the LBS fallback comes last
+  // so that it does not change the chains already built.
+  for (const std::uint32_t v : fallback) {
+    layout.kind[v] = ClusterKind::kLbs;
+    if (warnings)
+      warnings->add("ccm_lbs_fallback",
+                    fmt::format("{}: vertex {}: no cluster region reachable on both sides; "
+                                "deformed by LBS",
+                                source, v));
+  }
+  s.lbs_fallback = fallback.size();
+  s.chains = layout.chains.size();
+  for (std::size_t v = 0; v < n; ++v) {
+    if (is_cluster(layout.kind[v]))
+      ++s.cluster_vertices;
+    else
+      ++s.free_vertices;
+  }
+  if (summary) *summary = s;
+  return layout;
+}
+
+}  // namespace ccm

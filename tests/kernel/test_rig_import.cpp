@@ -1,0 +1,388 @@
+// Rig import and export through Assimp: round trips of the generated arm (glTF 2.0, binary
+// glTF and Collada) against the generated scene under LBS, and the bad-input paths.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/lbs.hpp>
+#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/kernel/rig_export.hpp>
+#include <ccm/kernel/rig_import.hpp>
+
+// The malformed files are made with Assimp itself (its lossless "assbin" dump), so that the
+// importer meets exactly the defect under test. ccm_kernel links Assimp; its headers are
+// system headers.
+#include <assimp/scene.h>
+#include <unistd.h>
+
+#include <assimp/Exporter.hpp>
+#include <filesystem>
+#include <fstream>
+
+namespace ccm {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path scratch_folder(const std::string& test) {
+  const fs::path dir = fs::temp_directory_path() / fmt::format("ccm-rig-{}-{}", ::getpid(), test);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+ArmParams small_arm() {
+  ArmParams p;
+  p.rings = 20;
+  p.segments = 8;
+  p.bend_step_deg = 50.0;   // 0, 50, 100, 150
+  p.twist_step_deg = 60.0;  // 0, 60, 120, 180
+  return p;
+}
+
+std::vector<Vec3> lbs_positions(const Rig& rig, const Pose& pose) {
+  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
+  LinearBlendSkinning(rig).deform(pose, out);
+  return out;
+}
+
+// Same vertex positions per frame under LBS as the generated scene, to `tolerance`.
+void expect_same_lbs_animation(const Scene& generated, const Scene& imported,
+                               const std::string& clip, double tolerance) {
+  const Animation* expected = generated.find_animation(clip);
+  const Animation* actual = imported.find_animation(clip);
+  // Collada readers rename a lone clip after its file-level id; there is no doubt which it is.
+  if (!actual && imported.animations.size() == 1 && generated.animations.size() == 1)
+    actual = &imported.animations.front();
+  ASSERT_NE(expected, nullptr);
+  ASSERT_NE(actual, nullptr) << "clip '" << clip << "' lost on the way";
+  ASSERT_EQ(actual->frames.size(), expected->frames.size());
+  ASSERT_EQ(imported.rig.bind_mesh.vertex_count(), generated.rig.bind_mesh.vertex_count());
+  ASSERT_EQ(imported.rig.bind_mesh.triangle_count(), generated.rig.bind_mesh.triangle_count());
+  // Readers may reorder vertices (Collada splits them per face corner, the import welds them
+  // back in the order faces meet them): pair vertices by bind position, one to one.
+  const auto& want_bind = generated.rig.bind_mesh.positions;
+  const auto& got_bind = imported.rig.bind_mesh.positions;
+  std::vector<std::size_t> partner(want_bind.size());
+  std::vector<bool> taken(got_bind.size(), false);
+  for (std::size_t v = 0; v < want_bind.size(); ++v) {
+    std::size_t best = 0;
+    for (std::size_t u = 1; u < got_bind.size(); ++u)
+      if ((got_bind[u] - want_bind[v]).squaredNorm() <
+          (got_bind[best] - want_bind[v]).squaredNorm())
+        best = u;
+    ASSERT_LT((got_bind[best] - want_bind[v]).norm(), tolerance) << "vertex " << v;
+    ASSERT_FALSE(taken[best]) << "two vertices met one imported vertex";
+    taken[best] = true;
+    partner[v] = best;
+  }
+  for (std::size_t f = 0; f < expected->frames.size(); ++f) {
+    const auto want = lbs_positions(generated.rig, expected->frames[f].pose);
+    const auto got = lbs_positions(imported.rig, actual->frames[f].pose);
+    double worst = 0.0;
+    for (std::size_t v = 0; v < want.size(); ++v)
+      worst = std::max(worst, (want[v] - got[partner[v]]).norm());
+    EXPECT_LT(worst, tolerance) << clip << " frame " << f;
+  }
+}
+
+void round_trip(const std::string& extension, const std::vector<std::string>& clips) {
+  const fs::path dir = scratch_folder("roundtrip" + extension.substr(1));
+  Scene arm = make_arm_scene(small_arm());
+  std::erase_if(arm.animations, [&](const Animation& a) {
+    return std::find(clips.begin(), clips.end(), a.name) == clips.end();
+  });
+  const fs::path file = dir / ("arm" + extension);
+  export_rig_scene(file, arm, 30.0);
+  WarningLog warnings;
+  const Scene imported = import_rig_scene(file, {}, &warnings);
+  EXPECT_EQ(warnings.count("weights_normalised"), 0u);
+  // The three arm bones come back by name (plus the file's root and skin nodes).
+  for (const Bone& b : arm.rig.skeleton.bones())
+    EXPECT_GE(imported.rig.skeleton.find(b.name), 0) << b.name;
+  for (const std::string& clip : clips) expect_same_lbs_animation(arm, imported, clip, 1e-5);
+  fs::remove_all(dir);
+}
+
+const std::vector<std::string> kAllArmClips{"bend", "twist", "bend+twist"};
+
+TEST(RigImport, GltfRoundTripReproducesGeneratedArmUnderLbs) {
+  round_trip(".gltf", kAllArmClips);
+}
+TEST(RigImport, BinaryGltfRoundTripReproducesGeneratedArmUnderLbs) {
+  round_trip(".glb", kAllArmClips);
+}
+// Collada is the second skin-carrying format Assimp 5.2 writes; its writer holds one clip.
+TEST(RigImport, ColladaRoundTripReproducesGeneratedArmUnderLbs) {
+  round_trip(".dae", {"bend+twist"});
+}
+
+TEST(RigExport, ColladaWithSeveralClipsIsRefused) {
+  const fs::path dir = scratch_folder("daeclips");
+  EXPECT_THROW(export_rig_scene(dir / "arm.dae", make_arm_scene(small_arm())), InputError);
+  EXPECT_FALSE(fs::exists(dir / "arm.dae"));
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, ImportedCylinderHasTheGeneratorsJoint) {
+  const fs::path dir = scratch_folder("joint");
+  CylinderParams p;
+  p.rings = 16;
+  p.segments = 12;
+  const Scene cylinder = make_cylinder_scene(p);
+  export_rig_scene(dir / "cylinder.glb", cylinder);
+  const Scene imported = import_rig_scene(dir / "cylinder.glb");
+  ASSERT_EQ(imported.rig.joints.size(), 1u);
+  const Joint& j = imported.rig.joints.front();
+  EXPECT_EQ(j.name, "lower");
+  EXPECT_LT((j.centre - cylinder.rig.joints.front().centre).norm(), 1e-6);
+  EXPECT_GT(j.limb_axis.x(), 0.99);
+  // The nearest surface point lies on a flat facet between two segments: r cos(pi / S).
+  EXPECT_NEAR(j.bind_radius, p.radius * std::cos(M_PI / p.segments), 1e-5);
+  EXPECT_GT(j.region_half_width, 0.0);
+  EXPECT_LE(j.region_half_width, p.blend_half_width + 1e-9);
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, FileWithoutClipGetsABendSweepLikeTheGenerator) {
+  const fs::path dir = scratch_folder("sweep");
+  CylinderParams p;
+  p.rings = 16;
+  p.segments = 12;
+  Scene cylinder = make_cylinder_scene(p);
+  const Animation bend = cylinder.animations.front();
+  cylinder.animations.clear();
+  export_rig_scene(dir / "static.glb", cylinder);
+  RigImportOptions options;
+  options.sweep.last_deg = 90.0;
+  options.sweep.step_deg = 30.0;
+  const Scene imported = import_rig_scene(dir / "static.glb", options);
+  ASSERT_EQ(imported.animations.size(), 1u);
+  const Animation& sweep = imported.animations.front();
+  ASSERT_EQ(sweep.frames.size(), 4u);  // 0, 30, 60, 90
+  for (std::size_t f = 0; f < sweep.frames.size(); ++f) {
+    EXPECT_DOUBLE_EQ(sweep.frames[f].angle_deg, bend.frames[3 * f].angle_deg);
+    const auto want = lbs_positions(cylinder.rig, bend.frames[3 * f].pose);
+    const auto got = lbs_positions(imported.rig, sweep.frames[f].pose);
+    for (std::size_t v = 0; v < want.size(); ++v) ASSERT_LT((want[v] - got[v]).norm(), 1e-5) << f;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, ScaleMultipliesPositionsAndMotion) {
+  const fs::path dir = scratch_folder("scale");
+  const Scene arm = make_arm_scene(small_arm());
+  export_rig_scene(dir / "arm.glb", arm);
+  RigImportOptions options;
+  options.scale = 0.01;
+  const Scene imported = import_rig_scene(dir / "arm.glb", options);
+  const Animation& clip = *imported.find_animation("bend");
+  const Animation& want = *arm.find_animation("bend");
+  const auto a = lbs_positions(arm.rig, want.frames.back().pose);
+  const auto b = lbs_positions(imported.rig, clip.frames.back().pose);
+  for (std::size_t v = 0; v < a.size(); ++v) ASSERT_LT((0.01 * a[v] - b[v]).norm(), 1e-7);
+  fs::remove_all(dir);
+}
+
+// ---- Hand-made scenes for the bad-input paths ------------------------------------------
+
+// A two-bone strip of four triangles; `weight_scale` multiplies every weight, `ghost_bone`
+// renames the second bone so that no node carries it, `empty` drops all geometry.
+struct StripDefects {
+  float weight_scale = 1.0f;
+  bool ghost_bone = false;
+  bool empty = false;
+};
+
+fs::path write_strip(const fs::path& file, const StripDefects& d) {
+  aiScene scene;
+  scene.mNumMaterials = 1;
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial };
+  auto* mesh = new aiMesh;
+  mesh->mName = aiString("strip");
+  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  if (!d.empty) {
+    mesh->mNumVertices = 6;
+    mesh->mVertices = new aiVector3D[6];
+    for (unsigned i = 0; i < 3; ++i) {
+      mesh->mVertices[2 * i] = aiVector3D(static_cast<float>(i), 0, 0);
+      mesh->mVertices[2 * i + 1] = aiVector3D(static_cast<float>(i), 1, 0);
+    }
+    mesh->mNumFaces = 4;
+    mesh->mFaces = new aiFace[4];
+    const unsigned tri[4][3] = {{0, 2, 1}, {1, 2, 3}, {2, 4, 3}, {3, 4, 5}};
+    for (int f = 0; f < 4; ++f) {
+      mesh->mFaces[f].mNumIndices = 3;
+      mesh->mFaces[f].mIndices = new unsigned[3]{tri[f][0], tri[f][1], tri[f][2]};
+    }
+    mesh->mNumBones = 2;
+    mesh->mBones = new aiBone*[2];
+    for (unsigned b = 0; b < 2; ++b) {
+      auto* bone = new aiBone;
+      bone->mName = aiString(b == 0 ? "root_bone" : (d.ghost_bone ? "ghost" : "tip_bone"));
+      bone->mOffsetMatrix = aiMatrix4x4();
+      if (b == 1) bone->mOffsetMatrix.a4 = -1.0f;  // the tip bone's bind origin is x = 1
+      // Vertices 0,1 belong to the root, 4,5 to the tip, 2,3 are blended half and half.
+      bone->mNumWeights = 4;
+      bone->mWeights = new aiVertexWeight[4];
+      const unsigned firsts[2] = {0, 2};
+      for (unsigned k = 0; k < 4; ++k) {
+        const unsigned v = firsts[b] + k;
+        const bool blended = v == 2 || v == 3;
+        bone->mWeights[k] = aiVertexWeight(v, (blended ? 0.5f : 1.0f) * d.weight_scale);
+      }
+      mesh->mBones[b] = bone;
+    }
+  }
+  scene.mNumMeshes = 1;
+  scene.mMeshes = new aiMesh* [1] { mesh };
+  scene.mRootNode = new aiNode("scene");
+  auto* mesh_node = new aiNode("strip_node");
+  mesh_node->mNumMeshes = 1;
+  mesh_node->mMeshes = new unsigned[1]{0};
+  auto* root_bone = new aiNode("root_bone");
+  auto* tip_bone = new aiNode("tip_bone");
+  tip_bone->mTransformation.a4 = 1.0f;
+  root_bone->mNumChildren = 1;
+  root_bone->mChildren = new aiNode* [1] { tip_bone };
+  tip_bone->mParent = root_bone;
+  scene.mRootNode->mNumChildren = 2;
+  scene.mRootNode->mChildren = new aiNode* [2] { mesh_node, root_bone };
+  mesh_node->mParent = root_bone->mParent = scene.mRootNode;
+  Assimp::Exporter exporter;
+  EXPECT_EQ(exporter.Export(&scene, "assbin", file.string()), AI_SUCCESS)
+      << exporter.GetErrorString();
+  return file;
+}
+
+std::string error_of(const fs::path& file, const RigImportOptions& options = {}) {
+  try {
+    import_rig_scene(file, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RigImport, HandMadeStripImportsWithItsWeightsAndBind) {
+  const fs::path dir = scratch_folder("strip");
+  const Scene s = import_rig_scene(write_strip(dir / "strip.assbin", {}));
+  const Rig& rig = s.rig;
+  ASSERT_EQ(rig.bind_mesh.vertex_count(), 6u);
+  const int root = rig.skeleton.find("root_bone"), tip = rig.skeleton.find("tip_bone");
+  ASSERT_GE(root, 0);
+  ASSERT_GE(tip, 0);
+  EXPECT_LT((rig.skeleton.world_bind()[tip].translation() - Vec3(1, 0, 0)).norm(), 1e-7);
+  EXPECT_EQ(rig.weights.dominant(0).bone, static_cast<std::uint32_t>(root));
+  EXPECT_EQ(rig.weights.dominant(5).bone, static_cast<std::uint32_t>(tip));
+  EXPECT_EQ(rig.weights.of(2).size(), 2u);
+  ASSERT_EQ(rig.joints.size(), 1u);
+  EXPECT_EQ(rig.joints[0].child_bone, tip);
+  // No clip in the file: the generated bend sweep rotates the tip about +z (limb along +x).
+  ASSERT_EQ(s.animations.size(), 1u);
+  const Pose& last = s.animations[0].frames.back().pose;
+  const auto moved = lbs_positions(rig, last);
+  EXPECT_LT((moved[4] - Vec3(1, 1, 0)).norm(), 1e-6);  // (2,0,0) turned 90 degrees about (1,0,0)
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, WeightsNotSummingToOneAreNormalisedAndCounted) {
+  const fs::path dir = scratch_folder("weights");
+  const fs::path file = write_strip(dir / "heavy.assbin", {.weight_scale = 1.5f});
+  WarningLog warnings;
+  const Scene s = import_rig_scene(file, {}, &warnings);
+  EXPECT_EQ(warnings.count("weights_normalised"), 6u);
+  for (std::size_t v = 0; v < s.rig.weights.vertex_count(); ++v) {
+    double sum = 0;
+    for (const Influence& inf : s.rig.weights.of(v)) sum += inf.weight;
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+  }
+  RigImportOptions strict;
+  strict.weights = WeightPolicy::kStrict;
+  const std::string message = error_of(file, strict);
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("sum"), std::string::npos) << message;
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, BoneWithoutNodeIsAClearError) {
+  const fs::path dir = scratch_folder("ghost");
+  const fs::path file = write_strip(dir / "ghost.assbin", {.ghost_bone = true});
+  const std::string message = error_of(file);
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("'ghost'"), std::string::npos) << message;
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, EmptyMeshIsAClearError) {
+  const fs::path dir = scratch_folder("empty");
+  const fs::path file = write_strip(dir / "empty.assbin", {.empty = true});
+  const std::string message = error_of(file);
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("empty"), std::string::npos) << message;
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, UnreadableAndMissingFilesAreClearErrors) {
+  const fs::path dir = scratch_folder("unreadable");
+  const fs::path garbage = dir / "garbage.gltf";
+  std::ofstream(garbage) << "{ this is not json";
+  std::string message = error_of(garbage);
+  EXPECT_NE(message.find(garbage.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("cannot read"), std::string::npos) << message;
+  const fs::path missing = dir / "missing.fbx";
+  message = error_of(missing);
+  EXPECT_NE(message.find(missing.string()), std::string::npos) << message;
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, UnknownMeshNameListsTheMeshes) {
+  const fs::path dir = scratch_folder("meshname");
+  const fs::path file = write_strip(dir / "strip.assbin", {});
+  RigImportOptions options;
+  options.mesh_name = "body";
+  const std::string message = error_of(file, options);
+  EXPECT_NE(message.find("'body'"), std::string::npos) << message;
+  // Assimp's dump drops mesh names, so the mesh is known by the node that carries it.
+  EXPECT_NE(message.find("'strip_node'"), std::string::npos) << message;
+  options.mesh_name = "strip_node";
+  EXPECT_EQ(import_rig_scene(file, options).rig.bind_mesh.vertex_count(), 6u);
+  fs::remove_all(dir);
+}
+
+TEST(RigExport, FramesRoundTripThroughEveryFormat) {
+  const fs::path dir = scratch_folder("frames");
+  CylinderParams p;
+  p.rings = 8;
+  p.segments = 6;
+  const Scene cylinder = make_cylinder_scene(p);
+  const auto bent = lbs_positions(cylinder.rig, cylinder.animations.front().frames[9].pose);
+  Mesh frame = cylinder.rig.bind_mesh;
+  frame.positions = bent;
+  for (const std::string ext : {".gltf", ".glb", ".ply", ".obj"}) {
+    const fs::path file = dir / ("frame" + ext);
+    export_frame(file, frame);
+    EXPECT_THROW(export_frame(file, frame), InputError) << "refuses to overwrite " << ext;
+    export_frame(file, frame, true);
+    const Scene back = import_rig_scene(file);  // a static mesh imports as a one-bone rig
+    ASSERT_EQ(back.rig.bind_mesh.vertex_count(), frame.vertex_count()) << ext;
+    // Some readers (OBJ) reorder vertices: match each one to its nearest.
+    for (const Vec3& want : frame.positions) {
+      double nearest = 1e9;
+      for (const Vec3& got : back.rig.bind_mesh.positions)
+        nearest = std::min(nearest, (got - want).norm());
+      ASSERT_LT(nearest, 1e-5) << ext;
+    }
+  }
+  // Nothing but the finished files is left behind (no temporaries, one .bin for the .gltf).
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame.bin", "frame.glb", "frame.gltf", "frame.obj",
+                                             "frame.ply"}));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ccm
