@@ -1,0 +1,97 @@
+#pragma once
+// The in-memory form of a report folder's report.json: every scene x method x animation run,
+// every frame's pose, metrics and images, and the run's settings, machine and timings.
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ccm::reports {
+
+inline constexpr int kReportSchemaVersion = 1;
+
+struct FrameRecord {
+  int index = 0;
+  double angle_deg = 0.0;
+  double time_s = 0.0;
+  double frame_ms = 0.0;  // the deformer's time for this frame
+  // Metric name -> value; nullopt when the validator could not define it (see null_reasons).
+  std::map<std::string, std::optional<double>> metrics;
+  std::map<std::string, std::string> null_reasons;
+  std::map<std::string, std::string> images;  // view -> path relative to the report folder
+};
+
+struct RunRecord {
+  std::string scene;
+  std::string method;
+  std::string animation;
+  std::size_t vertex_count = 0;
+  std::size_t triangle_count = 0;
+  std::optional<std::size_t> sample_vertices;   // vertices a user must sculpt (psd, ccm)
+  std::map<std::string, std::size_t> warnings;  // counted warnings of binding and validation
+  std::vector<FrameRecord> frames;
+
+  std::string key() const { return scene + "/" + method + "/" + animation; }
+};
+
+struct ContactSheetRecord {
+  std::string scene;
+  std::string animation;
+  std::string view;
+  std::string path;
+};
+
+struct CheckRecord {
+  std::string scene;
+  std::string method;
+  std::string check;  // "volume", "self_intersections", "distance_to_reference", "finite"
+  bool passed = true;
+  bool skipped = false;  // the metric was unavailable
+  std::string message;
+};
+
+struct StageTimes {
+  double deform_s = 0.0;
+  double reference_s = 0.0;  // ARAP reference shapes (shared by all methods)
+  double validate_s = 0.0;
+  double render_s = 0.0;
+  double write_s = 0.0;
+  double total_s = 0.0;
+};
+
+struct MachineInfo {
+  unsigned cores = 0;
+  int threads = 0;
+  std::string compiler;
+  std::string os;
+  std::map<std::string, std::string> libraries;
+};
+
+struct BenchPoint {
+  std::string method;
+  double vertices = 0.0;
+  double vertices_per_second = 0.0;
+};
+
+struct Report {
+  int schema_version = kReportSchemaVersion;
+  std::string status = "complete";  // "complete" or "failed"
+  std::string error;                // why a failed run failed
+  std::string suite_version;
+  std::string git_revision;
+  std::string created_utc;
+  std::string scenario_name;
+  std::string scenario_source;
+  std::string scenario_text;
+  MachineInfo machine;
+  StageTimes times;
+  std::vector<RunRecord> runs;
+  std::vector<ContactSheetRecord> contact_sheets;
+  std::vector<CheckRecord> checks;
+  std::vector<std::string> plots;  // SVG paths relative to the report folder
+  std::vector<BenchPoint> bench;
+  std::string bench_plot;  // SVG of vertices/s vs mesh size, when --bench was given
+  std::map<std::string, std::size_t> warnings;  // run-wide counted warnings
+};
+
+}  // namespace ccm::reports

@@ -1,0 +1,301 @@
+// The run of one scenario. Per scene and animation: reference shapes first (every method's
+// distances and the PSD/CCM samples use them), then per method deform every frame, measure
+// every frame (in parallel across frames: each frame writes only its own slot, so results
+// do not depend on the thread count), then render with one camera shared by every method
+// and frame of the animation, so pictures differ only where the meshes differ.
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <ccm/reports/matrix_run.hpp>
+#include <ccm/reports/method_factory.hpp>
+#include <ccm/reports/scene_factory.hpp>
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#if CCM_HAVE_VALIDATORS
+#include <ccm/validators/arap_reference.hpp>
+#include <ccm/validators/frame_validator.hpp>
+
+#include "frame_record_from_metrics.hpp"
+#endif
+#if CCM_HAVE_RENDERERS
+#include <ccm/renderers/camera.hpp>
+#include <ccm/renderers/image_io.hpp>
+#include <ccm/renderers/mesh_renderer.hpp>
+
+#include "contact_sheet_builder.hpp"
+#endif
+
+namespace ccm::reports {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Contact sheet cells: small enough that a 16-pose sweep of 4 methods stays readable.
+constexpr int kThumbnailSize = 160;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Adds the time of a scope to one stage's total.
+class StageTimer {
+ public:
+  explicit StageTimer(double& total) : total_(total), start_(Clock::now()) {}
+  ~StageTimer() { total_ += seconds_since(start_); }
+
+ private:
+  double& total_;
+  Clock::time_point start_;
+};
+
+struct MethodFrames {
+  std::string method;
+  std::vector<std::vector<Vec3>> positions;  // per frame
+#if CCM_HAVE_VALIDATORS
+  std::vector<validators::FrameMetrics> metrics;  // per frame
+#endif
+  RunRecord record;
+};
+
+std::vector<std::string> selected_methods(const Scenario& scenario, const RunOptions& options) {
+  if (options.methods.empty()) return scenario.methods;
+  const auto& known = known_methods();
+  for (const std::string& method : options.methods)
+    if (std::find(known.begin(), known.end(), method) == known.end())
+      throw InputError(fmt::format("--methods: '{}' is not a method (lbs, dqs, psd, ccm)", method));
+  return options.methods;
+}
+
+std::vector<const SceneSpec*> selected_scenes(const Scenario& scenario, const RunOptions& options) {
+  std::vector<const SceneSpec*> scenes;
+  std::set<std::string> wanted(options.scenes.begin(), options.scenes.end());
+  for (const SceneSpec& spec : scenario.scenes)
+    if (wanted.empty() || wanted.erase(spec.name)) scenes.push_back(&spec);
+  if (!wanted.empty())
+    throw InputError(fmt::format("--scenes: no scene named '{}' in scenario {}", *wanted.begin(),
+                                 scenario.source));
+  return scenes;
+}
+
+std::vector<std::string> animation_names(const SceneSpec& spec, const Scene& scene) {
+  if (spec.kind != SceneKind::kRig) return spec.animations;
+  if (scene.animations.empty())
+    throw InputError(fmt::format("scene '{}': the rig has no animation", spec.name));
+  if (spec.rig_animation.empty()) return {scene.animations.front().name};
+  return {spec.rig_animation};
+}
+
+std::string image_path(const std::string& scene, const std::string& animation,
+                       const std::string& method, const std::string& view, int frame) {
+  return fmt::format("images/{}/{}/{}/{}_{:03d}.png", scene, animation, method, view, frame);
+}
+
+}  // namespace
+
+Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress& progress) {
+  const Clock::time_point run_start = Clock::now();
+  const std::vector<std::string> methods = selected_methods(scenario, options);
+  const std::vector<const SceneSpec*> specs = selected_scenes(scenario, options);
+  Report report;
+  report.scenario_name = scenario.name;
+  report.scenario_source = scenario.source;
+  report.scenario_text = scenario.text;
+  StageTimes& times = report.times;
+
+  // Build the scenes first: bad input fails before any long computation, and the progress
+  // total is known.
+  std::vector<Scene> scenes;
+  std::size_t total_steps = 0;
+  for (const SceneSpec* spec : specs) {
+    WarningLog import_warnings;
+    scenes.push_back(build_scene(*spec, &import_warnings));
+    for (const auto& [kind, count] : import_warnings.counts()) report.warnings[kind] += count;
+    for (const std::string& name : animation_names(*spec, scenes.back())) {
+      const Animation* animation = scenes.back().find_animation(name);
+      if (!animation)
+        throw InputError(fmt::format("scene '{}': no animation named '{}'", spec->name, name));
+      total_steps += animation->frames.size() *
+                     (1 + 2 * methods.size() + (options.render ? methods.size() : 0));
+    }
+  }
+  progress.begin(total_steps);
+
+  for (std::size_t s = 0; s < specs.size(); ++s) {
+    const SceneSpec& spec = *specs[s];
+    const Scene& scene = scenes[s];
+    const Rig& rig = scene.rig;
+#if CCM_HAVE_VALIDATORS
+    std::unique_ptr<validators::ArapReference> arap;
+    std::unique_ptr<validators::FrameValidator> validator;
+    {
+      StageTimer timer(times.reference_s);
+      arap = std::make_unique<validators::ArapReference>(rig);
+    }
+    {
+      StageTimer timer(times.validate_s);
+      validator = std::make_unique<validators::FrameValidator>(rig);
+      for (const auto& [kind, count] : validator->bind_warnings().counts())
+        report.warnings[fmt::format("{}/{}", scene.name, kind)] += count;
+    }
+    const ReferenceShapeFunction reference = [&](const Pose& pose) {
+      StageTimer timer(times.reference_s);
+      return arap->solve(pose).positions;
+    };
+#else
+    const ReferenceShapeFunction reference;
+#endif
+
+    // Methods bind once per scene (binding is part of the deform stage).
+    std::vector<MethodInstance> instances;
+    for (const std::string& method : methods) {
+      StageTimer timer(times.deform_s);
+      instances.push_back(make_method(method, scene, scenario, reference));
+    }
+
+    for (const std::string& animation_name : animation_names(spec, scene)) {
+      const Animation& animation = *scene.find_animation(animation_name);
+      const std::size_t frame_count = animation.frames.size();
+      const std::string where = fmt::format("{}/{}", scene.name, animation_name);
+
+      // Reference shapes of every frame (cached inside ArapReference for repeated poses).
+      std::vector<std::vector<Vec3>> references(frame_count);
+      std::vector<FrameRecord> reference_records(frame_count);
+      for (std::size_t f = 0; f < frame_count; ++f) {
+#if CCM_HAVE_VALIDATORS
+        references[f] = reference(animation.frames[f].pose);
+        StageTimer timer(times.validate_s);
+        // The reference's own volume ratio is reported beside the methods'.
+        const validators::FrameMetrics own =
+            validator->measure(animation.frames[f].pose, references[f]);
+        reference_records[f].metrics["reference_volume_ratio"] = own.volume_ratio.value;
+        if (!own.volume_ratio.reason.empty())
+          reference_records[f].null_reasons["reference_volume_ratio"] = own.volume_ratio.reason;
+#endif
+        progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
+      }
+
+      std::vector<MethodFrames> runs(methods.size());
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        MethodFrames& run = runs[m];
+        run.method = methods[m];
+        RunRecord& record = run.record;
+        record.scene = scene.name;
+        record.method = methods[m];
+        record.animation = animation_name;
+        record.vertex_count = rig.bind_mesh.vertex_count();
+        record.triangle_count = rig.bind_mesh.triangle_count();
+        record.sample_vertices = instances[m].sample_vertices;
+        for (const auto& [kind, count] : instances[m].deformer->warnings().counts())
+          record.warnings[kind] += count;
+        run.positions.assign(frame_count, std::vector<Vec3>(rig.bind_mesh.vertex_count()));
+        record.frames.resize(frame_count);
+        std::size_t non_finite_frames = 0;
+        for (std::size_t f = 0; f < frame_count; ++f) {
+          FrameRecord& frame = record.frames[f];
+          frame = reference_records[f];
+          frame.index = static_cast<int>(f);
+          frame.angle_deg = animation.frames[f].angle_deg;
+          frame.time_s = animation.frames[f].time_s;
+          const Clock::time_point start = Clock::now();
+          instances[m].deformer->deform(animation.frames[f].pose, run.positions[f]);
+          const double elapsed = seconds_since(start);
+          frame.frame_ms = 1000.0 * elapsed;
+          times.deform_s += elapsed;
+          bool finite = true;
+          for (const Vec3& p : run.positions[f]) finite = finite && p.allFinite();
+          frame.metrics["non_finite_vertices"] = finite ? 0.0 : 1.0;
+          if (!finite) ++non_finite_frames;
+          progress.step(
+              fmt::format("{}/{} frame {}/{} deform", where, methods[m], f + 1, frame_count));
+        }
+        if (non_finite_frames) record.warnings["non_finite_frames"] += non_finite_frames;
+
+#if CCM_HAVE_VALIDATORS
+        {
+          StageTimer timer(times.validate_s);
+          run.metrics.resize(frame_count);
+          tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
+            run.metrics[f] =
+                validator->measure(animation.frames[f].pose, run.positions[f], references[f]);
+          });
+          for (std::size_t f = 0; f < frame_count; ++f) {
+            detail::add_frame_metrics(run.metrics[f], record.frames[f]);
+            for (const auto& [kind, count] : run.metrics[f].warnings.counts())
+              record.warnings[kind] += count;
+          }
+        }
+#endif
+        for (std::size_t f = 0; f < frame_count; ++f)
+          progress.step(
+              fmt::format("{}/{} frame {}/{} validate", where, methods[m], f + 1, frame_count));
+      }
+
+#if CCM_HAVE_RENDERERS
+      if (options.render) {
+        Eigen::AlignedBox3d bounds;
+        for (const MethodFrames& run : runs)
+          for (const std::vector<Vec3>& frame : run.positions)
+            for (const Vec3& p : frame)
+              if (p.allFinite()) bounds.extend(p);
+        render::MeshRenderer renderer(rig.bind_mesh, scene.name);
+        render::RenderOptions render_options;
+        render_options.width = scenario.images.width;
+        render_options.height = scenario.images.height;
+        for (const std::string& view_name : scenario.images.views) {
+          const render::Camera camera =
+              render::frame_camera(render::parse_view(view_name), bounds, scenario.images.width,
+                                   scenario.images.height, /*orthographic=*/true);
+          std::vector<std::string> column_labels;
+          for (const Frame& frame : animation.frames)
+            column_labels.push_back(fmt::format("{:g} deg", frame.angle_deg));
+          detail::ContactSheetBuilder sheet(
+              fmt::format("{} / {} / {}", scene.name, animation_name, view_name), methods,
+              column_labels, kThumbnailSize);
+          for (std::size_t m = 0; m < runs.size(); ++m) {
+            MethodFrames& run = runs[m];
+            for (std::size_t f = 0; f < frame_count; ++f) {
+              render::Overlay overlay;
+#if CCM_HAVE_VALIDATORS
+              overlay.highlighted_faces = run.metrics[f].self_intersecting_faces;
+#endif
+              render::Image image;
+              {
+                StageTimer timer(times.render_s);
+                renderer.update(run.positions[f]);
+                image = renderer.render(camera, render_options, overlay);
+                sheet.add(m, f, image, run.record.frames[f]);
+              }
+              const std::string relative = image_path(scene.name, animation_name, run.method,
+                                                      view_name, static_cast<int>(f));
+              {
+                StageTimer timer(times.write_s);
+                render::write_png(image, options.folder / relative);
+              }
+              run.record.frames[f].images[view_name] = relative;
+              if (view_name == scenario.images.views.front())
+                progress.step(
+                    fmt::format("{}/{} frame {}/{} render", where, run.method, f + 1, frame_count));
+            }
+          }
+          const std::string sheet_path = fmt::format("images/{}/{}/contact_sheet_{}.png",
+                                                     scene.name, animation_name, view_name);
+          {
+            StageTimer timer(times.render_s);
+            sheet.write(options.folder / sheet_path);
+          }
+          report.contact_sheets.push_back({scene.name, animation_name, view_name, sheet_path});
+        }
+      }
+#endif
+      for (MethodFrames& run : runs) report.runs.push_back(std::move(run.record));
+    }
+  }
+  progress.finish();
+  times.total_s = seconds_since(run_start);
+  return report;
+}
+
+}  // namespace ccm::reports

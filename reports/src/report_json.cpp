@@ -1,0 +1,199 @@
+// report.json in and out. Reading validates against the shipped schema first, so that every
+// consumer (compare, baseline update, the HTML writer) can trust the structure.
+#include <fmt/format.h>
+
+#include <ccm/reports/report_json.hpp>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace ccm::reports {
+namespace {
+
+using nlohmann::json;
+
+json metric_value(const std::optional<double>& value) {
+  if (!value || !std::isfinite(*value)) return nullptr;
+  return *value;
+}
+
+}  // namespace
+
+std::string report_to_json_text(const Report& report) {
+  json root;
+  root["schema_version"] = report.schema_version;
+  root["status"] = report.status;
+  if (!report.error.empty()) root["error"] = report.error;
+  root["suite"] = {{"name", "ccm-suite"},
+                   {"version", report.suite_version},
+                   {"git_revision", report.git_revision}};
+  root["created_utc"] = report.created_utc;
+  root["scenario"] = {{"name", report.scenario_name},
+                      {"source", report.scenario_source},
+                      {"text", report.scenario_text}};
+  root["machine"] = {{"cores", report.machine.cores},
+                     {"threads", report.machine.threads},
+                     {"compiler", report.machine.compiler},
+                     {"os", report.machine.os},
+                     {"libraries", report.machine.libraries}};
+  root["timing_s"] = {
+      {"deform", report.times.deform_s},     {"reference", report.times.reference_s},
+      {"validate", report.times.validate_s}, {"render", report.times.render_s},
+      {"write", report.times.write_s},       {"total", report.times.total_s}};
+  json runs = json::array();
+  for (const RunRecord& run : report.runs) {
+    json frames = json::array();
+    for (const FrameRecord& frame : run.frames) {
+      json metrics = json::object();
+      json reasons = frame.null_reasons;
+      for (const auto& [name, value] : frame.metrics) {
+        metrics[name] = metric_value(value);
+        if (value && !std::isfinite(*value) && !reasons.contains(name))
+          reasons[name] = "not a finite number";
+      }
+      frames.push_back({{"index", frame.index},
+                        {"angle_deg", frame.angle_deg},
+                        {"time_s", frame.time_s},
+                        {"frame_ms", frame.frame_ms},
+                        {"metrics", metrics},
+                        {"null_reasons", reasons.is_null() ? json::object() : reasons},
+                        {"images", frame.images}});
+    }
+    runs.push_back({{"scene", run.scene},
+                    {"method", run.method},
+                    {"animation", run.animation},
+                    {"vertex_count", run.vertex_count},
+                    {"triangle_count", run.triangle_count},
+                    {"sample_vertices", run.sample_vertices ? json(*run.sample_vertices) : json()},
+                    {"warnings", run.warnings.empty() ? json::object() : json(run.warnings)},
+                    {"frames", frames}});
+  }
+  root["runs"] = runs;
+  json sheets = json::array();
+  for (const ContactSheetRecord& sheet : report.contact_sheets)
+    sheets.push_back({{"scene", sheet.scene},
+                      {"animation", sheet.animation},
+                      {"view", sheet.view},
+                      {"path", sheet.path}});
+  root["contact_sheets"] = sheets;
+  json checks = json::array();
+  for (const CheckRecord& check : report.checks)
+    checks.push_back({{"scene", check.scene},
+                      {"method", check.method},
+                      {"check", check.check},
+                      {"passed", check.passed},
+                      {"skipped", check.skipped},
+                      {"message", check.message}});
+  root["checks"] = checks;
+  root["plots"] = report.plots;
+  if (!report.bench.empty()) {
+    json points = json::array();
+    for (const BenchPoint& point : report.bench)
+      points.push_back({{"method", point.method},
+                        {"vertices", point.vertices},
+                        {"vertices_per_second", point.vertices_per_second}});
+    root["bench"] = {{"plot", report.bench_plot}, {"points", points}};
+  }
+  root["warnings"] = report.warnings.empty() ? json::object() : json(report.warnings);
+  return root.dump(1) + "\n";
+}
+
+Report report_from_json_text(std::string_view text, const std::string& source) {
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& error) {
+    throw ReportError(fmt::format("{}: malformed JSON ({}); the file is truncated or corrupt",
+                                  source, error.what()));
+  }
+  if (!root.is_object() || !root.contains("schema_version"))
+    throw ReportError(fmt::format("{}: not a ccm-suite report (no schema_version)", source));
+  if (root["schema_version"] != kReportSchemaVersion)
+    throw ReportError(fmt::format("{}: schema_version {} is not the supported version {}", source,
+                                  root["schema_version"].dump(), kReportSchemaVersion));
+  const std::vector<std::string> problems = validate_against_report_schema(text);
+  if (!problems.empty()) {
+    std::string message = fmt::format("{}: does not match the report schema:", source);
+    for (std::size_t i = 0; i < problems.size() && i < 10; ++i) message += "\n  " + problems[i];
+    if (problems.size() > 10) message += fmt::format("\n  ... and {} more", problems.size() - 10);
+    throw ReportError(message);
+  }
+  Report report;
+  report.schema_version = root["schema_version"];
+  report.status = root["status"];
+  report.error = root.value("error", "");
+  report.suite_version = root["suite"]["version"];
+  report.git_revision = root["suite"]["git_revision"];
+  report.created_utc = root["created_utc"];
+  report.scenario_name = root["scenario"]["name"];
+  report.scenario_source = root["scenario"]["source"];
+  report.scenario_text = root["scenario"]["text"];
+  const json& machine = root["machine"];
+  report.machine.cores = machine["cores"];
+  report.machine.threads = machine["threads"];
+  report.machine.compiler = machine["compiler"];
+  report.machine.os = machine["os"];
+  report.machine.libraries = machine["libraries"].get<std::map<std::string, std::string>>();
+  const json& times = root["timing_s"];
+  report.times = {times["deform"], times["reference"], times["validate"],
+                  times["render"], times["write"],     times["total"]};
+  for (const json& run_json : root["runs"]) {
+    RunRecord run;
+    run.scene = run_json["scene"];
+    run.method = run_json["method"];
+    run.animation = run_json["animation"];
+    run.vertex_count = run_json["vertex_count"];
+    run.triangle_count = run_json["triangle_count"];
+    if (!run_json["sample_vertices"].is_null()) run.sample_vertices = run_json["sample_vertices"];
+    run.warnings = run_json["warnings"].get<std::map<std::string, std::size_t>>();
+    for (const json& frame_json : run_json["frames"]) {
+      FrameRecord frame;
+      frame.index = frame_json["index"];
+      frame.angle_deg = frame_json["angle_deg"];
+      frame.time_s = frame_json["time_s"];
+      frame.frame_ms = frame_json["frame_ms"];
+      for (auto it = frame_json["metrics"].begin(); it != frame_json["metrics"].end(); ++it)
+        frame.metrics[it.key()] =
+            it->is_null() ? std::nullopt : std::optional<double>(it->get<double>());
+      frame.null_reasons = frame_json["null_reasons"].get<std::map<std::string, std::string>>();
+      frame.images = frame_json["images"].get<std::map<std::string, std::string>>();
+      run.frames.push_back(std::move(frame));
+    }
+    report.runs.push_back(std::move(run));
+  }
+  for (const json& sheet : root["contact_sheets"])
+    report.contact_sheets.push_back(
+        {sheet["scene"], sheet["animation"], sheet["view"], sheet["path"]});
+  for (const json& check : root["checks"])
+    report.checks.push_back({check["scene"], check["method"], check["check"], check["passed"],
+                             check["skipped"], check["message"]});
+  report.plots = root["plots"].get<std::vector<std::string>>();
+  if (root.contains("bench")) {
+    report.bench_plot = root["bench"]["plot"];
+    for (const json& point : root["bench"]["points"])
+      report.bench.push_back({point["method"], point["vertices"], point["vertices_per_second"]});
+  }
+  report.warnings = root["warnings"].get<std::map<std::string, std::size_t>>();
+  return report;
+}
+
+Report read_report_folder(const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec))
+    throw ReportError(fmt::format("{}: not a report folder (no such directory)", folder.string()));
+  const std::filesystem::path path = folder / "report.json";
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw ReportError(fmt::format("{}: missing; {} is not a complete report folder", path.string(),
+                                  folder.string()));
+  std::ostringstream text;
+  text << in.rdbuf();
+  Report report = report_from_json_text(text.str(), path.string());
+  if (report.status != "complete")
+    throw ReportError(fmt::format("{}: the run failed ({}); it cannot be compared", path.string(),
+                                  report.error.empty() ? "no reason" : report.error));
+  return report;
+}
+
+}  // namespace ccm::reports

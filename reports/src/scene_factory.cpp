@@ -1,0 +1,84 @@
+#include <fmt/format.h>
+
+#include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/reports/scene_factory.hpp>
+#include <stdexcept>
+
+#if __has_include(<ccm/kernel/rig_import.hpp>)
+#include <ccm/kernel/joint_bend_sweep.hpp>
+#include <ccm/kernel/rig_import.hpp>
+#define CCM_REPORTS_HAVE_RIG_IMPORT 1
+#endif
+
+namespace ccm::reports {
+
+Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
+  try {
+    Scene scene;
+    switch (spec.kind) {
+      case SceneKind::kCylinder: {
+        CylinderParams params;
+        params.rings = spec.rings;
+        params.segments = spec.segments;
+        params.bend_first_deg = spec.bend.first_deg;
+        params.bend_last_deg = spec.bend.last_deg;
+        params.bend_step_deg = spec.bend.step_deg;
+        scene = make_cylinder_scene(params);
+        break;
+      }
+      case SceneKind::kArm: {
+        ArmParams params;
+        params.rings = spec.rings;
+        params.segments = spec.segments;
+        params.bend_first_deg = spec.bend.first_deg;
+        params.bend_last_deg = spec.bend.last_deg;
+        params.bend_step_deg = spec.bend.step_deg;
+        params.twist_first_deg = spec.twist.first_deg;
+        params.twist_last_deg = spec.twist.last_deg;
+        params.twist_step_deg = spec.twist.step_deg;
+        scene = make_arm_scene(params);
+        break;
+      }
+      case SceneKind::kRig: {
+#ifdef CCM_REPORTS_HAVE_RIG_IMPORT
+        RigImportOptions options;
+        options.sweep.first_deg = spec.bend.first_deg;
+        options.sweep.last_deg = spec.bend.last_deg;
+        options.sweep.step_deg = spec.bend.step_deg;
+        scene = import_rig_scene(spec.rig_path, options, warnings);
+        break;
+#else
+        throw InputError(
+            fmt::format("{}: rig import is not built into this ccm-suite", spec.rig_path.string()));
+#endif
+      }
+    }
+    scene.name = spec.name;
+    return scene;
+  } catch (const std::invalid_argument& error) {
+    throw InputError(fmt::format("scene '{}': {}", spec.name, error.what()));
+  }
+}
+
+Pose bend_pose(const Scene& scene, double angle_deg) {
+  const Rig& rig = scene.rig;
+  if (rig.joints.empty())
+    throw InputError(fmt::format("scene '{}': no joint to bend for a sample pose", scene.name));
+#ifdef CCM_REPORTS_HAVE_RIG_IMPORT
+  GeneratedBendSweep sweep;
+  sweep.joints = {rig.joints.front().name};
+  sweep.first_deg = angle_deg;
+  sweep.last_deg = angle_deg;
+  sweep.step_deg = 1.0;
+  return joint_bend_sweep(rig, sweep).frames.front().pose;
+#else
+  // The generated scenes bend the first joint's child bone about +z.
+  return rotation_sweep("sample", rig.skeleton, rig.joints.front().child_bone, Vec3::UnitZ(),
+                        {angle_deg})
+      .frames.front()
+      .pose;
+#endif
+}
+
+}  // namespace ccm::reports
