@@ -1,0 +1,94 @@
+#pragma once
+// The Control Cluster Method (the paper; DESIGN.md section 3). Cluster vertices are moved by
+// their group's deformer (LBS, a PSD-style sample restricted to the group, or the procedural
+// bulge); free vertices are placed on cardinal splines through the cluster vertices of their
+// chains, plus a detail offset carried by the rotation of their blended DQS transform.
+//
+// Binding (once): per chain segment its four knot indices; per free vertex and chain the
+// nearest parameter u on the bind spline, stored as its four Hermite basis weights, and the
+// offset v0 - C_bind(u). A frame: one pass over the cluster vertices, one over the chain
+// segments (a few per chain) and one over the free vertices. Knot parameters t are
+// recomputed every frame from the deformed knots (the paper's intent: with chord length the
+// parameterisation follows the deformed shape); u stays fixed, which is what lets the basis
+// weights be precomputed.
+#include <array>
+#include <ccm/kernel/cardinal_spline.hpp>
+#include <ccm/kernel/deformer.hpp>
+#include <ccm/kernel/pose_space_samples.hpp>
+#include <ccm/kernel/procedural_bulge.hpp>
+#include <ccm/kernel/shape_sample.hpp>
+#include <cstdint>
+#include <vector>
+
+namespace ccm {
+
+struct CcmParams {
+  double alpha = 1.0;                   // 1 chord length (paper), 0.5 centripetal, 0 uniform
+  double tension = -0.5;                // q in [-1, 1]
+  double bulge_amplitude = 0.15;        // in units of Rig::limb_radius at full flexion
+  double bulge_full_angle_deg = 120.0;  // angle at which the bulge reaches full amplitude
+  // Pose-space Gaussian width of the sample clusters' RBF. Wider than PSD's default because
+  // the paper's elbow has a single sample (90 degrees): 90 degrees keeps its correction
+  // through full flexion instead of fading past the sample.
+  double sample_rbf_width_deg = 90.0;
+};
+
+class ControlClusterMethod final : public Deformer {
+ public:
+  // Keeps a reference to `rig`. `cluster_samples` are whole-mesh shapes of which only the
+  // kSample vertices are read. Throws InputError for bad parameters, a rig without a CCM
+  // layout, or bad samples. Degenerate layouts (coincident knots, a free vertex with no knot
+  // on one side of it or on no chain, sample clusters without samples) bind with a defined
+  // fallback and a counted warning.
+  ControlClusterMethod(const Rig& rig, const CcmParams& params,
+                       std::vector<ShapeSample> cluster_samples);
+  std::string_view name() const override { return "ccm"; }
+  void deform(const Pose& pose, std::span<Vec3> out) const override;
+  double bytes_per_vertex() const override;
+
+  // Vertices a user must sculpt: the size of the sample clusters.
+  std::size_t sample_vertices() const { return sample_cluster_size_; }
+  // Free vertices placed on splines (excludes those that fell back to LBS).
+  std::size_t spline_vertices() const { return free_vertices_.size(); }
+  std::size_t segment_count() const { return segments_.size(); }
+  const CcmParams& params() const { return params_; }
+
+ private:
+  // A chain segment: knots[1] -> knots[2] with outer knots[0], knots[3]. A missing outer knot
+  // is the phantom 2 P_end - P_neighbour (flags kPhantomBefore / kPhantomAfter).
+  struct ChainSegment {
+    std::array<std::uint32_t, 4> knots{};
+    std::uint32_t phantom = 0;
+  };
+  static constexpr std::uint32_t kPhantomBefore = 1, kPhantomAfter = 2;
+  // One free vertex on one chain.
+  struct FreeBinding {
+    std::uint32_t segment = 0;
+    HermiteBasis basis;
+    Vec3 offset = Vec3::Zero();  // in the bind frame; rotated by the vertex's DQS rotation
+  };
+
+  std::array<Vec3, 4> segment_knots(const ChainSegment& s, std::span<const Vec3> p) const;
+  void bind_free_vertices();
+
+  const Rig& rig_;
+  CcmParams params_;
+  std::size_t sample_cluster_size_ = 0;
+
+  std::vector<std::uint32_t> lbs_vertices_;  // LBS clusters and every fallback
+  PoseSpaceSamples sample_cluster_;          // displaced sample-cluster vertices
+
+  std::vector<std::uint32_t> procedural_vertices_;
+  std::vector<Vec3> procedural_normals_;  // bind normals
+  std::vector<double> procedural_weights_;
+  ProceduralBulge bulge_;
+  int bulge_joint_ = -1;
+
+  std::vector<ChainSegment> segments_;
+  std::vector<std::uint32_t> free_vertices_;
+  std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
+  std::vector<FreeBinding> bindings_;
+  std::vector<std::uint8_t> needs_frame_;  // per free vertex: any offset non-zero
+};
+
+}  // namespace ccm

@@ -1,0 +1,315 @@
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <ccm/kernel/ccm.hpp>
+#include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/lbs.hpp>
+#include <ccm/kernel/vertex_normals.hpp>
+#include <cmath>
+
+namespace ccm {
+namespace {
+
+constexpr std::size_t kGrain = 2048;
+
+const Rig& checked_rig(const Rig& rig) {
+  validate_rig(rig);
+  if (rig.layout.kind.size() != rig.bind_mesh.vertex_count())
+    throw InputError(
+        fmt::format("ccm: rig '{}' has no CCM layout ({} vertex kinds for {} vertices)", rig.name,
+                    rig.layout.kind.size(), rig.bind_mesh.vertex_count()));
+  return rig;
+}
+
+const CcmParams& checked_params(const CcmParams& p) {
+  if (!(p.alpha >= 0.0 && p.alpha <= 1.0))
+    throw InputError(fmt::format("ccm: alpha {} must be in [0, 1]", p.alpha));
+  if (!(p.tension >= -1.0 && p.tension <= 1.0))
+    throw InputError(fmt::format("ccm: tension {} must be in [-1, 1]", p.tension));
+  if (!std::isfinite(p.bulge_amplitude))
+    throw InputError(fmt::format("ccm: bulge_amplitude {} must be finite", p.bulge_amplitude));
+  if (!(p.bulge_full_angle_deg > 0.0) || !std::isfinite(p.bulge_full_angle_deg))
+    throw InputError(
+        fmt::format("ccm: bulge_full_angle_deg {} must be positive", p.bulge_full_angle_deg));
+  if (!(p.sample_rbf_width_deg > 0.0) || !std::isfinite(p.sample_rbf_width_deg))
+    throw InputError(
+        fmt::format("ccm: sample_rbf_width_deg {} must be positive", p.sample_rbf_width_deg));
+  return p;
+}
+
+std::vector<std::uint32_t> vertices_of_kind(const CcmLayout& layout, ClusterKind k) {
+  std::vector<std::uint32_t> out;
+  for (std::size_t v = 0; v < layout.kind.size(); ++v)
+    if (layout.kind[v] == k) out.push_back(static_cast<std::uint32_t>(v));
+  return out;
+}
+
+// Rotates `p` by the unit quaternion (w, x, y, z).
+Vec3 rotate(const Eigen::Vector4d& q, const Vec3& p) {
+  const Vec3 r = q.tail<3>();
+  return p + 2.0 * r.cross(r.cross(p) + q[0] * p);
+}
+
+double influence_row_bytes(const SkinWeights& w, std::uint32_t v) {
+  return sizeof(std::uint32_t) + static_cast<double>(w.of(v).size() * sizeof(Influence));
+}
+
+}  // namespace
+
+ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& params,
+                                           std::vector<ShapeSample> cluster_samples)
+    : rig_(checked_rig(rig)), params_(checked_params(params)) {
+  const CcmLayout& layout = rig.layout;
+
+  // Sample clusters: PSD restricted to their vertices. An undisplaced sample vertex is
+  // exactly an LBS vertex (eq. 4 with d = 0).
+  const std::vector<std::uint32_t> sample_candidates =
+      vertices_of_kind(layout, ClusterKind::kSample);
+  sample_cluster_size_ = sample_candidates.size();
+  if (!sample_candidates.empty() && cluster_samples.empty())
+    warnings_.add("ccm_sample_cluster_without_samples",
+                  fmt::format("rig '{}': {} sample-cluster vertices but no sample; they use LBS",
+                              rig.name, sample_candidates.size()));
+  if (!cluster_samples.empty())
+    sample_cluster_ =
+        PoseSpaceSamples(rig, sample_candidates, cluster_samples,
+                         params_.sample_rbf_width_deg * M_PI / 180.0, "ccm_sample", warnings_);
+  {
+    const auto& displaced = sample_cluster_.vertices();
+    for (const std::uint32_t v : sample_candidates)
+      if (!std::binary_search(displaced.begin(), displaced.end(), v)) lbs_vertices_.push_back(v);
+  }
+
+  // Procedural cluster: the bulge driven by one joint.
+  const std::vector<std::uint32_t> procedural = vertices_of_kind(layout, ClusterKind::kProcedural);
+  if (!procedural.empty()) {
+    if (layout.procedural_joint < 0) {
+      warnings_.add(
+          "ccm_procedural_without_joint",
+          fmt::format("rig '{}': {} procedural vertices but no driving joint; they use LBS",
+                      rig.name, procedural.size()));
+      lbs_vertices_.insert(lbs_vertices_.end(), procedural.begin(), procedural.end());
+    } else {
+      bulge_joint_ = layout.procedural_joint;
+      bulge_.amplitude = params_.bulge_amplitude * rig.limb_radius;
+      bulge_.full_angle_rad = params_.bulge_full_angle_deg * M_PI / 180.0;
+      const std::vector<Vec3> normals = vertex_normals(rig.bind_mesh);
+      procedural_vertices_ = procedural;
+      for (const std::uint32_t v : procedural) {
+        procedural_normals_.push_back(normals[v]);
+        procedural_weights_.push_back(layout.procedural_weight.empty()
+                                          ? 1.0
+                                          : std::clamp(layout.procedural_weight[v], 0.0, 1.0));
+      }
+    }
+  }
+
+  const std::vector<std::uint32_t> lbs = vertices_of_kind(layout, ClusterKind::kLbs);
+  lbs_vertices_.insert(lbs_vertices_.end(), lbs.begin(), lbs.end());
+  bind_free_vertices();
+  std::sort(lbs_vertices_.begin(), lbs_vertices_.end());
+}
+
+std::array<Vec3, 4> ControlClusterMethod::segment_knots(const ChainSegment& s,
+                                                        std::span<const Vec3> p) const {
+  std::array<Vec3, 4> k{p[s.knots[0]], p[s.knots[1]], p[s.knots[2]], p[s.knots[3]]};
+  if (s.phantom & kPhantomBefore) k[0] = phantom_knot(k[1], k[2]);
+  if (s.phantom & kPhantomAfter) k[3] = phantom_knot(k[2], k[1]);
+  return k;
+}
+
+void ControlClusterMethod::bind_free_vertices() {
+  const Rig& rig = rig_;
+  const CcmLayout& layout = rig.layout;
+  const std::vector<Vec3>& bind = rig.bind_mesh.positions;
+  const std::size_t n = bind.size();
+  const double tiny = 1e-12 * rig.limb_radius;
+
+  std::vector<std::pair<std::uint32_t, FreeBinding>> pairs;
+  std::vector<bool> on_chain(n, false);
+  for (std::size_t c = 0; c < layout.chains.size(); ++c) {
+    const std::vector<std::uint32_t>& chain = layout.chains[c].vertices;
+    std::vector<std::size_t> knot_at;  // positions in the chain of its cluster vertices
+    for (std::size_t i = 0; i < chain.size(); ++i)
+      if (layout.kind[chain[i]] != ClusterKind::kFree) knot_at.push_back(i);
+
+    // Segments between consecutive knots, with outer knots or phantoms.
+    const std::size_t first_segment = segments_.size();
+    std::vector<HermiteSegment> bind_segments;
+    for (std::size_t s = 0; s + 1 < knot_at.size(); ++s) {
+      ChainSegment seg;
+      seg.knots[1] = chain[knot_at[s]];
+      seg.knots[2] = chain[knot_at[s + 1]];
+      seg.knots[0] = s > 0 ? chain[knot_at[s - 1]] : seg.knots[1];
+      seg.knots[3] = s + 2 < knot_at.size() ? chain[knot_at[s + 2]] : seg.knots[2];
+      if (s == 0) seg.phantom |= kPhantomBefore;
+      if (s + 2 >= knot_at.size()) seg.phantom |= kPhantomAfter;
+      if ((bind[seg.knots[1]] - bind[seg.knots[2]]).norm() <= tiny)
+        warnings_.add("ccm_coincident_knots",
+                      fmt::format("chain {}: knots {} and {} coincide in the bind pose", c,
+                                  seg.knots[1], seg.knots[2]));
+      segments_.push_back(seg);
+      bind_segments.push_back(
+          cardinal_segment(segment_knots(seg, bind), params_.alpha, params_.tension));
+    }
+
+    std::size_t s = 0;  // the segment whose end knot is the next knot ahead
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      const std::uint32_t v = chain[i];
+      if (layout.kind[v] != ClusterKind::kFree) continue;
+      on_chain[v] = true;
+      while (s < knot_at.size() && knot_at[s] < i) ++s;
+      // Knot s is the first one after i; a free vertex needs one before it too.
+      if (s == 0 || s >= knot_at.size()) {
+        warnings_.add("ccm_free_vertex_without_knot",
+                      fmt::format("chain {}: free vertex {} has no knot on one side", c, v));
+        continue;
+      }
+      const HermiteSegment& segment = bind_segments[s - 1];
+      FreeBinding b;
+      b.segment = static_cast<std::uint32_t>(first_segment + s - 1);
+      const double u = nearest_parameter(segment, bind[v]);
+      b.basis = HermiteBasis::at(u);
+      b.offset = bind[v] - segment.position(b.basis);
+      // Exactly zero below round-off, so vertices on their chain skip the frame rotation.
+      if (b.offset.norm() <= tiny) b.offset.setZero();
+      pairs.emplace_back(v, b);
+    }
+  }
+
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<bool> bound(n, false);
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const std::uint32_t v = pairs[i].first;
+    if (i == 0 || pairs[i - 1].first != v) {
+      free_vertices_.push_back(v);
+      binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
+      needs_frame_.push_back(0);
+      bound[v] = true;
+    }
+    if (!pairs[i].second.offset.isZero(0.0)) needs_frame_.back() = 1;
+    bindings_.push_back(pairs[i].second);
+  }
+  binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
+
+  for (std::size_t v = 0; v < n; ++v) {
+    if (layout.kind[v] != ClusterKind::kFree || bound[v]) continue;
+    warnings_.add(
+        "ccm_free_vertex_lbs_fallback",
+        fmt::format("free vertex {} is {}; it uses LBS", v,
+                    on_chain[v] ? "on no chain segment with knots on both sides" : "on no chain"));
+    lbs_vertices_.push_back(static_cast<std::uint32_t>(v));
+  }
+}
+
+void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
+  const std::size_t n = rig_.bind_mesh.vertex_count();
+  if (out.size() != n)
+    throw InputError(fmt::format("ccm: output has {} positions, mesh has {}", out.size(), n));
+  const std::vector<Mat34> skinning = rig_.skeleton.skinning_matrices(pose);
+  const Vec3* bind = rig_.bind_mesh.positions.data();
+  const SkinWeights& weights = rig_.weights;
+  const auto lbs_matrix = [&](std::uint32_t v) {
+    return LinearBlendSkinning::blended_matrix(weights.of(v), skinning);
+  };
+
+  // Pass 1: cluster vertices, each by its group's deformer.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lbs_vertices_.size(), kGrain),
+                    [&](const auto& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                        const std::uint32_t v = lbs_vertices_[i];
+                        const Mat34 m = lbs_matrix(v);
+                        out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+                      }
+                    });
+  const auto& sampled = sample_cluster_.vertices();
+  if (!sampled.empty()) {
+    const std::vector<double> blend = sample_cluster_.blend_weights(pose);
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain), [&](const auto& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const std::uint32_t v = sampled[i];
+            const Mat34 m = lbs_matrix(v);
+            out[v] =
+                m.leftCols<3>() * (bind[v] + sample_cluster_.displacement(i, blend)) + m.col(3);
+          }
+        });
+  }
+  if (!procedural_vertices_.empty()) {
+    const double push = bulge_.push(joint_bend_angle(rig_.joints[bulge_joint_], skinning));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain),
+                      [&](const auto& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          const std::uint32_t v = procedural_vertices_[i];
+                          const Mat34 m = lbs_matrix(v);
+                          out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
+                                   (push * procedural_weights_[i]) *
+                                       deformed_normal(m, procedural_normals_[i]);
+                        }
+                      });
+  }
+
+  // Pass 2: the chain segments through the deformed knots (t recomputed from them).
+  std::vector<HermiteSegment> segments(segments_.size());
+  const std::span<const Vec3> knots(out.data(), out.size());
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, segments_.size(), kGrain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+          segments[i] =
+              cardinal_segment(segment_knots(segments_[i], knots), params_.alpha, params_.tension);
+      });
+
+  // Pass 3: free vertices, averaged over their chains.
+  const bool any_frame =
+      std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
+  const std::vector<DualQuaternion> bone_dqs =
+      any_frame ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
+                : std::vector<DualQuaternion>{};
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, free_vertices_.size(), kGrain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const std::uint32_t v = free_vertices_[i];
+          const std::uint32_t first = binding_offsets_[i], last = binding_offsets_[i + 1];
+          Eigen::Vector4d frame(1.0, 0.0, 0.0, 0.0);
+          if (needs_frame_[i])
+            frame = DualQuaternionSkinning::blended(weights.of(v), bone_dqs).real;
+          Vec3 sum = Vec3::Zero();
+          for (std::uint32_t b = first; b != last; ++b) {
+            const FreeBinding& fb = bindings_[b];
+            sum += segments[fb.segment].position(fb.basis);
+            if (needs_frame_[i]) sum += rotate(frame, fb.offset);
+          }
+          out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
+        }
+      });
+}
+
+double ControlClusterMethod::bytes_per_vertex() const {
+  const SkinWeights& w = rig_.weights;
+  double total = static_cast<double>(rig_.bind_mesh.vertex_count() * sizeof(Vec3));  // output
+  const auto cluster = [&](std::uint32_t v) {
+    return sizeof(std::uint32_t) + sizeof(Vec3) + influence_row_bytes(w, v);
+  };
+  for (const std::uint32_t v : lbs_vertices_) total += cluster(v);
+  for (const std::uint32_t v : sample_cluster_.vertices())
+    total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
+  for (const std::uint32_t v : procedural_vertices_)
+    total += cluster(v) + sizeof(Vec3) + sizeof(double);
+  // A segment reads its indices and four knots, writes its Hermite form once and is read by
+  // its free vertices (counted once: it stays in cache).
+  total += static_cast<double>(
+      segments_.size() * (sizeof(ChainSegment) + 4 * sizeof(Vec3) + 2 * sizeof(HermiteSegment)));
+  for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
+    total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
+    total +=
+        static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) * sizeof(FreeBinding));
+    if (needs_frame_[i]) total += influence_row_bytes(w, free_vertices_[i]);
+  }
+  return total / static_cast<double>(rig_.bind_mesh.vertex_count());
+}
+
+}  // namespace ccm

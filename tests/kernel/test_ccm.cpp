@@ -1,0 +1,238 @@
+// The Control Cluster Method: cluster groups, free vertices on cardinal splines.
+//
+// The elbow sample of the paper comes from an ARAP reference shape made in validators/
+// (CGAL), which kernel tests cannot link. As a deterministic stand-in the sample here is the
+// DQS deformation at 90 degrees (it keeps the inner elbow from collapsing, as a sculpt would).
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/ccm.hpp>
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/lbs.hpp>
+#include <ccm/kernel/mesh_topology.hpp>
+#include <ccm/kernel/psd.hpp>
+#include <ccm/kernel/vertex_normals.hpp>
+#include <cmath>
+
+namespace ccm {
+namespace {
+
+Pose bend(const Rig& rig, double deg, int bone = 1) {
+  Pose p = Pose::identity(rig.skeleton.bone_count());
+  p.local[bone] = Affine(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()));
+  return p;
+}
+
+std::vector<Vec3> run(const Deformer& d, const Rig& rig, const Pose& pose) {
+  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
+  d.deform(pose, out);
+  return out;
+}
+
+std::vector<ShapeSample> elbow_sample(const Rig& rig) {
+  const DualQuaternionSkinning dqs(rig);
+  return {{bend(rig, 90), run(dqs, rig, bend(rig, 90))}};
+}
+
+double max_distance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
+  return d;
+}
+
+bool all_finite(const std::vector<Vec3>& p) {
+  for (const Vec3& x : p)
+    if (!x.allFinite()) return false;
+  return true;
+}
+
+CylinderParams small_cylinder() {
+  CylinderParams p;
+  p.rings = 24;
+  p.segments = 16;
+  return p;
+}
+
+TEST(Ccm, ReproducesTheBindPoseOnTheDefaultCylinderAndArm) {
+  for (const Scene& scene : {make_cylinder_scene(), make_arm_scene()}) {
+    const Rig& rig = scene.rig;
+    const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
+    EXPECT_EQ(ccm.name(), "ccm");
+    EXPECT_GT(ccm.spline_vertices(), 0u) << scene.name;
+    EXPECT_EQ(ccm.warnings().total(), 0u) << scene.name;
+    const auto out = run(ccm, rig, Pose::identity(rig.skeleton.bone_count()));
+    EXPECT_LT(max_distance(out, rig.bind_mesh.positions), 1e-6) << scene.name;
+  }
+}
+
+TEST(Ccm, SampleVerticesAreTheSampleCluster) {
+  const Scene scene = make_cylinder_scene();
+  const ControlClusterMethod ccm(scene.rig, {}, elbow_sample(scene.rig));
+  EXPECT_EQ(ccm.sample_vertices(), 4u);
+  EXPECT_EQ(ccm.sample_vertices(), scene.rig.layout.count(ClusterKind::kSample));
+}
+
+TEST(Ccm, ClusterVerticesSitWhereTheirGroupsDeformerPutsThem) {
+  const Scene scene = make_cylinder_scene(small_cylinder());
+  const Rig& rig = scene.rig;
+  CcmParams params;
+  const auto samples = elbow_sample(rig);
+  const ControlClusterMethod ccm(rig, params, samples);
+  const LinearBlendSkinning lbs(rig);
+  const PoseSpaceDeformation psd(rig, samples, PsdParams{params.sample_rbf_width_deg});
+  const std::vector<Vec3> normals = vertex_normals(rig.bind_mesh);
+  for (const double deg : {30.0, 60.0, 90.0, 140.0}) {
+    const Pose pose = bend(rig, deg);
+    const auto c = run(ccm, rig, pose), l = run(lbs, rig, pose), p = run(psd, rig, pose);
+    const double s = std::clamp(deg / params.bulge_full_angle_deg, 0.0, 1.0);
+    const double push = params.bulge_amplitude * rig.limb_radius * s * s * (3.0 - 2.0 * s);
+    std::size_t procedural = 0;
+    for (std::size_t v = 0; v < c.size(); ++v) switch (rig.layout.kind[v]) {
+        case ClusterKind::kLbs:
+          EXPECT_EQ(c[v], l[v]) << "LBS vertex " << v;
+          break;
+        case ClusterKind::kSample:
+          // The sample cluster is PSD restricted to its vertices.
+          EXPECT_LT((c[v] - p[v]).norm(), 1e-12) << "sample vertex " << v;
+          if (deg == 90.0) {
+            EXPECT_LT((c[v] - samples[0].positions[v]).norm(), 1e-9);
+          }
+          break;
+        case ClusterKind::kProcedural: {
+          // The biceps lies on the upper bone, which does not move: the bulge is along the
+          // bind normal, by amplitude * profile * smoothstep(angle / full angle).
+          const Vec3 expected = l[v] + push * rig.layout.procedural_weight[v] * normals[v];
+          EXPECT_LT((c[v] - expected).norm(), 1e-12) << "procedural vertex " << v;
+          ++procedural;
+          break;
+        }
+        case ClusterKind::kFree:
+          break;
+      }
+    EXPECT_GT(procedural, 0u);
+  }
+}
+
+TEST(Ccm, RigidMotionOfTheRootIsRigidMotionOfTheMesh) {
+  for (const Scene& scene : {make_cylinder_scene(small_cylinder()), make_arm_scene()}) {
+    const Rig& rig = scene.rig;
+    const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
+    const Affine motion = Eigen::Translation3d(0.3, -1.2, 2.0) *
+                          Eigen::AngleAxisd(1.1, Vec3(0.2, 1.0, -0.4).normalized());
+    for (const double deg : {0.0, 50.0, 120.0}) {
+      Pose pose = bend(rig, deg);
+      const auto before = run(ccm, rig, pose);
+      pose.local[0] = motion * pose.local[0];
+      const auto after = run(ccm, rig, pose);
+      double worst = 0.0;
+      for (std::size_t v = 0; v < before.size(); ++v)
+        worst = std::max(worst, (motion * before[v] - after[v]).norm());
+      EXPECT_LT(worst, 1e-6) << scene.name << " at " << deg;
+    }
+  }
+}
+
+TEST(Ccm, CoincidentKnotsAndOneSidedChainsGiveFiniteCountedResults) {
+  Scene scene = make_cylinder_scene(small_cylinder());
+  Rig& rig = scene.rig;
+  // Chain 0: make its first two interior knots coincide.
+  const auto& chain0 = rig.layout.chains[0].vertices;
+  std::vector<std::uint32_t> knots;
+  for (const auto v : chain0)
+    if (rig.layout.kind[v] != ClusterKind::kFree) knots.push_back(v);
+  ASSERT_GE(knots.size(), 3u);
+  rig.bind_mesh.positions[knots[2]] = rig.bind_mesh.positions[knots[1]];
+  // Chain 1: its first ring vertex becomes free, so the free run after it has no knot before.
+  rig.layout.kind[rig.layout.chains[1].vertices[0]] = ClusterKind::kFree;
+  for (const double alpha : {0.0, 0.5, 1.0}) {
+    CcmParams params;
+    params.alpha = alpha;
+    const ControlClusterMethod ccm(rig, params, elbow_sample(rig));
+    EXPECT_GT(ccm.warnings().count("ccm_coincident_knots"), 0u);
+    EXPECT_GT(ccm.warnings().count("ccm_free_vertex_without_knot"), 0u);
+    EXPECT_GT(ccm.warnings().count("ccm_free_vertex_lbs_fallback"), 0u);
+    for (const double deg : {0.0, 45.0, 90.0, 179.0, 180.0})
+      EXPECT_TRUE(all_finite(run(ccm, rig, bend(rig, deg)))) << alpha << " " << deg;
+  }
+}
+
+double volume_ratio(const Deformer& d, const Rig& rig, double deg) {
+  Mesh m = rig.bind_mesh;
+  m.positions = run(d, rig, bend(rig, deg));
+  return signed_volume(m) / signed_volume(rig.bind_mesh);
+}
+
+// The default cylinder's layout has no knot inside its 16-ring blend zone except the four
+// sample vertices, so 46 of its 48 chains span the whole elbow with one segment, whose eq. 1
+// tangents point across the corner: the spline cuts it and CCM loses more volume than LBS
+// (0.881 vs 0.967 at 90 degrees). This test pins that fact, so a change of layout or of the
+// spline that alters it is noticed and the README's numbers get updated.
+TEST(Ccm, OnTheDefaultLayoutTheSplineCutsTheElbowCorner) {
+  const Scene scene = make_cylinder_scene();
+  const Rig& rig = scene.rig;
+  const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
+  const LinearBlendSkinning lbs(rig);
+  for (const double deg : {90.0, 120.0})
+    EXPECT_LT(volume_ratio(ccm, rig, deg), volume_ratio(lbs, rig, deg)) << deg;
+}
+
+// With LBS knot rings continuing through the blend zone at the generator's stride (the
+// paper's Fig. 1, where LBS rings run along the whole cylinder), the splines round the
+// collapsed LBS rings outwards and CCM keeps volume better than LBS.
+TEST(Ccm, KeepsVolumeBetterThanLbsWithKnotRingsThroughTheElbow) {
+  Scene scene = make_cylinder_scene();
+  Rig& rig = scene.rig;
+  const CylinderParams defaults;
+  for (int i = 0; i < defaults.rings; i += defaults.lbs_ring_stride)
+    for (int j = 0; j < defaults.segments; ++j) {
+      ClusterKind& kind = rig.layout.kind[static_cast<std::size_t>(i * defaults.segments + j)];
+      if (kind == ClusterKind::kFree) kind = ClusterKind::kLbs;
+    }
+  const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
+  const LinearBlendSkinning lbs(rig);
+  for (const double deg : {90.0, 120.0}) {
+    const double c = volume_ratio(ccm, rig, deg), l = volume_ratio(lbs, rig, deg);
+    EXPECT_LT(std::abs(c - 1.0), std::abs(l - 1.0)) << deg << ": ccm " << c << " lbs " << l;
+  }
+}
+
+TEST(Ccm, SameNumbersWhateverTheThreadCount) {
+  const Scene scene = make_arm_scene();
+  const Rig& rig = scene.rig;
+  const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
+  const Pose pose = bend(rig, 110);
+  std::vector<Vec3> serial;
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    serial = run(ccm, rig, pose);
+  }
+  const auto parallel = run(ccm, rig, pose);
+  for (std::size_t v = 0; v < serial.size(); ++v) ASSERT_EQ(serial[v], parallel[v]) << v;
+}
+
+TEST(Ccm, WithoutSamplesTheSampleClusterFallsBackToLbsWithAWarning) {
+  const Scene scene = make_cylinder_scene(small_cylinder());
+  const ControlClusterMethod ccm(scene.rig, {}, {});
+  EXPECT_EQ(ccm.warnings().count("ccm_sample_cluster_without_samples"), 1u);
+  EXPECT_TRUE(all_finite(run(ccm, scene.rig, bend(scene.rig, 100))));
+}
+
+TEST(Ccm, RejectsBadParametersAndRigsWithoutLayout) {
+  Scene scene = make_cylinder_scene(small_cylinder());
+  for (const auto& mutate : std::vector<void (*)(CcmParams&)>{
+           [](CcmParams& p) { p.alpha = 2.0; }, [](CcmParams& p) { p.tension = 1.5; },
+           [](CcmParams& p) { p.bulge_full_angle_deg = 0.0; },
+           [](CcmParams& p) { p.bulge_amplitude = NAN; }}) {
+    CcmParams p;
+    mutate(p);
+    EXPECT_THROW(ControlClusterMethod(scene.rig, p, {}), InputError);
+  }
+  scene.rig.layout = CcmLayout{};
+  EXPECT_THROW(ControlClusterMethod(scene.rig, {}, {}), InputError);
+}
+
+}  // namespace
+}  // namespace ccm
