@@ -49,10 +49,14 @@ class ChainBuilder {
     std::vector<std::uint32_t> core = core_between_bone_regions(v);
     if (core.empty()) core = core_by_walking(v);
     if (core.size() < 3) return {};
+    double core_length = 0.0;
+    for (std::size_t k = 1; k < core.size(); ++k)
+      core_length += (mesh_.positions[core[k]] - mesh_.positions[core[k - 1]]).norm();
+    const double reach = options_.outer_knot_reach * core_length;
     std::vector<std::uint32_t> chain;
-    if (const auto outer = outer_knot(core[1], core[0], core)) chain.push_back(*outer);
+    if (const auto outer = outer_knot(core[1], core[0], core, reach)) chain.push_back(*outer);
     chain.insert(chain.end(), core.begin(), core.end());
-    if (const auto outer = outer_knot(core[core.size() - 2], core.back(), chain))
+    if (const auto outer = outer_knot(core[core.size() - 2], core.back(), chain, reach))
       chain.push_back(*outer);
     return chain;
   }
@@ -74,11 +78,16 @@ class ChainBuilder {
     return core;
   }
 
-  // For a vertex with one bone (or whose bone regions do not bracket it): the nearest
-  // cluster vertex of any kind, then a straight walk away from it to the next one.
+  // For a vertex with one bone (or whose bone regions do not bracket it): the nearest LBS
+  // cluster vertex of its dominant bone (else the nearest cluster vertex of any kind), then a
+  // straight walk away from it to the next cluster vertex. Preferring the bone's own region
+  // keeps the chain running along the limb rather than round it to a nearby sample or bulge
+  // cluster.
   std::vector<std::uint32_t> core_by_walking(std::uint32_t v) {
-    if (!any_cluster_.reached(v)) return {};
-    std::vector<std::uint32_t> to_a = any_cluster_.path_to_source(v);  // v ... A
+    const GeodesicField* own = field_of(weights_.dominant(v).bone);
+    const GeodesicField& field = own && own->reached(v) ? *own : any_cluster_;
+    if (!field.reached(v)) return {};
+    std::vector<std::uint32_t> to_a = field.path_to_source(v);  // v ... A
     if (to_a.size() < 2) return {};
     const Vec3 away = mesh_.positions[v] - mesh_.positions[to_a[1]];
     std::vector<std::uint32_t> walked = walk(v, away, to_a);  // after v ... B
@@ -91,9 +100,11 @@ class ChainBuilder {
 
   // The next cluster vertex beyond `end`, walking on from `before` -> `end`.
   std::optional<std::uint32_t> outer_knot(std::uint32_t before, std::uint32_t end,
-                                          const std::vector<std::uint32_t>& avoid) {
+                                          const std::vector<std::uint32_t>& avoid, double reach) {
     const Vec3 direction = mesh_.positions[end] - mesh_.positions[before];
-    const std::vector<std::uint32_t> walked = walk(end, direction, avoid);
+    std::vector<std::uint32_t> walked = walk(end, direction, avoid, reach);
+    // Too short a limb for the reach: the next cluster vertex is still better than a phantom.
+    if (walked.empty() && reach > 0.0) walked = walk(end, direction, avoid, 0.0);
     if (walked.empty()) return std::nullopt;
     return walked.back();
   }
@@ -102,7 +113,9 @@ class ChainBuilder {
   // degrees) until it reaches a cluster vertex; the vertices stepped on, ending with that
   // cluster vertex. Empty when the walk turns back, dead-ends or runs too long.
   std::vector<std::uint32_t> walk(std::uint32_t start, Vec3 direction,
-                                  const std::vector<std::uint32_t>& avoid) const {
+                                  const std::vector<std::uint32_t>& avoid,
+                                  double min_distance = 0.0) const {
+    double walked = 0.0;
     std::vector<std::uint32_t> path;
     if (direction.norm() <= 0.0) return path;
     direction.normalize();
@@ -120,10 +133,11 @@ class ChainBuilder {
         if (c > best_cos) best_cos = c, best = e.vertex;
       }
       if (!best) return {};
+      walked += (mesh_.positions[*best] - mesh_.positions[at]).norm();
       direction = (mesh_.positions[*best] - mesh_.positions[at]).normalized();
       at = *best;
       path.push_back(at);
-      if (is_cluster(layout_.kind[at])) return path;
+      if (is_cluster(layout_.kind[at]) && walked >= min_distance) return path;
     }
     return {};
   }

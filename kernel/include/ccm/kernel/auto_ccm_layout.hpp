@@ -32,6 +32,10 @@ struct AutoLayoutOptions {
   // the rule off, so that only user groups are clusters.
   double dominance_threshold = 0.95;
   std::vector<UserClusterGroup> groups;
+  // The outer knot beyond each end of a chain is the first cluster vertex met at least this
+  // many times the chain's knot-to-knot length beyond the end (0: the very next cluster
+  // vertex, as DESIGN.md words it). Farther outer knots turn the end tangents along the limb.
+  double outer_knot_reach = 0.0;
   // A walk for an outer knot or a missing side stops after this many edges.
   int max_walk_edges = 256;
 };
