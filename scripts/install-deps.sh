@@ -15,7 +15,8 @@ build_pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
 )
-test_pkgs=(chromium)
+# assimp-testmodels: real skinned files (X, Collada, glTF 2.0, MD5, ...) for trying `--rig`.
+test_pkgs=(chromium assimp-testmodels)
 bench_pkgs=(libbenchmark-tools python3-scipy)
 
 case "$profile" in
