@@ -1,4 +1,5 @@
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <ccm/kernel/errors.hpp>
@@ -51,21 +52,24 @@ Image read_image(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw InputError(fmt::format("{}: no such image file", path.string()));
-  OIIO::ImageBuf buffer(path.string());
-  if (!buffer.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-    throw InputError(fmt::format("{}: cannot read image: {}", path.string(), buffer.geterror()));
-  const OIIO::ImageSpec& spec = buffer.spec();
+  // ImageInput directly, not ImageBuf: ImageBuf reads through OpenImageIO's shared image
+  // cache, which would hand back a stale picture after a file is replaced (a new baseline).
+  auto input = OIIO::ImageInput::open(path.string());
+  if (!input)
+    throw InputError(fmt::format("{}: cannot read image: {}", path.string(), OIIO::geterror()));
+  const OIIO::ImageSpec spec = input->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
     throw InputError(fmt::format("{}: image has no pixels", path.string()));
+  std::vector<float> values(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  const bool ok = input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, values.data());
+  const std::string error = ok ? std::string() : input->geterror();
+  input->close();
+  if (!ok) throw InputError(fmt::format("{}: cannot read image: {}", path.string(), error));
   Image image(spec.width, spec.height);
-  std::vector<float> row(static_cast<std::size_t>(spec.nchannels));
-  for (int y = 0; y < spec.height; ++y)
-    for (int x = 0; x < spec.width; ++x) {
-      buffer.getpixel(spec.x + x, spec.y + y, row.data(), spec.nchannels);
-      const Rgb colour =
-          spec.nchannels >= 3 ? Rgb{row[0], row[1], row[2]} : Rgb{row[0], row[0], row[0]};
-      image.set(x, y, colour);
-    }
+  for (std::size_t i = 0; i < image.pixel_count(); ++i) {
+    const float* p = values.data() + i * spec.nchannels;
+    for (int c = 0; c < 3; ++c) image.pixels[i * 3 + c] = spec.nchannels >= 3 ? p[c] : p[0];
+  }
   return image;
 }
 

@@ -385,7 +385,7 @@ Image MeshRenderer::render(const Camera& camera, const RenderOptions& options,
             const Vec3f hit_point =
                 Vec3f(packet.ray.org_x[lane], packet.ray.org_y[lane], packet.ray.org_z[lane]) +
                 t * direction;
-            const float epsilon = static_cast<float>(1e-4 * s.bind_diagonal);
+            const float epsilon = static_cast<float>(1e-3 * ao_radius);
             const Vec3f origin = hit_point + geometric * epsilon;
             Vec3f tangent, bitangent;
             basis_around(normal, tangent, bitangent);

@@ -1,0 +1,230 @@
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/lbs.hpp>
+#include <ccm/renderers/mesh_renderer.hpp>
+#include <cmath>
+
+#include "test_meshes.hpp"
+
+namespace ccm::render {
+namespace {
+
+using testing::bounds_of;
+using testing::unit_sphere;
+
+TEST(MeshRenderer, UnitSphereCoversAQuarterPiOfAnImageSpanningItsDiameter) {
+  const Mesh sphere = unit_sphere();
+  MeshRenderer renderer(sphere, "unit sphere");
+  for (View view : {View::kSide, View::kTop, View::kFront}) {
+    const Camera camera = frame_camera(view, bounds_of(sphere), 256, 256, true, 0.0);
+    EXPECT_NEAR(camera.half_height, 1.0, 1e-12);
+    const auto ids = renderer.face_ids(camera, 256, 256);
+    std::size_t covered = 0;
+    for (std::int64_t id : ids) covered += id >= 0 ? 1 : 0;
+    const double fraction = static_cast<double>(covered) / static_cast<double>(ids.size());
+    EXPECT_NEAR(fraction / (M_PI / 4), 1.0, 0.01) << view_name(view);
+
+    // The shaded image agrees: exactly the covered pixels differ from the background.
+    RenderOptions options;
+    options.width = options.height = 256;
+    const Image image = renderer.render(camera, options);
+    std::size_t shaded = 0;
+    for (int y = 0; y < 256; ++y)
+      for (int x = 0; x < 256; ++x) shaded += image.at(x, y) != options.background ? 1 : 0;
+    EXPECT_EQ(shaded, covered) << view_name(view);
+  }
+}
+
+TEST(MeshRenderer, RayAimedAtTheCentreHitsAtDistanceOneFromTwo) {
+  MeshRenderer renderer(unit_sphere(), "unit sphere");
+  for (const Vec3& eye : {Vec3(0, 0, 2), Vec3(2, 0, 0), Vec3(0, -2, 0)}) {
+    const auto hit = renderer.intersect(eye, -eye.normalized());
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_NEAR(hit->distance, 1.0, 1e-5);
+  }
+  // The same through a perspective camera's centre pixel (odd size: a pixel on the axis).
+  const Camera camera =
+      look_at(Vec3(0, 0, 2), Vec3::Zero(), Vec3::UnitY(), 65, 65, false, std::tan(0.5));
+  Vec3 origin, direction;
+  camera.primary_ray(32, 32, origin, direction);
+  const auto hit = renderer.intersect(origin, direction);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->distance, 1.0, 1e-5);
+  EXPECT_FALSE(renderer.intersect(Vec3(0, 0, 2), Vec3(0, 0, 1)).has_value());
+}
+
+Mesh bent_cylinder(const Scene& scene, double angle_deg) {
+  const Animation& bend = scene.animations.front();
+  const Frame* frame = &bend.frames.front();
+  for (const Frame& f : bend.frames)
+    if (std::abs(f.angle_deg - angle_deg) < 1e-9) frame = &f;
+  Mesh mesh = scene.rig.bind_mesh;
+  LinearBlendSkinning lbs(scene.rig);
+  lbs.deform(frame->pose, mesh.positions);
+  return mesh;
+}
+
+RenderOptions all_features(int size) {
+  RenderOptions options;
+  options.width = options.height = size;
+  options.ambient_occlusion = true;
+  options.edges = true;
+  return options;
+}
+
+TEST(MeshRenderer, RefitAfterMovingVerticesEqualsAFreshBuild) {
+  CylinderParams params;
+  params.rings = 16;
+  params.segments = 12;
+  const Scene scene = make_cylinder_scene(params);
+  const Mesh bent = bent_cylinder(scene, 90.0);
+  ASSERT_NE(bent.positions, scene.rig.bind_mesh.positions);
+
+  MeshRenderer refitted(scene.rig.bind_mesh, "cylinder");
+  refitted.update(bent.positions);
+  MeshRenderer fresh(bent, "bent cylinder");
+  EXPECT_TRUE(refitted.bounds().isApprox(fresh.bounds()));
+
+  const Camera camera = frame_camera(View::kSide, fresh.bounds(), 96, 96, false);
+  RenderOptions options = all_features(96);
+  // By default the AO radius follows the first (bind) pose; name it so both renderers agree.
+  options.ao_radius = 0.4;
+  const Image a = refitted.render(camera, options);
+  const Image b = fresh.render(camera, options);
+  int differing = 0;
+  float worst = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    if (a.pixels[i] != b.pixels[i]) {
+      ++differing;
+      worst = std::max(worst, std::abs(a.pixels[i] - b.pixels[i]));
+    }
+  EXPECT_EQ(differing, 0) << "worst " << worst;
+  EXPECT_EQ(refitted.face_ids(camera, 96, 96), fresh.face_ids(camera, 96, 96));
+  // And it really moved: the bind pose looks different from the same camera.
+  MeshRenderer bind(scene.rig.bind_mesh, "cylinder");
+  EXPECT_NE(bind.render(camera, all_features(96)).pixels, a.pixels);
+}
+
+TEST(MeshRenderer, ImagesAreBitIdenticalWithOneAndTwoThreads) {
+  CylinderParams params;
+  params.rings = 16;
+  params.segments = 12;
+  const Scene scene = make_cylinder_scene(params);
+  const Mesh bent = bent_cylinder(scene, 120.0);
+  Overlay overlay;
+  overlay.highlighted_faces = {3, 40};
+  for (std::size_t v = 0; v < bent.vertex_count(); ++v)
+    overlay.vertex_scalar.push_back(bent.positions[v].y());
+  overlay.scalar_min = -1.0;
+  overlay.scalar_max = 1.5;
+  overlay.colormap = "turbo";
+  const auto render_with_threads = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    MeshRenderer renderer(scene.rig.bind_mesh, "cylinder");
+    renderer.update(bent.positions);
+    const Camera camera = frame_camera(View::kThreeQuarter, renderer.bounds(), 80, 64, false);
+    RenderOptions options = all_features(80);
+    options.height = 64;
+    return renderer.render(camera, options, overlay);
+  };
+  const Image one = render_with_threads(1);
+  const Image two = render_with_threads(2);
+  EXPECT_EQ(one.pixels, two.pixels);
+}
+
+TEST(MeshRenderer, PaintedFaceAppearsInTheSignalColourWhereItProjects) {
+  const Mesh sphere = unit_sphere(24, 48);
+  MeshRenderer renderer(sphere, "unit sphere");
+  const Camera camera = frame_camera(View::kSide, bounds_of(sphere), 128, 128, true);
+  RenderOptions options;
+  options.width = options.height = 128;
+  // A face on the visible (+z) side, near but not at the centre of the view.
+  std::uint32_t painted = 0;
+  double best = 1e9;
+  for (std::uint32_t f = 0; f < sphere.triangle_count(); ++f) {
+    const auto& t = sphere.triangles[f];
+    const Vec3 c = (sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]) / 3;
+    const double score = (c - Vec3(0.35, 0.25, 0.9).normalized()).norm();
+    if (score < best) best = score, painted = f;
+  }
+  const auto& t = sphere.triangles[painted];
+  const Vec3 centroid =
+      (sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]) / 3;
+  const auto pixel = camera.project(centroid);
+  ASSERT_TRUE(pixel.has_value());
+  const int px = static_cast<int>(std::lround((*pixel)[0]));
+  const int py = static_cast<int>(std::lround((*pixel)[1]));
+
+  const Image plain = renderer.render(camera, options);
+  Overlay overlay;
+  overlay.highlighted_faces = {painted};
+  const Image marked = renderer.render(camera, options, overlay);
+  EXPECT_EQ(marked.at(px, py), options.signal);
+  EXPECT_NE(plain.at(px, py), options.signal);
+  // Only that face's pixels changed, and they are few.
+  std::size_t changed = 0;
+  for (int y = 0; y < 128; ++y)
+    for (int x = 0; x < 128; ++x)
+      if (marked.at(x, y) != plain.at(x, y)) {
+        ++changed;
+        EXPECT_EQ(marked.at(x, y), options.signal);
+      }
+  EXPECT_GT(changed, 0u);
+  EXPECT_LT(changed, 200u);
+}
+
+TEST(MeshRenderer, HeatMapFollowsTheScalar) {
+  const Mesh sphere = unit_sphere(16, 32);
+  MeshRenderer renderer(sphere, "unit sphere");
+  const Camera camera = frame_camera(View::kSide, bounds_of(sphere), 64, 64, true);
+  RenderOptions options;
+  options.width = options.height = 64;
+  options.colour_bar = false;
+  Overlay overlay;
+  for (const Vec3& p : sphere.positions) overlay.vertex_scalar.push_back(p.x());
+  overlay.scalar_min = -1;
+  overlay.scalar_max = 1;
+  const Image image = renderer.render(camera, options, overlay);
+  // Viridis runs from dark purple to bright yellow: the +x side is greener/yellower.
+  const Rgb left = image.at(14, 32), right = image.at(50, 32);
+  EXPECT_GT(right[1], left[1]);
+  EXPECT_GT(left[2], left[0]);
+}
+
+TEST(MeshRenderer, BadInputGivesClearErrors) {
+  const Mesh sphere = unit_sphere(8, 8);
+  MeshRenderer renderer(sphere, "unit sphere");
+  const Camera camera = frame_camera(View::kSide, bounds_of(sphere), 32, 32, true);
+  RenderOptions zero;
+  zero.width = 0;
+  EXPECT_THROW(renderer.render(camera, zero), std::invalid_argument);
+  EXPECT_THROW(renderer.face_ids(camera, 32, 0), std::invalid_argument);
+  RenderOptions small;
+  small.width = small.height = 32;
+  Overlay wrong_face;
+  wrong_face.highlighted_faces = {static_cast<std::uint32_t>(sphere.triangle_count())};
+  EXPECT_THROW(renderer.render(camera, small, wrong_face), InputError);
+  Overlay wrong_count;
+  wrong_count.vertex_scalar = {1.0, 2.0};
+  EXPECT_THROW(renderer.render(camera, small, wrong_count), InputError);
+  std::vector<Vec3> moved = sphere.positions;
+  moved.pop_back();
+  EXPECT_THROW(renderer.update(moved), MeshError);
+  moved = sphere.positions;
+  moved[3].x() = std::nan("");
+  try {
+    renderer.update(moved);
+    FAIL() << "a NaN position was accepted";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("vertex 3"), std::string::npos) << e.what();
+  }
+  Mesh broken = sphere;
+  broken.triangles[0][1] = 100000;
+  EXPECT_THROW(MeshRenderer(broken, "broken.obj"), MeshError);
+}
+
+}  // namespace
+}  // namespace ccm::render
