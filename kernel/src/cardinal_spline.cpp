@@ -35,7 +35,27 @@ Vec3 cardinal_tangent(const Vec3& before, const Vec3& after, double t_before, do
   return ((1.0 - tension) / dt) * (after - before);
 }
 
-HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, double tension) {
+const char* to_string(TangentRule rule) {
+  switch (rule) {
+    case TangentRule::kPaper:
+      return "paper";
+    case TangentRule::kNonUniform:
+      return "non_uniform";
+  }
+  return "unknown";
+}
+
+Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& after, double t_before,
+                         double t_at, double t_after, double tension) {
+  Vec3 m = Vec3::Zero();
+  if (t_at - t_before > 0.0) m += (at - before) / (t_at - t_before);
+  if (t_after - t_before > 0.0) m -= (after - before) / (t_after - t_before);
+  if (t_after - t_at > 0.0) m += (after - at) / (t_after - t_at);
+  return (1.0 - tension) * m;
+}
+
+HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, double tension,
+                                TangentRule rule) {
   const double t1 = knot_interval(p[0], p[1], alpha);
   const double t2 = t1 + knot_interval(p[1], p[2], alpha);
   const double t3 = t2 + knot_interval(p[2], p[3], alpha);
@@ -43,8 +63,13 @@ HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, doub
   s.span = t2 - t1;
   s.start = p[1];
   s.end = p[2];
-  s.start_tangent = s.span * cardinal_tangent(p[0], p[2], 0.0, t2, tension);
-  s.end_tangent = s.span * cardinal_tangent(p[1], p[3], t1, t3, tension);
+  if (rule == TangentRule::kNonUniform) {
+    s.start_tangent = s.span * non_uniform_tangent(p[0], p[1], p[2], 0.0, t1, t2, tension);
+    s.end_tangent = s.span * non_uniform_tangent(p[1], p[2], p[3], t1, t2, t3, tension);
+  } else {
+    s.start_tangent = s.span * cardinal_tangent(p[0], p[2], 0.0, t2, tension);
+    s.end_tangent = s.span * cardinal_tangent(p[1], p[3], t1, t3, tension);
+  }
   return s;
 }
 
@@ -78,7 +103,8 @@ double nearest_parameter(const HermiteSegment& segment, const Vec3& point) {
   return u;
 }
 
-CardinalSpline::CardinalSpline(std::vector<Vec3> knots, double alpha, double tension)
+CardinalSpline::CardinalSpline(std::vector<Vec3> knots, double alpha, double tension,
+                               TangentRule rule)
     : knots_(std::move(knots)) {
   if (knots_.size() < 2)
     throw std::invalid_argument(
@@ -109,11 +135,15 @@ CardinalSpline::CardinalSpline(std::vector<Vec3> knots, double alpha, double ten
   for (std::size_t k = 0; k < n; ++k) {
     const double tb = k == 0 ? t_before : parameters_[k - 1];
     const double ta = k + 1 == n ? t_after : parameters_[k + 1];
-    tangents_[k] = cardinal_tangent(ext[k], ext[k + 2], tb, ta, tension);
+    tangents_[k] =
+        rule == TangentRule::kNonUniform
+            ? non_uniform_tangent(ext[k], ext[k + 1], ext[k + 2], tb, parameters_[k], ta, tension)
+            : cardinal_tangent(ext[k], ext[k + 2], tb, ta, tension);
   }
   segments_.resize(n - 1);
   for (std::size_t k = 0; k + 1 < n; ++k)
-    segments_[k] = cardinal_segment({ext[k], ext[k + 1], ext[k + 2], ext[k + 3]}, alpha, tension);
+    segments_[k] =
+        cardinal_segment({ext[k], ext[k + 1], ext[k + 2], ext[k + 3]}, alpha, tension, rule);
 }
 
 std::size_t CardinalSpline::locate(double t, double& u) const {

@@ -152,8 +152,8 @@ void ControlClusterMethod::bind_free_vertices() {
                       fmt::format("chain {}: knots {} and {} coincide in the bind pose", c,
                                   seg.knots[1], seg.knots[2]));
       segments_.push_back(seg);
-      bind_segments.push_back(
-          cardinal_segment(segment_knots(seg, bind), params_.alpha, params_.tension));
+      bind_segments.push_back(cardinal_segment(segment_knots(seg, bind), params_.alpha,
+                                               params_.tension, params_.tangent_rule));
     }
 
     std::size_t s = 0;  // the segment whose end knot is the next knot ahead
@@ -259,8 +259,8 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, segments_.size(), kGrain), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i)
-          segments[i] =
-              cardinal_segment(segment_knots(segments_[i], knots), params_.alpha, params_.tension);
+          segments[i] = cardinal_segment(segment_knots(segments_[i], knots), params_.alpha,
+                                         params_.tension, params_.tangent_rule);
       });
 
   // Pass 3: free vertices, averaged over their chains.

@@ -163,6 +163,33 @@ TEST(CardinalSpline, NearestParameterFindsPointsOnAndOffTheCurve) {
   EXPECT_NEAR(nearest_parameter(s, s.position(u) + 0.05 * normal), u, 1e-6);
 }
 
+TEST(CardinalSpline, NonUniformTangentsAgreeWithEq1OnEvenKnotsAndLeanToTheShortChord) {
+  // Evenly spaced (in t) knots: both rules give the same tangents.
+  const auto knots = wavy_knots();
+  const CardinalSpline paper(knots, 0.0, -0.5, TangentRule::kPaper);
+  const CardinalSpline non_uniform(knots, 0.0, -0.5, TangentRule::kNonUniform);
+  for (std::size_t k = 0; k < knots.size(); ++k)
+    EXPECT_LT((paper.tangent(k) - non_uniform.tangent(k)).norm(), 1e-12) << k;
+  // A short chord along +x, then a long one up the diagonal: eq. 1 points across the corner,
+  // the non-uniform tangent stays close to the short chord's direction.
+  const Vec3 before(0, 0, 0), at(0.2, 0, 0), after(1.2, 1, 0);
+  const double t_at = 0.2, t_after = 0.2 + (after - at).norm();
+  const Vec3 eq1 = cardinal_tangent(before, after, 0.0, t_after, 0.0);
+  const Vec3 nu = non_uniform_tangent(before, at, after, 0.0, t_at, t_after, 0.0);
+  EXPECT_GT(nu.normalized().x(), eq1.normalized().x());
+  EXPECT_GT(nu.normalized().x(), 0.95);
+  // Coincident knots: finite.
+  EXPECT_TRUE(non_uniform_tangent(at, at, at, 0.0, 0.0, 0.0, -0.5).allFinite());
+  // The non-uniform spline still interpolates and is C1.
+  const CardinalSpline chord(knots, 1.0, -0.5, TangentRule::kNonUniform);
+  for (std::size_t k = 1; k + 1 < knots.size(); ++k) {
+    EXPECT_LT((chord.position(chord.parameters()[k]) - knots[k]).norm(), 1e-12);
+    const Vec3 left = chord.segment(k - 1).derivative(1.0) / chord.segment(k - 1).span;
+    const Vec3 right = chord.segment(k).derivative(0.0) / chord.segment(k).span;
+    EXPECT_LT((left - right).norm(), 1e-12 * (1.0 + left.norm()));
+  }
+}
+
 TEST(CardinalSpline, RejectsBadParameters) {
   EXPECT_THROW(CardinalSpline({Vec3::Zero()}, 1.0, 0.0), std::invalid_argument);
   EXPECT_THROW(CardinalSpline(wavy_knots(), 1.5, 0.0), std::invalid_argument);

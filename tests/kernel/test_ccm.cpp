@@ -117,22 +117,25 @@ TEST(Ccm, ClusterVerticesSitWhereTheirGroupsDeformerPutsThem) {
 }
 
 TEST(Ccm, RigidMotionOfTheRootIsRigidMotionOfTheMesh) {
-  for (const Scene& scene : {make_cylinder_scene(small_cylinder()), make_arm_scene()}) {
-    const Rig& rig = scene.rig;
-    const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
-    const Affine motion = Eigen::Translation3d(0.3, -1.2, 2.0) *
-                          Eigen::AngleAxisd(1.1, Vec3(0.2, 1.0, -0.4).normalized());
-    for (const double deg : {0.0, 50.0, 120.0}) {
-      Pose pose = bend(rig, deg);
-      const auto before = run(ccm, rig, pose);
-      pose.local[0] = motion * pose.local[0];
-      const auto after = run(ccm, rig, pose);
-      double worst = 0.0;
-      for (std::size_t v = 0; v < before.size(); ++v)
-        worst = std::max(worst, (motion * before[v] - after[v]).norm());
-      EXPECT_LT(worst, 1e-6) << scene.name << " at " << deg;
+  CcmParams non_uniform;
+  non_uniform.tangent_rule = TangentRule::kNonUniform;
+  for (const Scene& scene : {make_cylinder_scene(small_cylinder()), make_arm_scene()})
+    for (const CcmParams& params : {CcmParams{}, non_uniform}) {
+      const Rig& rig = scene.rig;
+      const ControlClusterMethod ccm(rig, params, elbow_sample(rig));
+      const Affine motion = Eigen::Translation3d(0.3, -1.2, 2.0) *
+                            Eigen::AngleAxisd(1.1, Vec3(0.2, 1.0, -0.4).normalized());
+      for (const double deg : {0.0, 50.0, 120.0}) {
+        Pose pose = bend(rig, deg);
+        const auto before = run(ccm, rig, pose);
+        pose.local[0] = motion * pose.local[0];
+        const auto after = run(ccm, rig, pose);
+        double worst = 0.0;
+        for (std::size_t v = 0; v < before.size(); ++v)
+          worst = std::max(worst, (motion * before[v] - after[v]).norm());
+        EXPECT_LT(worst, 1e-6) << scene.name << " at " << deg;
+      }
     }
-  }
 }
 
 TEST(Ccm, CoincidentKnotsAndOneSidedChainsGiveFiniteCountedResults) {
@@ -147,16 +150,18 @@ TEST(Ccm, CoincidentKnotsAndOneSidedChainsGiveFiniteCountedResults) {
   rig.bind_mesh.positions[knots[2]] = rig.bind_mesh.positions[knots[1]];
   // Chain 1: its first ring vertex becomes free, so the free run after it has no knot before.
   rig.layout.kind[rig.layout.chains[1].vertices[0]] = ClusterKind::kFree;
-  for (const double alpha : {0.0, 0.5, 1.0}) {
-    CcmParams params;
-    params.alpha = alpha;
-    const ControlClusterMethod ccm(rig, params, elbow_sample(rig));
-    EXPECT_GT(ccm.warnings().count("ccm_coincident_knots"), 0u);
-    EXPECT_GT(ccm.warnings().count("ccm_free_vertex_without_knot"), 0u);
-    EXPECT_GT(ccm.warnings().count("ccm_free_vertex_lbs_fallback"), 0u);
-    for (const double deg : {0.0, 45.0, 90.0, 179.0, 180.0})
-      EXPECT_TRUE(all_finite(run(ccm, rig, bend(rig, deg)))) << alpha << " " << deg;
-  }
+  for (const double alpha : {0.0, 0.5, 1.0})
+    for (const TangentRule rule : {TangentRule::kPaper, TangentRule::kNonUniform}) {
+      CcmParams params;
+      params.alpha = alpha;
+      params.tangent_rule = rule;
+      const ControlClusterMethod ccm(rig, params, elbow_sample(rig));
+      EXPECT_GT(ccm.warnings().count("ccm_coincident_knots"), 0u);
+      EXPECT_GT(ccm.warnings().count("ccm_free_vertex_without_knot"), 0u);
+      EXPECT_GT(ccm.warnings().count("ccm_free_vertex_lbs_fallback"), 0u);
+      for (const double deg : {0.0, 45.0, 90.0, 179.0, 180.0})
+        EXPECT_TRUE(all_finite(run(ccm, rig, bend(rig, deg)))) << alpha << " " << deg;
+    }
 }
 
 double volume_ratio(const Deformer& d, const Rig& rig, double deg) {
@@ -192,6 +197,23 @@ TEST(Ccm, KeepsVolumeBetterThanLbsWithKnotRingsThroughTheElbow) {
       if (kind == ClusterKind::kFree) kind = ClusterKind::kLbs;
     }
   const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
+  const LinearBlendSkinning lbs(rig);
+  for (const double deg : {90.0, 120.0}) {
+    const double c = volume_ratio(ccm, rig, deg), l = volume_ratio(lbs, rig, deg);
+    EXPECT_LT(std::abs(c - 1.0), std::abs(l - 1.0)) << deg << ": ccm " << c << " lbs " << l;
+  }
+}
+
+// The paper's own cylinder has a narrow blend zone (its PSD sample has 12 vertices). There,
+// with the non-uniform Catmull-Rom tangents, CCM keeps volume better than LBS.
+TEST(Ccm, KeepsVolumeBetterThanLbsOnANarrowElbowWithNonUniformTangents) {
+  CylinderParams narrow;
+  narrow.blend_half_width = 0.15;
+  const Scene scene = make_cylinder_scene(narrow);
+  const Rig& rig = scene.rig;
+  CcmParams params;
+  params.tangent_rule = TangentRule::kNonUniform;
+  const ControlClusterMethod ccm(rig, params, elbow_sample(rig));
   const LinearBlendSkinning lbs(rig);
   for (const double deg : {90.0, 120.0}) {
     const double c = volume_ratio(ccm, rig, deg), l = volume_ratio(lbs, rig, deg);

@@ -35,10 +35,31 @@ struct HermiteSegment {
   Vec3 second_derivative(double u) const;  // d2C/du2
 };
 
+// How a knot's tangent is estimated from its neighbours. Both are scaled by (1 - q) and agree
+// on uniformly spaced knots; they differ when a short chord meets a long one.
+enum class TangentRule : std::uint8_t {
+  // Paper eq. 1: (P_{k+1} - P_{k-1}) / (t_{k+1} - t_{k-1}), the chord across the knot.
+  kPaper = 0,
+  // The derivative at t_k of the non-uniform Catmull-Rom curve (Barry-Goldman pyramid, as
+  // analysed by Yuksel et al. 2009, the paper's ref. 14):
+  //   (P_k - P_{k-1})/(t_k - t_{k-1}) - (P_{k+1} - P_{k-1})/(t_{k+1} - t_{k-1})
+  //     + (P_{k+1} - P_k)/(t_{k+1} - t_k)
+  // It leans towards the shorter chord, so a knot next to a long segment keeps the direction
+  // of its own side (a bone) instead of pointing across the joint.
+  kNonUniform = 1,
+};
+
+const char* to_string(TangentRule rule);
+
 // Paper eq. 1. Returns zero (a defined, flat tangent) when t_after == t_before, which only
 // happens when both chords around the knot vanish under a non-uniform parameterisation.
 Vec3 cardinal_tangent(const Vec3& before, const Vec3& after, double t_before, double t_after,
                       double tension);
+
+// The kNonUniform rule; terms whose interval vanishes are dropped, so coincident knots give a
+// finite (possibly zero) tangent.
+Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& after, double t_before,
+                         double t_at, double t_after, double tension);
 
 // The knot a chain lacks beyond its end: 2 P_end - P_neighbour (DESIGN.md section 3).
 inline Vec3 phantom_knot(const Vec3& end, const Vec3& neighbour) {
@@ -46,7 +67,8 @@ inline Vec3 phantom_knot(const Vec3& end, const Vec3& neighbour) {
 }
 
 // The segment between knots[1] and knots[2], with knots[0] and knots[3] as outer knots.
-HermiteSegment cardinal_segment(const std::array<Vec3, 4>& knots, double alpha, double tension);
+HermiteSegment cardinal_segment(const std::array<Vec3, 4>& knots, double alpha, double tension,
+                                TangentRule rule = TangentRule::kPaper);
 
 // The local parameter u in [0, 1] of the point of `segment` nearest to `point`: the best of a
 // coarse sampling, refined by clamped Newton steps on |C(u) - point|^2. Always finite.
@@ -57,7 +79,8 @@ class CardinalSpline {
  public:
   // Throws std::invalid_argument for fewer than two knots, a non-finite knot, alpha outside
   // [0, 1] or tension outside [-1, 1].
-  CardinalSpline(std::vector<Vec3> knots, double alpha, double tension);
+  CardinalSpline(std::vector<Vec3> knots, double alpha, double tension,
+                 TangentRule rule = TangentRule::kPaper);
 
   std::size_t knot_count() const { return knots_.size(); }
   std::size_t segment_count() const { return segments_.size(); }

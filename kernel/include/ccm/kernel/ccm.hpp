@@ -23,9 +23,10 @@
 namespace ccm {
 
 struct CcmParams {
-  double alpha = 1.0;                   // 1 chord length (paper), 0.5 centripetal, 0 uniform
-  double tension = -0.5;                // q in [-1, 1]
-  double bulge_amplitude = 0.15;        // in units of Rig::limb_radius at full flexion
+  double alpha = 1.0;     // 1 chord length (paper), 0.5 centripetal, 0 uniform
+  double tension = -0.5;  // q in [-1, 1]
+  TangentRule tangent_rule = TangentRule::kPaper;  // eq. 1, or non-uniform Catmull-Rom
+  double bulge_amplitude = 0.15;                   // in units of Rig::limb_radius at full flexion
   double bulge_full_angle_deg = 120.0;  // angle at which the bulge reaches full amplitude
   // Pose-space Gaussian width of the sample clusters' RBF. Wider than PSD's default because
   // the paper's elbow has a single sample (90 degrees): 90 degrees keeps its correction
