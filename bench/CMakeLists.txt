@@ -3,6 +3,7 @@
 # only the tiny smoke run below is part of `make test`.
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_executable(ccm-bench ${bench_sources})
+target_include_directories(ccm-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(ccm-bench PRIVATE ccm_kernel benchmark::benchmark TBB::tbb fmt::fmt)
 ccm_target_defaults(ccm-bench)
 
@@ -10,6 +11,7 @@ ccm_target_defaults(ccm-bench)
 foreach(area validators renderers)
   string(TOUPPER ${area} area_upper)
   file(GLOB area_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/*.cpp)
+  list(FILTER area_sources EXCLUDE REGEX "/cgal_[^/]*\\.cpp$")
   if(TARGET ccm_${area} AND area_sources)
     target_sources(ccm-bench PRIVATE ${area_sources})
     target_include_directories(ccm-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/${area})
@@ -17,6 +19,16 @@ foreach(area validators renderers)
     target_compile_definitions(ccm-bench PRIVATE CCM_BENCH_HAVE_${area_upper})
   endif()
 endforeach()
+# The single-metric validator benchmarks call CGAL directly: one translation unit in its own
+# object library, so CGAL's flags (-frounding-math) stay off the deformer benchmarks.
+if(TARGET ccm_validators)
+  include(CGAL_TBB_support)
+  add_library(ccm_bench_cgal OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/src/validators/cgal_metric_benchmarks.cpp)
+  target_link_libraries(ccm_bench_cgal PRIVATE ccm_kernel benchmark::benchmark fmt::fmt
+                                               CGAL::CGAL CGAL::TBB_support)
+  ccm_target_defaults(ccm_bench_cgal)
+  target_link_libraries(ccm-bench PRIVATE ccm_bench_cgal)
+endif()
 
 # Smoke test: the smallest size of every benchmark runs a few iterations and checks its own
 # output once (a failed check is reported by Google Benchmark as "ERROR OCCURRED" while the

@@ -24,25 +24,44 @@ const std::vector<CylinderSize>& cylinder_sizes() {
 const std::vector<std::int64_t>& nominal_vertex_counts() {
   static const std::vector<std::int64_t> counts = [] {
     std::vector<std::int64_t> c;
-    for (const CylinderSize& s : cylinder_sizes()) c.push_back(s.nominal_vertices);
+    for (const CylinderSize& s : cylinder_sizes()) c.push_back(s.nominal_size);
     return c;
   }();
   return counts;
 }
 
-const Scene& cylinder_scene(std::int64_t nominal_vertices) {
-  static std::map<std::int64_t, std::unique_ptr<Scene>> cache;
-  if (auto it = cache.find(nominal_vertices); it != cache.end()) return *it->second;
-  for (const CylinderSize& s : cylinder_sizes()) {
-    if (s.nominal_vertices != nominal_vertices) continue;
-    CylinderParams params;
-    params.rings = s.rings;
-    params.segments = s.segments;
-    auto scene = std::make_unique<Scene>(make_cylinder_scene(params));
-    return *cache.emplace(nominal_vertices, std::move(scene)).first->second;
-  }
+const std::vector<CylinderSize>& cylinder_triangle_sizes() {
+  // 2 (rings - 1) segments + 2 segments triangles: 10080 and 100352.
+  static const std::vector<CylinderSize> sizes = {{10000, 72, 70}, {100000, 224, 224}};
+  return sizes;
+}
+
+const Scene& cylinder_grid(int rings, int segments) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Scene>> cache;
+  const auto key = std::make_pair(rings, segments);
+  if (auto it = cache.find(key); it != cache.end()) return *it->second;
+  CylinderParams params;
+  params.rings = rings;
+  params.segments = segments;
+  return *cache.emplace(key, std::make_unique<Scene>(make_cylinder_scene(params))).first->second;
+}
+
+namespace {
+const Scene& scene_of_size(const std::vector<CylinderSize>& sizes, std::int64_t nominal,
+                           const char* unit) {
+  for (const CylinderSize& s : sizes)
+    if (s.nominal_size == nominal) return cylinder_grid(s.rings, s.segments);
   throw std::invalid_argument(
-      fmt::format("bench: no cylinder of nominal size {} vertices", nominal_vertices));
+      fmt::format("bench: no cylinder of nominal size {} {}", nominal, unit));
+}
+}  // namespace
+
+const Scene& cylinder_scene(std::int64_t nominal_vertices) {
+  return scene_of_size(cylinder_sizes(), nominal_vertices, "vertices");
+}
+
+const Scene& cylinder_scene_with_triangles(std::int64_t nominal_triangles) {
+  return scene_of_size(cylinder_triangle_sizes(), nominal_triangles, "triangles");
 }
 
 Pose bend_pose(const Scene& scene, double angle_deg) {
