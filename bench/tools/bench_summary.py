@@ -27,7 +27,7 @@ FRAME = re.compile(r"^(?P<method>[a-z]+)/tbb_threads:(?P<threads>\d+)/vertices:(
 BIND = re.compile(r"^(?P<method>[a-z]+)_bind/vertices:(?P<n>\d+)/real_time$")
 STREAM = re.compile(r"^stream_(?P<kind>copy|triad)/tbb_threads:(?P<threads>\d+)/real_time$")
 FIT = re.compile(r"^(?P<method>[a-z]+)/tbb_threads:(?P<threads>\d+)/real_time_(?P<what>BigO|RMS)$")
-RENDER_TARGET = "render_frame_with_refit/cylinder:10000/pixels:512/tbb_threads:2/real_time"
+RENDER_TARGET = "render_frame_with_refit/tbb_threads:2/vertices:10000/pixels:512/real_time"
 
 # The targets of issue 7 (measured as ratios in one run, on 2 cores).
 TARGET_LBS_TRIAD_FRACTION = 0.70
