@@ -35,8 +35,9 @@ echo "run-bench.sh: $bench, $reps repetitions of >= ${min_time}s each, into $jso
   --benchmark_repetitions="$reps" --benchmark_min_time="$min_time" \
   --benchmark_report_aggregates_only=false --benchmark_counters_tabular=false "$@"
 
-# The default report end to end, split into the stages ccm-suite prints (lines of the form
-# "stage <name>: <seconds> s"), plus the wall time of the whole command.
+# The default report end to end, split into its stages: ccm-suite writes them to the
+# report's report.json ("timing_s": deform, reference, validate, render, write, total); the
+# wall time of the whole command (process start, scene generation, exit) is added beside.
 end_to_end_args=()
 suite="$build_dir/bin/ccm-suite"
 if [[ "${CCM_BENCH_END_TO_END:-1}" != 0 && -x "$suite" ]]; then
@@ -47,16 +48,19 @@ if [[ "${CCM_BENCH_END_TO_END:-1}" != 0 && -x "$suite" ]]; then
   start=$(date +%s.%N)
   if "$suite" run --out "$report_dir" --force >"$log" 2>&1; then status=0; else status=$?; fi
   end=$(date +%s.%N)
-  "$python" - "$log" "$start" "$end" "$status" "$stages" <<'PY'
-import json, re, sys
-log, start, end, status, out = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+  "$python" - "$report_dir/report.json" "$start" "$end" "$status" "$stages" <<'PY'
+import json, sys
+report, start, end, status, out = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
 rows = []
-for line in open(log, errors="replace"):
-    m = re.search(r"stage\s+([\w./-]+)\s*:\s*([0-9.eE+-]+)\s*s\b", line)
-    if m:
-        rows.append({"stage": m.group(1), "seconds": float(m.group(2))})
-rows.append({"stage": "total (wall, exit status %d)" % status, "seconds": end - start})
-json.dump(rows, open(out, "w"), indent=1)
+try:
+    with open(report) as f:
+        timing = json.load(f).get("timing_s", {})
+    rows = [{"stage": k, "seconds": float(v)} for k, v in timing.items()]
+except (OSError, ValueError) as e:
+    print(f"run-bench.sh: no stage timings ({report}: {e})", file=sys.stderr)
+rows.append({"stage": f"command wall time (exit status {status})", "seconds": end - start})
+with open(out, "w") as f:
+    json.dump(rows, f, indent=1)
 PY
   end_to_end_args=(--end-to-end "$stages")
   [[ $status == 0 ]] || echo "run-bench.sh: ccm-suite run exited with $status (see $log)" >&2
