@@ -83,6 +83,10 @@ Camera look_at(const Vec3& position, const Vec3& target, const Vec3& up_hint, in
   return camera;
 }
 
+void extend_bounds(Eigen::AlignedBox3d& bounds, std::span<const Vec3> positions) {
+  for (const Vec3& p : positions) bounds.extend(p);
+}
+
 namespace {
 struct ViewDirections {
   Vec3 forward, up;

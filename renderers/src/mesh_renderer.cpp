@@ -446,11 +446,21 @@ Image MeshRenderer::render(const Camera& camera, const RenderOptions& options,
           const float bary[3] = {w, u, v};
           const float opposite[3] = {(c - b).norm(), (c - a).norm(), (b - a).norm()};
           float distance = std::numeric_limits<float>::infinity();
+          float smallest_height = std::numeric_limits<float>::infinity();
           for (int i = 0; i < 3; ++i)
-            if (opposite[i] > 0) distance = std::min(distance, bary[i] * double_area / opposite[i]);
-          const float line =
-              static_cast<float>(options.edge_width_pixels * camera.pixel_footprint(t));
-          const float coverage = line > 0 ? std::clamp(1.0f - distance / line, 0.0f, 1.0f) : 0.0f;
+            if (opposite[i] > 0) {
+              const float height = double_area / opposite[i];
+              distance = std::min(distance, bary[i] * height);
+              smallest_height = std::min(smallest_height, height);
+            }
+          const float footprint = static_cast<float>(camera.pixel_footprint(t));
+          const float line = static_cast<float>(options.edge_width_pixels) * footprint;
+          // Triangles only a few pixels across would be all edge: fade their lines out, so a
+          // million-vertex mesh reads as a surface rather than as a black smear.
+          const float pixels_across = footprint > 0 ? smallest_height / footprint : 0.0f;
+          const float fade = std::clamp((pixels_across - 3.0f) / 5.0f, 0.0f, 1.0f);
+          const float coverage =
+              line > 0 ? fade * std::clamp(1.0f - distance / line, 0.0f, 1.0f) : 0.0f;
           for (int k = 0; k < 3; ++k) colour[k] = colour[k] * (1.0f - 0.75f * coverage);
         }
         image.set(x, y, colour);

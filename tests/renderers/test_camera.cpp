@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <ccm/renderers/camera.hpp>
+#include <vector>
 
 namespace ccm::render {
 namespace {
@@ -57,6 +58,16 @@ TEST(Camera, PerspectiveFramingKeepsTheBoxInView) {
       EXPECT_LE((*p)[1], 89.5 + 1e-6) << view_name(v);
     }
   }
+}
+
+TEST(Camera, SequenceBoundsCoverEveryFrame) {
+  Eigen::AlignedBox3d box;
+  const std::vector<Vec3> first = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
+  const std::vector<Vec3> second = {Vec3(0.5, 2, -1)};
+  extend_bounds(box, first);
+  extend_bounds(box, second);
+  EXPECT_TRUE(box.min().isApprox(Vec3(0, 0, -1)));
+  EXPECT_TRUE(box.max().isApprox(Vec3(1, 2, 0)));
 }
 
 TEST(Camera, BadFramingInputIsRejected) {

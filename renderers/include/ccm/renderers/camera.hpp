@@ -4,6 +4,7 @@
 // differences between frames are differences of the mesh, not of the framing.
 #include <ccm/kernel/geometry_types.hpp>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace ccm::render {
@@ -39,6 +40,10 @@ struct Camera {
 // A camera at `position` looking at `target`; `up_hint` must not be parallel to the view.
 Camera look_at(const Vec3& position, const Vec3& target, const Vec3& up_hint, int width, int height,
                bool orthographic, double half_height_or_tan_half_fov);
+
+// Grows `bounds` by every position: call it for each frame of an animation, then frame the
+// camera once from the result.
+void extend_bounds(Eigen::AlignedBox3d& bounds, std::span<const Vec3> positions);
 
 // Frames `bounds` for `view`: the projected box fills the image, with `margin` (a fraction of
 // the extent, 0 = touching the border) on the tighter side. Perspective uses a 30 degree
