@@ -39,7 +39,7 @@ struct SceneSpec {
 struct CcmSettings {
   double alpha = 1.0;
   double tension = -0.5;
-  double bulge_amplitude = 0.06;
+  double bulge_amplitude = 0.15;
   double sample_bend_deg = 90.0;
 };
 

@@ -1,0 +1,17 @@
+#pragma once
+// The ccm-suite command line (CLI11): run, compare, baseline update, deform, render,
+// validate. app/main.cpp only forwards to this, so tests drive the real command line
+// in-process.
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace ccm::reports {
+
+// Exit codes: 0 success; 1 a regression (compare) or a failed run; 2 bad input (command
+// line, scenario, report folder) with a message on `err` naming the file and the problem.
+// `err_is_terminal` selects the progress bar (else plain progress lines).
+int run_command_line(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                     bool err_is_terminal = false);
+
+}  // namespace ccm::reports

@@ -1,0 +1,524 @@
+#include <ccm/kernel/atomic_file.hpp>
+#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/reports/bench_results.hpp>
+#include <ccm/reports/command_line.hpp>
+#include <ccm/reports/machine_info.hpp>
+#include <ccm/reports/matrix_run.hpp>
+#include <ccm/reports/method_factory.hpp>
+#include <ccm/reports/metric_plots.hpp>
+#include <ccm/reports/quality_checks.hpp>
+#include <ccm/reports/report_comparison.hpp>
+#include <ccm/reports/report_files.hpp>
+#include <ccm/reports/report_folder.hpp>
+#include <ccm/reports/report_json.hpp>
+#include <ccm/reports/scenario.hpp>
+#include <ccm/reports/scene_factory.hpp>
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#if CCM_HAVE_VALIDATORS
+#include <ccm/validators/arap_reference.hpp>
+#include <ccm/validators/frame_validator.hpp>
+#endif
+#if CCM_HAVE_RENDERERS
+#include <ccm/renderers/camera.hpp>
+#include <ccm/renderers/image_io.hpp>
+#include <ccm/renderers/mesh_renderer.hpp>
+#endif
+
+namespace ccm::reports {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct GlobalOptions {
+  bool quiet = false;
+  bool json_output = false;
+  int threads = 0;  // 0: every core
+};
+
+struct RunArguments {
+  std::string scenario_file;
+  std::string rig_file;
+  std::string out = "out/report";
+  std::vector<std::string> methods;
+  std::vector<std::string> scenes;
+  std::string bench_file;
+  bool force = false;
+  bool print_default = false;
+  bool no_images = false;
+};
+
+struct SingleJobArguments {
+  std::string scenario_file;
+  std::string rig_file;
+  std::string scene;
+  std::string method = "ccm";
+  std::string animation;
+  std::optional<int> frame;
+  std::optional<double> angle;
+  std::string out;
+  std::string view = "side";
+  int size = 512;
+  bool force = false;
+};
+
+Scenario scenario_for(const std::string& scenario_file, const std::string& rig_file) {
+  Scenario scenario = scenario_file.empty() ? default_scenario() : load_scenario(scenario_file);
+  if (!rig_file.empty()) {
+    // The newcomer's shortcut: every method on the file's rig, its first clip (or a bend
+    // sweep of its joints when it has none), the default views and images.
+    SceneSpec rig;
+    rig.kind = SceneKind::kRig;
+    rig.name = fs::path(rig_file).stem().string();
+    rig.rig_path = rig_file;
+    rig.bend = {0.0, 90.0, 10.0};
+    scenario.scenes = {rig};
+    scenario.source += fmt::format(" with --rig {}", rig_file);
+  }
+  return scenario;
+}
+
+std::string timing_text(const StageTimes& t) {
+  return fmt::format(
+      "wall {:.2f} s = deform {:.2f} s + reference {:.2f} s + validate {:.2f} s + render {:.2f} s "
+      "+ write {:.2f} s (+ {:.2f} s set-up)",
+      t.total_s, t.deform_s, t.reference_s, t.validate_s, t.render_s, t.write_s,
+      std::max(0.0, t.total_s - t.deform_s - t.reference_s - t.validate_s - t.render_s -
+                        t.write_s));
+}
+
+json timing_json(const StageTimes& t) {
+  return {{"deform", t.deform_s}, {"reference", t.reference_s}, {"validate", t.validate_s},
+          {"render", t.render_s}, {"write", t.write_s},         {"total", t.total_s}};
+}
+
+int command_run(const RunArguments& args, const GlobalOptions& global, std::ostream& out,
+                std::ostream& err, bool err_is_terminal) {
+  if (args.print_default) {
+    out << default_scenario_text();
+    return 0;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const Scenario scenario = scenario_for(args.scenario_file, args.rig_file);
+  std::vector<BenchPoint> bench;
+  if (!args.bench_file.empty()) bench = read_deformer_throughput(args.bench_file);
+  ReportFolder folder(args.out, args.force);  // refuses an existing folder before any work
+
+  Progress progress(err, Progress::style_for(global.quiet || global.json_output, err_is_terminal));
+  const int threads = global.threads > 0 ? global.threads : tbb::info::default_concurrency();
+  Report report;
+  report.suite_version = suite_version();
+  report.git_revision = git_revision();
+  report.created_utc = utc_timestamp();
+  report.machine = describe_machine(threads);
+  try {
+    RunOptions options;
+    options.folder = folder.staging();
+    options.methods = args.methods;
+    options.scenes = args.scenes;
+    options.render = !args.no_images;
+    Report run = run_matrix(scenario, options, progress);
+    run.suite_version = report.suite_version;
+    run.git_revision = report.git_revision;
+    run.created_utc = report.created_utc;
+    run.machine = report.machine;
+    report = std::move(run);
+    report.bench = bench;
+    report.checks = evaluate_checks(report, scenario.checks);
+    const auto write_start = std::chrono::steady_clock::now();
+    if (args.no_images && report.bench.empty()) {
+      // Plots are still wanted without images; they need gnuplot either way.
+    }
+    write_report_plots(report, folder.staging());
+    const double plots_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
+    report.times.write_s += plots_s;
+    report.times.total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    write_report_files(report, folder.staging());
+    folder.commit();
+  } catch (const std::exception& error) {
+    progress.finish();
+    report.status = "failed";
+    report.error = error.what();
+    report.scenario_name = scenario.name;
+    report.scenario_source = scenario.source;
+    report.scenario_text = scenario.text;
+    try {
+      write_text_atomically(folder.staging() / "report.json", report_to_json_text(report),
+                            Overwrite::kYes);
+    } catch (...) {
+    }
+    const fs::path failed = folder.fail(error.what());
+    err << fmt::format("ccm-suite run: FAILED: {}\nccm-suite run: the incomplete output is in {} "
+                       "(marked FAILED); {} was not touched\n",
+                       error.what(), failed.string(), folder.target().string());
+    return dynamic_cast<const InputError*>(&error) ? 2 : 1;
+  }
+  std::size_t failed_checks = 0, frames = 0;
+  for (const CheckRecord& check : report.checks) failed_checks += !check.passed;
+  for (const RunRecord& run : report.runs) frames += run.frames.size();
+  if (global.json_output) {
+    out << json{{"status", "complete"},
+                {"report", folder.target().string()},
+                {"runs", report.runs.size()},
+                {"frames", frames},
+                {"checks", report.checks.size()},
+                {"checks_failed", failed_checks},
+                {"timing_s", timing_json(report.times)}}
+               .dump(1)
+        << "\n";
+  } else if (!global.quiet) {
+    out << fmt::format("ccm-suite run: report written to {} ({} runs, {} frames, {} of {} checks "
+                       "failed)\n",
+                       folder.target().string(), report.runs.size(), frames, failed_checks,
+                       report.checks.size());
+    out << "ccm-suite run: " << timing_text(report.times) << "\n";
+  }
+  return 0;
+}
+
+int command_compare(const std::string& baseline_dir, const std::string& current_dir,
+                    const std::string& tolerances_file, const GlobalOptions& global,
+                    std::ostream& out) {
+  const Report baseline = read_report_folder(baseline_dir);
+  const Report current = read_report_folder(current_dir);
+  Tolerances tolerances = default_scenario().tolerances;
+  if (!tolerances_file.empty()) {
+    const Tolerances from_file = load_tolerances(tolerances_file);
+    for (const auto& [metric, tolerance] : from_file.metrics) tolerances.metrics[metric] = tolerance;
+    tolerances.images = from_file.images;
+  } else if (!baseline.scenario_text.empty()) {
+    // The tolerances the baseline was accepted with.
+    try {
+      const Scenario accepted =
+          parse_scenario(baseline.scenario_text, baseline_dir + "/report.json:scenario.text");
+      for (const auto& [metric, tolerance] : accepted.tolerances.metrics)
+        tolerances.metrics[metric] = tolerance;
+      if (accepted.tolerances.metrics.size()) tolerances.images = accepted.tolerances.images;
+    } catch (const ScenarioError&) {
+      // A baseline made by an older suite may hold a scenario this one rejects: defaults.
+    }
+  }
+  std::error_code ec;
+  fs::remove_all(fs::path(current_dir) / "compare", ec);  // no stale diff images
+  const ComparisonResult result =
+      compare_reports(baseline, baseline_dir, current, current_dir, tolerances);
+  const std::string result_json = comparison_to_json_text(result);
+  write_text_atomically(fs::path(current_dir) / "compare.json", result_json, Overwrite::kYes);
+  write_report_files(current, current_dir, &result);
+  if (global.json_output) {
+    out << result_json;
+  } else if (!global.quiet) {
+    for (const PresenceChange& p : result.presence)
+      out << fmt::format("{} {}: {}\n", p.missing ? "MISSING" : "new", p.what, p.item);
+    for (const MetricChange& m : result.metric_changes) {
+      auto text = [](const std::optional<double>& v) {
+        return v ? fmt::format("{:.6g}", *v) : std::string("null");
+      };
+      out << fmt::format("{} {} frame {} ({:g} deg) {}: {} -> {} (allowed {:.3g})\n",
+                         m.verdict == Verdict::kRegression ? "REGRESSION" : to_string(m.verdict),
+                         m.run, m.frame, m.angle_deg, m.metric, text(m.baseline), text(m.current),
+                         m.allowed);
+    }
+    for (const ImageChange& i : result.images)
+      out << fmt::format("{} image {} frame {} {}: {}\n",
+                         i.passed ? "changed" : "REGRESSION", i.run, i.frame, i.current_path,
+                         i.summary);
+    out << fmt::format(
+        "ccm-suite compare: {} ({} metric values, {} images compared; see {}/compare.json)\n",
+        result.regressed() ? fmt::format("{} regressions", result.regression_count())
+                           : std::string("no regression"),
+        result.metrics_compared, result.images_compared, current_dir);
+  }
+  return result.regressed() ? 1 : 0;
+}
+
+// One scene, method and frame: the deform / render / validate commands.
+struct SingleJob {
+  Scenario scenario;
+  Scene scene;
+  const Animation* animation = nullptr;
+  std::size_t frame = 0;
+  MethodInstance method;
+  std::vector<Vec3> positions;
+#if CCM_HAVE_VALIDATORS
+  std::unique_ptr<validators::ArapReference> reference;
+#endif
+};
+
+std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
+  auto job = std::make_unique<SingleJob>();
+  job->scenario = scenario_for(args.scenario_file, args.rig_file);
+  const SceneSpec* spec = &job->scenario.scenes.front();
+  if (!args.scene.empty()) {
+    spec = nullptr;
+    for (const SceneSpec& s : job->scenario.scenes)
+      if (s.name == args.scene) spec = &s;
+    if (!spec)
+      throw InputError(fmt::format("--scene: no scene named '{}' in {}", args.scene,
+                                   job->scenario.source));
+  }
+  job->scene = build_scene(*spec);
+  const std::string animation =
+      !args.animation.empty() ? args.animation
+      : spec->kind == SceneKind::kRig || spec->animations.empty()
+          ? job->scene.animations.front().name
+          : spec->animations.front();
+  job->animation = job->scene.find_animation(animation);
+  if (!job->animation)
+    throw InputError(fmt::format("--animation: scene '{}' has no animation '{}'",
+                                 job->scene.name, animation));
+  const auto& frames = job->animation->frames;
+  if (args.frame) {
+    if (*args.frame < 0 || static_cast<std::size_t>(*args.frame) >= frames.size())
+      throw InputError(fmt::format("--frame: {} is outside 0..{} of {}/{}", *args.frame,
+                                   frames.size() - 1, job->scene.name, animation));
+    job->frame = static_cast<std::size_t>(*args.frame);
+  } else if (args.angle) {
+    bool found = false;
+    for (std::size_t f = 0; f < frames.size() && !found; ++f)
+      if (std::abs(frames[f].angle_deg - *args.angle) < 1e-6) {
+        job->frame = f;
+        found = true;
+      }
+    if (!found)
+      throw InputError(fmt::format("--angle: {:g} is not a frame of {}/{} ({:g}..{:g})",
+                                   *args.angle, job->scene.name, animation,
+                                   frames.front().angle_deg, frames.back().angle_deg));
+  } else {
+    job->frame = frames.size() - 1;
+  }
+  ReferenceShapeFunction reference;
+#if CCM_HAVE_VALIDATORS
+  job->reference = std::make_unique<validators::ArapReference>(job->scene.rig);
+  reference = [&job](const Pose& pose) { return job->reference->solve(pose).positions; };
+#endif
+  job->method = make_method(args.method, job->scene, job->scenario, reference);
+  job->positions.resize(job->scene.rig.bind_mesh.vertex_count());
+  job->method.deformer->deform(job->animation->frames[job->frame].pose, job->positions);
+  return job;
+}
+
+int command_deform(const SingleJobArguments& args, const GlobalOptions& global, std::ostream& out) {
+  const auto job = prepare_single_job(args);
+  Mesh mesh = job->scene.rig.bind_mesh;
+  mesh.positions = job->positions;
+  write_mesh(args.out, mesh, args.force);
+  if (!global.quiet)
+    out << fmt::format("ccm-suite deform: {} {} {} frame {} ({:g} deg) written to {}\n",
+                       job->scene.name, args.method, job->animation->name, job->frame,
+                       job->animation->frames[job->frame].angle_deg, args.out);
+  return 0;
+}
+
+int command_render(const SingleJobArguments& args, const GlobalOptions& global, std::ostream& out) {
+#if CCM_HAVE_RENDERERS
+  const auto job = prepare_single_job(args);
+  if (!args.force && fs::exists(args.out))
+    throw InputError(fmt::format("{}: already exists; pass --force to replace it", args.out));
+  render::MeshRenderer renderer(job->scene.rig.bind_mesh, job->scene.name);
+  renderer.update(job->positions);
+  render::RenderOptions options;
+  options.width = options.height = args.size;
+  const render::Camera camera = render::frame_camera(render::parse_view(args.view),
+                                                     renderer.bounds(), args.size, args.size, true);
+  render::Overlay overlay;
+#if CCM_HAVE_VALIDATORS
+  validators::FrameValidator validator(job->scene.rig);
+  overlay.highlighted_faces =
+      validator.measure(job->animation->frames[job->frame].pose, job->positions)
+          .self_intersecting_faces;
+#endif
+  render::write_png(renderer.render(camera, options, overlay), args.out);
+  if (!global.quiet)
+    out << fmt::format("ccm-suite render: {} {} {} frame {} ({} view) written to {}\n",
+                       job->scene.name, args.method, job->animation->name, job->frame, args.view,
+                       args.out);
+  return 0;
+#else
+  (void)args, (void)global, (void)out;
+  throw InputError("ccm-suite render: this build has no renderers");
+#endif
+}
+
+int command_validate(const SingleJobArguments& args, const GlobalOptions& global,
+                     std::ostream& out) {
+#if CCM_HAVE_VALIDATORS
+  const auto job = prepare_single_job(args);
+  const Pose& pose = job->animation->frames[job->frame].pose;
+  validators::FrameValidator validator(job->scene.rig);
+  const validators::FrameMetrics metrics =
+      validator.measure(pose, job->positions, job->reference->solve(pose).positions);
+  auto put = [](json& j, const validators::Metric& m) {
+    j = m.value ? json(*m.value) : json();
+  };
+  json table;
+  put(table["volume"], metrics.volume);
+  put(table["volume_ratio"], metrics.volume_ratio);
+  put(table["self_intersections"], metrics.self_intersections);
+  put(table["rms_to_reference"], metrics.rms_to_reference);
+  put(table["max_to_reference"], metrics.max_to_reference);
+  put(table["hausdorff_to_reference"], metrics.hausdorff_to_reference);
+  put(table["joint_min_distance_ratio"], metrics.joint_min_distance_ratio);
+  put(table["max_dihedral_deg"], metrics.max_dihedral_deg);
+  put(table["edge_strain_max"], metrics.edge_strain_max);
+  put(table["edge_strain_rms"], metrics.edge_strain_rms);
+  if (global.json_output) {
+    out << json{{"scene", job->scene.name},
+                {"method", args.method},
+                {"animation", job->animation->name},
+                {"frame", job->frame},
+                {"angle_deg", job->animation->frames[job->frame].angle_deg},
+                {"metrics", table}}
+               .dump(1)
+        << "\n";
+  } else {
+    out << fmt::format("{} {} {} frame {} ({:g} deg)\n", job->scene.name, args.method,
+                       job->animation->name, job->frame,
+                       job->animation->frames[job->frame].angle_deg);
+    for (auto it = table.begin(); it != table.end(); ++it)
+      out << fmt::format("  {:<26} {}\n", it.key(),
+                         it->is_null() ? std::string("n/a") : fmt::format("{:.6g}", it->get<double>()));
+  }
+  return 0;
+#else
+  (void)args, (void)global, (void)out;
+  throw InputError("ccm-suite validate: this build has no validators");
+#endif
+}
+
+void add_single_job_options(CLI::App& command, SingleJobArguments& args, bool needs_out,
+                            const std::string& out_help) {
+  command.add_option("--scenario", args.scenario_file, "Scenario file (TOML) defining the scenes")
+      ->check(CLI::ExistingFile);
+  command.add_option("--rig", args.rig_file, "A skinned mesh file (glTF, FBX, Collada, ...)")
+      ->check(CLI::ExistingFile);
+  command.add_option("--scene", args.scene, "Scene name (default: the scenario's first)");
+  command.add_option("--method", args.method, "lbs, dqs, psd or ccm")
+      ->capture_default_str()
+      ->check(CLI::IsMember(known_methods()));
+  command.add_option("--animation", args.animation, "Animation (default: the scene's first)");
+  auto* frame = command.add_option("--frame", args.frame, "Frame index (default: the last)");
+  command.add_option("--angle", args.angle, "Frame by its angle in degrees")->excludes(frame);
+  if (needs_out) command.add_option("--out,-o", args.out, out_help)->required();
+  command.add_flag("--force", args.force, "Replace an existing output file");
+}
+
+}  // namespace
+
+int run_command_line(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                     bool err_is_terminal) {
+  CLI::App app{"ccm-suite: validation and benchmarking of the Control Cluster Method and the "
+               "skinning methods it is compared with (LBS, DQS, PSD)",
+               "ccm-suite"};
+  app.require_subcommand(1);
+  app.fallthrough();
+  GlobalOptions global;
+  app.add_flag("--quiet,-q", global.quiet, "Print nothing but errors");
+  app.add_flag("--json", global.json_output, "Machine-readable JSON on stdout");
+  app.add_option("--threads,-j", global.threads, "Worker threads (default: every core)")
+      ->check(CLI::Range(0, 4096));
+
+  RunArguments run_args;
+  CLI::App* run = app.add_subcommand(
+      "run", "Run a scenario's matrix (scenes x methods x frames) and write a report folder");
+  run->add_option("--scenario", run_args.scenario_file,
+                  "Scenario file (TOML); default: the built-in one (see --print-default)")
+      ->check(CLI::ExistingFile);
+  run->add_option("--rig", run_args.rig_file,
+                  "Shortcut: all four methods on this skinned mesh file's rig, its first clip")
+      ->check(CLI::ExistingFile);
+  run->add_option("--out,-o", run_args.out, "Report folder to write")->capture_default_str();
+  run->add_option("--methods", run_args.methods, "Only these methods (comma separated)")
+      ->delimiter(',');
+  run->add_option("--scenes", run_args.scenes, "Only these scenes (comma separated)")
+      ->delimiter(',');
+  run->add_option("--bench", run_args.bench_file,
+                  "Google Benchmark JSON (bench/) to plot vertices/s against mesh size")
+      ->check(CLI::ExistingFile);
+  run->add_flag("--force", run_args.force, "Replace an existing report folder");
+  run->add_flag("--no-images", run_args.no_images, "Skip rendering (metrics and plots only)");
+  run->add_flag("--print-default", run_args.print_default,
+                "Print the built-in default scenario and exit");
+
+  std::string baseline_dir, current_dir, tolerances_file;
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Compare a report with a baseline: exit 0 no regression, 1 regression, 2 bad "
+                 "input; writes CURRENT/compare.json and a section of CURRENT/index.html");
+  compare->add_option("BASELINE", baseline_dir, "Baseline report folder")->required();
+  compare->add_option("CURRENT", current_dir, "Current report folder")->required();
+  compare->add_option("--tolerances", tolerances_file,
+                      "TOML file with a [tolerances] table (default: the baseline's scenario)")
+      ->check(CLI::ExistingFile);
+
+  CLI::App* baseline = app.add_subcommand("baseline", "Manage baselines");
+  baseline->require_subcommand(1);
+  std::string update_current, update_baseline_dir;
+  CLI::App* update = baseline->add_subcommand(
+      "update", "Accept CURRENT as the new baseline (copied atomically to BASELINE)");
+  update->add_option("CURRENT", update_current, "Report folder to accept")->required();
+  update->add_option("BASELINE", update_baseline_dir, "Baseline folder to replace")->required();
+
+  SingleJobArguments deform_args, render_args, validate_args;
+  CLI::App* deform = app.add_subcommand("deform", "Deform one frame and write the mesh");
+  add_single_job_options(*deform, deform_args, true, "Mesh file to write (.ply, .obj, .off, .stl)");
+  CLI::App* render = app.add_subcommand("render", "Render one deformed frame to a PNG");
+  add_single_job_options(*render, render_args, true, "PNG file to write");
+  render->add_option("--view", render_args.view, "side, front, top or three-quarter")
+      ->capture_default_str();
+  render->add_option("--size", render_args.size, "Image width and height")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 8192));
+  CLI::App* validate = app.add_subcommand("validate", "Measure one deformed frame");
+  add_single_job_options(*validate, validate_args, false, "");
+
+  std::vector<const char*> argv;
+  for (const std::string& arg : args) argv.push_back(arg.c_str());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error, out, err);
+    return code == 0 ? 0 : 2;
+  }
+
+  std::unique_ptr<tbb::global_control> thread_limit;
+  if (global.threads > 0)
+    thread_limit = std::make_unique<tbb::global_control>(
+        tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(global.threads));
+  const std::string command = app.get_subcommands().front()->get_name();
+  try {
+    if (command == "run") return command_run(run_args, global, out, err, err_is_terminal);
+    if (command == "compare")
+      return command_compare(baseline_dir, current_dir, tolerances_file, global, out);
+    if (command == "baseline") {
+      update_baseline(update_current, update_baseline_dir);
+      if (!global.quiet)
+        out << fmt::format("ccm-suite baseline update: {} is now the baseline in {}\n",
+                           update_current, update_baseline_dir);
+      return 0;
+    }
+    if (command == "deform") return command_deform(deform_args, global, out);
+    if (command == "render") return command_render(render_args, global, out);
+    if (command == "validate") return command_validate(validate_args, global, out);
+  } catch (const InputError& error) {
+    err << fmt::format("ccm-suite {}: {}\n", command, error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    err << fmt::format("ccm-suite {}: internal error: {}\n", command, error.what());
+    return 1;
+  }
+  return 2;
+}
+
+}  // namespace ccm::reports

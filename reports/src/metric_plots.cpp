@@ -1,0 +1,81 @@
+#include <ccm/reports/gnuplot_svg.hpp>
+#include <ccm/reports/metric_plots.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+
+namespace ccm::reports {
+
+const std::vector<std::string>& plotted_metrics() {
+  static const std::vector<std::string> metrics{
+      "volume_ratio",     "self_intersections",     "rms_to_reference",
+      "max_to_reference", "hausdorff_to_reference", "joint_min_distance_ratio",
+      "max_dihedral_deg", "edge_strain_max",        "frame_ms"};
+  return metrics;
+}
+
+void write_report_plots(Report& report, const std::filesystem::path& folder) {
+  std::vector<PlotSpec> plots;
+  std::vector<std::pair<std::string, std::string>> groups;  // scene, animation in order
+  for (const RunRecord& run : report.runs) {
+    auto group = std::make_pair(run.scene, run.animation);
+    if (std::find(groups.begin(), groups.end(), group) == groups.end()) groups.push_back(group);
+  }
+  std::filesystem::create_directories(folder / "plots");
+  report.plots.clear();
+  for (const auto& [scene, animation] : groups) {
+    for (const std::string& metric : plotted_metrics()) {
+      PlotSpec plot;
+      plot.title = fmt::format("{} / {}: {}", scene, animation, metric);
+      plot.x_label = fmt::format("{} angle (deg)", animation);
+      plot.y_label = metric;
+      bool any_value = false;
+      for (const RunRecord& run : report.runs) {
+        if (run.scene != scene || run.animation != animation) continue;
+        PlotSeries series;
+        series.label = run.method;
+        for (const FrameRecord& frame : run.frames) {
+          std::optional<double> value;
+          if (metric == "frame_ms") {
+            value = frame.frame_ms;
+          } else if (auto it = frame.metrics.find(metric); it != frame.metrics.end()) {
+            value = it->second;
+          }
+          any_value = any_value || value.has_value();
+          series.points.emplace_back(frame.angle_deg, value);
+        }
+        plot.series.push_back(std::move(series));
+      }
+      if (!any_value) continue;  // a metric nobody measured would be an empty picture
+      const std::string relative = fmt::format("plots/{}_{}_{}.svg", scene, animation, metric);
+      plot.output = folder / relative;
+      plots.push_back(std::move(plot));
+      report.plots.push_back(relative);
+    }
+  }
+  if (!report.bench.empty()) {
+    PlotSpec plot;
+    plot.title = "deformer throughput";
+    plot.x_label = "mesh size (vertices)";
+    plot.y_label = "vertices / s";
+    plot.log_x = plot.log_y = true;
+    std::map<std::string, PlotSeries> by_method;
+    for (const BenchPoint& point : report.bench) {
+      PlotSeries& series = by_method[point.method];
+      series.label = point.method;
+      series.points.emplace_back(point.vertices, point.vertices_per_second);
+    }
+    for (auto& [method, series] : by_method) {
+      std::sort(series.points.begin(), series.points.end(),
+                [](const auto& a, const auto& b) { return a.first < b.first; });
+      plot.series.push_back(std::move(series));
+    }
+    report.bench_plot = "plots/bench_throughput.svg";
+    plot.output = folder / report.bench_plot;
+    plots.push_back(std::move(plot));
+  }
+  write_svg_plots(plots, folder / "plots");
+}
+
+}  // namespace ccm::reports

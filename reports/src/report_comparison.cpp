@@ -1,0 +1,222 @@
+#include <ccm/kernel/errors.hpp>
+#include <ccm/reports/report_comparison.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#if CCM_HAVE_RENDERERS
+#include <ccm/renderers/image_comparison.hpp>
+#endif
+
+namespace ccm::reports {
+namespace {
+
+bool ends_with(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// How much worse `current` is than `baseline` in the metric's direction (negative: better).
+double worsening(Better better, double baseline, double current) {
+  switch (better) {
+    case Better::kLower: return current - baseline;
+    case Better::kHigher: return baseline - current;
+    case Better::kCloserToOne: return std::abs(current - 1.0) - std::abs(baseline - 1.0);
+    case Better::kEqual: return std::abs(current - baseline);
+  }
+  return std::abs(current - baseline);
+}
+
+}  // namespace
+
+const char* to_string(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kRegression: return "regression";
+    case Verdict::kImprovement: return "improvement";
+    case Verdict::kChanged: return "changed";
+  }
+  return "changed";
+}
+
+std::size_t ComparisonResult::regression_count() const {
+  std::size_t count = 0;
+  for (const MetricChange& change : metric_changes)
+    count += change.verdict == Verdict::kRegression;
+  for (const ImageChange& image : images) count += !image.passed;
+  for (const PresenceChange& change : presence) count += change.missing;
+  return count;
+}
+
+bool is_timing_metric(const std::string& metric) {
+  return metric == "frame_ms" || ends_with(metric, "_ms") || ends_with(metric, "_s");
+}
+
+MetricTolerance tolerance_for(const Tolerances& tolerances, const std::string& metric) {
+  if (auto it = tolerances.metrics.find(metric); it != tolerances.metrics.end()) return it->second;
+  for (const char* suffix : {"min_distance_ratio", "max_dihedral_deg"}) {
+    if (ends_with(metric, std::string("_") + suffix)) {
+      const std::string all_joints =
+          std::string(suffix) == "min_distance_ratio" ? "joint_min_distance_ratio" : suffix;
+      if (auto it = tolerances.metrics.find(all_joints); it != tolerances.metrics.end())
+        return it->second;
+    }
+  }
+  if (metric == "reference_volume_ratio")
+    if (auto it = tolerances.metrics.find("volume_ratio"); it != tolerances.metrics.end())
+      return it->second;
+  return {1e-9, 0.0, Better::kEqual};
+}
+
+ComparisonResult compare_reports(const Report& baseline,
+                                 const std::filesystem::path& baseline_folder,
+                                 const Report& current,
+                                 const std::filesystem::path& current_folder,
+                                 const Tolerances& tolerances) {
+  ComparisonResult result;
+  result.baseline_folder = baseline_folder.string();
+  result.current_folder = current_folder.string();
+  std::map<std::string, const RunRecord*> current_runs;
+  for (const RunRecord& run : current.runs) current_runs[run.key()] = &run;
+  std::map<std::string, const RunRecord*> baseline_runs;
+  for (const RunRecord& run : baseline.runs) baseline_runs[run.key()] = &run;
+  for (const RunRecord& run : current.runs)
+    if (!baseline_runs.count(run.key())) result.presence.push_back({"run", run.key(), false});
+
+#if CCM_HAVE_RENDERERS
+  render::ComparisonThresholds thresholds;
+  thresholds.fail = tolerances.images.fail;
+  thresholds.fail_percent = tolerances.images.fail_percent;
+  thresholds.hard_fail = tolerances.images.hard_fail;
+  thresholds.warn = tolerances.images.warn;
+#endif
+
+  for (const RunRecord& base_run : baseline.runs) {
+    auto found = current_runs.find(base_run.key());
+    if (found == current_runs.end()) {
+      result.presence.push_back({"run", base_run.key(), true});
+      continue;
+    }
+    const RunRecord& run = *found->second;
+    const std::size_t frames = std::min(base_run.frames.size(), run.frames.size());
+    for (std::size_t f = frames; f < base_run.frames.size(); ++f)
+      result.presence.push_back({"frame", fmt::format("{} frame {}", run.key(), f), true});
+    for (std::size_t f = frames; f < run.frames.size(); ++f)
+      result.presence.push_back({"frame", fmt::format("{} frame {}", run.key(), f), false});
+    for (std::size_t f = 0; f < frames; ++f) {
+      const FrameRecord& before = base_run.frames[f];
+      const FrameRecord& after = run.frames[f];
+      const std::string frame_name = fmt::format("{} frame {}", run.key(), f);
+      if (std::abs(before.angle_deg - after.angle_deg) > 1e-9) {
+        // Same index, different pose: the frames are not comparable at all.
+        result.presence.push_back(
+            {"frame", fmt::format("{} ({:g} deg in the baseline)", frame_name, before.angle_deg),
+             true});
+        continue;
+      }
+      for (const auto& [metric, base_value] : before.metrics) {
+        if (is_timing_metric(metric)) continue;
+        auto it = after.metrics.find(metric);
+        if (it == after.metrics.end()) {
+          result.presence.push_back({"metric", fmt::format("{} {}", frame_name, metric), true});
+          continue;
+        }
+        ++result.metrics_compared;
+        const std::optional<double>& value = it->second;
+        MetricChange change{run.key(), static_cast<int>(f), after.angle_deg, metric, base_value,
+                            value, 0.0, Verdict::kChanged};
+        if (!base_value && !value) continue;
+        if (base_value && !value) {
+          change.verdict = Verdict::kRegression;  // a measurable frame became unmeasurable
+        } else if (!base_value && value) {
+          change.verdict = Verdict::kChanged;
+        } else {
+          const MetricTolerance tolerance = tolerance_for(tolerances, metric);
+          change.allowed = std::max(tolerance.absolute, tolerance.relative * std::abs(*base_value));
+          const double worse = worsening(tolerance.better, *base_value, *value);
+          if (worse > change.allowed) {
+            change.verdict = Verdict::kRegression;
+          } else if (tolerance.better != Better::kEqual && -worse > change.allowed) {
+            change.verdict = Verdict::kImprovement;
+          } else {
+            continue;  // within tolerance
+          }
+        }
+        result.metric_changes.push_back(change);
+      }
+      for (const auto& [metric, value] : after.metrics)
+        if (!before.metrics.count(metric) && !is_timing_metric(metric))
+          result.presence.push_back({"metric", fmt::format("{} {}", frame_name, metric), false});
+
+      for (const auto& [view, base_image] : before.images) {
+        auto it = after.images.find(view);
+        if (it == after.images.end()) {
+          result.presence.push_back({"image", fmt::format("{} {}", frame_name, view), true});
+          continue;
+        }
+#if CCM_HAVE_RENDERERS
+        ++result.images_compared;
+        const std::string diff_relative = "compare/diff/" + it->second;
+        const render::ImageComparison comparison = render::compare_image_files(
+            current_folder / it->second, baseline_folder / base_image, thresholds,
+            current_folder / diff_relative);
+        if (comparison.passed && comparison.failing_pixels == 0 && comparison.warning_pixels == 0 &&
+            comparison.max_error == 0.0)
+          continue;
+        std::error_code ec;
+        const bool diff_written = std::filesystem::exists(current_folder / diff_relative, ec);
+        result.images.push_back({run.key(), static_cast<int>(f), view,
+                                 (baseline_folder / base_image).string(), it->second,
+                                 diff_written ? diff_relative : "", comparison.passed,
+                                 comparison.warned, comparison.failing_pixels, comparison.max_error,
+                                 comparison.summary});
+#endif
+      }
+    }
+  }
+  return result;
+}
+
+std::string comparison_to_json_text(const ComparisonResult& result) {
+  using nlohmann::json;
+  auto optional = [](const std::optional<double>& v) { return v ? json(*v) : json(); };
+  json metrics = json::array();
+  for (const MetricChange& c : result.metric_changes)
+    metrics.push_back({{"run", c.run},
+                       {"frame", c.frame},
+                       {"angle_deg", c.angle_deg},
+                       {"metric", c.metric},
+                       {"baseline", optional(c.baseline)},
+                       {"current", optional(c.current)},
+                       {"allowed", c.allowed},
+                       {"verdict", to_string(c.verdict)}});
+  json images = json::array();
+  for (const ImageChange& i : result.images)
+    images.push_back({{"run", i.run},
+                      {"frame", i.frame},
+                      {"view", i.view},
+                      {"baseline", i.baseline_path},
+                      {"current", i.current_path},
+                      {"diff", i.diff_path},
+                      {"verdict", i.passed ? (i.warned ? "warning" : "changed") : "regression"},
+                      {"failing_pixels", i.failing_pixels},
+                      {"max_error", i.max_error},
+                      {"summary", i.summary}});
+  json presence = json::array();
+  for (const PresenceChange& p : result.presence)
+    presence.push_back({{"what", p.what}, {"item", p.item}, {"status", p.missing ? "missing" : "new"}});
+  json root = {{"baseline", result.baseline_folder},
+               {"current", result.current_folder},
+               {"regressed", result.regressed()},
+               {"regressions", result.regression_count()},
+               {"metrics_compared", result.metrics_compared},
+               {"images_compared", result.images_compared},
+               {"metrics", metrics},
+               {"images", images},
+               {"presence", presence}};
+  return root.dump(1) + "\n";
+}
+
+}  // namespace ccm::reports

@@ -1,0 +1,43 @@
+#include <ccm/kernel/atomic_file.hpp>
+#include <ccm/reports/html_report.hpp>
+#include <ccm/reports/junit_report.hpp>
+#include <ccm/reports/report_files.hpp>
+#include <ccm/reports/report_folder.hpp>
+#include <ccm/reports/report_json.hpp>
+#include <fmt/format.h>
+
+namespace ccm::reports {
+
+namespace fs = std::filesystem;
+
+void write_report_files(const Report& report, const fs::path& folder,
+                        const ComparisonResult* comparison) {
+  write_text_atomically(folder / "report.json", report_to_json_text(report), Overwrite::kYes);
+  write_text_atomically(folder / "junit.xml", render_junit_xml(report), Overwrite::kYes);
+  write_text_atomically(folder / "index.html", render_html_report(report, comparison),
+                        Overwrite::kYes);
+}
+
+void update_baseline(const fs::path& current, const fs::path& baseline) {
+  read_report_folder(current);  // only a complete, schema-valid report becomes a baseline
+  ReportFolder target(baseline, /*replace=*/true);
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(current, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "compare" || name == "compare.json") continue;
+    fs::copy(entry.path(), target.staging() / name,
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
+    if (ec)
+      throw InputError(fmt::format("{}: cannot copy into the baseline {}: {}",
+                                   entry.path().string(), baseline.string(), ec.message()));
+  }
+  if (ec)
+    throw InputError(fmt::format("{}: cannot list the report folder: {}", current.string(),
+                                 ec.message()));
+  // The HTML of a baseline must not show a comparison that belongs to another run.
+  const Report report = read_report_folder(target.staging());
+  write_report_files(report, target.staging());
+  target.commit();
+}
+
+}  // namespace ccm::reports
