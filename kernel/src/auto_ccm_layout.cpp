@@ -185,9 +185,21 @@ CcmLayout build_auto_ccm_layout(const Mesh& mesh, const SkinWeights& weights,
   CcmLayout layout;
   layout.kind.assign(n, ClusterKind::kFree);
   layout.procedural_weight.assign(n, 0.0);
-  for (std::size_t v = 0; v < n; ++v)
-    if (weights.dominant(v).weight >= options.dominance_threshold)
-      layout.kind[v] = ClusterKind::kLbs;
+  if (options.dominance_threshold <= 1.0) {
+    // Per bone: the absolute threshold, or the relative one where the bone never reaches it.
+    std::vector<double> strongest(weights.bone_count(), 0.0);
+    for (std::size_t v = 0; v < n; ++v) {
+      const Influence d = weights.dominant(v);
+      strongest[d.bone] = std::max(strongest[d.bone], d.weight);
+    }
+    for (std::size_t v = 0; v < n; ++v) {
+      const Influence d = weights.dominant(v);
+      const double threshold = strongest[d.bone] >= options.dominance_threshold
+                                   ? options.dominance_threshold
+                                   : options.relative_dominance * strongest[d.bone];
+      if (d.weight >= threshold) layout.kind[v] = ClusterKind::kLbs;
+    }
+  }
 
   for (const UserClusterGroup& g : options.groups) {
     if (g.bone >= static_cast<int>(weights.bone_count()))
@@ -240,6 +252,36 @@ CcmLayout build_auto_ccm_layout(const Mesh& mesh, const SkinWeights& weights,
       layout.chains.push_back(SplineChain{std::move(chain)});
     }
   }
+  // Interior knots: evenly by arc length along each chain's run from its first to its last
+  // knot, on free vertices only, after all chains exist so that every chain sees the same.
+  std::vector<std::uint32_t> interior;
+  if (options.interior_knots > 0) {
+    for (const SplineChain& chain : layout.chains) {
+      const auto& c = chain.vertices;
+      std::vector<double> arc(c.size(), 0.0);
+      for (std::size_t k = 1; k < c.size(); ++k)
+        arc[k] = arc[k - 1] + (mesh.positions[c[k]] - mesh.positions[c[k - 1]]).norm();
+      // The run between the first and last knots that are not outer knots: outer knots were
+      // appended without the vertices between, so the run is the chain minus its ends when
+      // those are separated from their neighbour by cluster kind alone.
+      std::size_t first = 0, last = c.size() - 1;
+      while (first < last && layout.kind[c[first + 1]] != ClusterKind::kFree) ++first;
+      while (last > first && layout.kind[c[last - 1]] != ClusterKind::kFree) --last;
+      if (last <= first + 1) continue;
+      const double length = arc[last] - arc[first];
+      for (int q = 1; q <= options.interior_knots; ++q) {
+        const double target = arc[first] + length * q / (options.interior_knots + 1);
+        std::size_t best = first + 1;
+        for (std::size_t k = first + 1; k < last; ++k)
+          if (std::abs(arc[k] - target) < std::abs(arc[best] - target)) best = k;
+        if (layout.kind[c[best]] == ClusterKind::kFree) interior.push_back(c[best]);
+      }
+    }
+    std::sort(interior.begin(), interior.end());
+    interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
+  }
+  for (const std::uint32_t v : interior) layout.kind[v] = ClusterKind::kLbs;
+  s.interior_knots = interior.size();
   // Outer knots are walked while other vertices are still free; the LBS fallback comes last
   // so that it does not change the chains already built.
   for (const std::uint32_t v : fallback) {

@@ -101,9 +101,18 @@ TEST(AutoCcmLayout, FindsClusterRegionsAndChainsOnTheUnlabelledCylinder) {
   EXPECT_EQ(warnings.count("ccm_lbs_fallback"), 0u);
   EXPECT_GT(summary.free_vertices, 0u);
   EXPECT_EQ(summary.cluster_vertices + summary.free_vertices, rig.bind_mesh.vertex_count());
-  // Free exactly where no bone reaches 0.95: inside the blend zone.
-  for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v)
-    EXPECT_EQ(layout.kind[v] == ClusterKind::kFree, rig.weights.dominant(v).weight < 0.95) << v;
+  // Clusters where one bone reaches 0.95, plus the interior knot rings; free vertices only
+  // inside the blend zone.
+  std::size_t blend_knots = 0;
+  for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
+    const bool dominated = rig.weights.dominant(v).weight >= 0.95;
+    if (dominated) {
+      EXPECT_EQ(layout.kind[v], ClusterKind::kLbs) << v;
+    }
+    if (!dominated && layout.kind[v] != ClusterKind::kFree) ++blend_knots;
+  }
+  EXPECT_EQ(blend_knots, summary.interior_knots);
+  EXPECT_EQ(summary.interior_knots, 2u * p.segments);  // two knot rings, one vertex per column
   // One chain per column, along the column, from a knot to a knot, with outer knots.
   EXPECT_EQ(layout.chains.size(), static_cast<std::size_t>(p.segments));
   std::set<std::uint32_t> on_chain;
@@ -125,9 +134,13 @@ TEST(AutoCcmLayout, FindsClusterRegionsAndChainsOnTheUnlabelledCylinder) {
   EXPECT_EQ(on_chain.size(), summary.free_vertices);
 }
 
+// With the non-uniform Catmull-Rom tangents: with the paper's eq. 1 the spline cuts the
+// elbow's corner on this cylinder whatever the layout (test_ccm.cpp shows it by hand).
 TEST(AutoCcmLayout, ReproducesTheBindPoseAndLosesLessVolumeThanLbs) {
   const Rig rig = unlabelled_cylinder({}, nullptr, nullptr);
-  const ControlClusterMethod ccm(rig, {}, {});
+  CcmParams params;
+  params.tangent_rule = TangentRule::kNonUniform;
+  const ControlClusterMethod ccm(rig, params, {});
   EXPECT_EQ(ccm.warnings().total(), 0u);
   EXPECT_GT(ccm.spline_vertices(), 0u);
   const auto rest = run(ccm, rig, Pose::identity(rig.skeleton.bone_count()));
@@ -148,6 +161,7 @@ TEST(AutoCcmLayout, ReproducesTheBindPoseAndLosesLessVolumeThanLbs) {
 AutoLayoutOptions generator_groups(const Rig& labelled) {
   AutoLayoutOptions options;
   options.dominance_threshold = 2.0;
+  options.interior_knots = 0;
   const CcmLayout& layout = labelled.layout;
   for (const ClusterKind kind :
        {ClusterKind::kLbs, ClusterKind::kSample, ClusterKind::kProcedural}) {
@@ -204,6 +218,7 @@ TEST(AutoCcmLayout, WeightPaintGroupAndUnreachableVertices) {
   rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "stray");
 
   AutoLayoutOptions options;
+  options.interior_knots = 0;  // the few free rings left between the regions stay free
   UserClusterGroup paint;
   paint.name = "painted";
   paint.kind = ClusterKind::kLbs;
