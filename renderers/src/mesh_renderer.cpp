@@ -312,11 +312,21 @@ void check_size(int width, int height) {
         fmt::format("render size {}x{}: width and height must be positive", width, height));
 }
 
+// The camera's view and scale, sampled at the requested resolution (so a camera framed at
+// 512x512 also renders a 128x128 thumbnail of the same picture).
+Camera resized(const Camera& camera, int width, int height) {
+  Camera out = camera;
+  out.width = width;
+  out.height = height;
+  return out;
+}
+
 }  // namespace
 
-std::vector<std::int64_t> MeshRenderer::face_ids(const Camera& camera, int width,
+std::vector<std::int64_t> MeshRenderer::face_ids(const Camera& framed, int width,
                                                  int height) const {
   check_size(width, height);
+  const Camera camera = resized(framed, width, height);
   std::vector<std::int64_t> ids(static_cast<std::size_t>(width) * height, -1);
   trace_primary_rays(impl_->scene, camera, width, height,
                      [&](int x, int y, const RTCRayHit8& packet, int lane) {
@@ -326,9 +336,10 @@ std::vector<std::int64_t> MeshRenderer::face_ids(const Camera& camera, int width
   return ids;
 }
 
-Image MeshRenderer::render(const Camera& camera, const RenderOptions& options,
+Image MeshRenderer::render(const Camera& framed, const RenderOptions& options,
                            const Overlay& overlay) const {
   check_size(options.width, options.height);
+  const Camera camera = resized(framed, options.width, options.height);
   const Impl& s = *impl_;
   std::vector<std::uint8_t> highlighted;
   if (!overlay.highlighted_faces.empty()) {

@@ -71,6 +71,17 @@ TEST(ImageIo, UnwritableFolderIsAClearError) {
   EXPECT_THROW(write_exr(gradient(), target), InputError);
 }
 
+TEST(ImageIo, FailedWritesLeaveNoFileBehind) {
+  const fs::path folder = scratch("atomic");
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  EXPECT_THROW(write_png(gradient(), folder / "frame.unknown-format"), InputError);
+  EXPECT_TRUE(fs::is_empty(folder));
+  write_png(gradient(), folder / "frame.png");
+  EXPECT_THROW(write_png(gradient(), folder / "frame.png", Overwrite::kNo), InputError);
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator{}), 1);
+}
+
 TEST(ImageIo, MissingOrUnreadableFileIsAClearError) {
   EXPECT_THROW(read_image(scratch("does-not-exist.png")), InputError);
   const fs::path junk = scratch("junk.png");

@@ -125,9 +125,10 @@ TEST(MeshRenderer, ImagesAreBitIdenticalWithOneAndTwoThreads) {
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
     MeshRenderer renderer(scene.rig.bind_mesh, "cylinder");
     renderer.update(bent.positions);
-    const Camera camera = frame_camera(View::kThreeQuarter, renderer.bounds(), 80, 64, false);
-    RenderOptions options = all_features(80);
-    options.height = 64;
+    // Sizes that are not multiples of the tile or packet width.
+    const Camera camera = frame_camera(View::kThreeQuarter, renderer.bounds(), 77, 61, false);
+    RenderOptions options = all_features(77);
+    options.height = 61;
     return renderer.render(camera, options, overlay);
   };
   const Image one = render_with_threads(1);
@@ -174,6 +175,32 @@ TEST(MeshRenderer, PaintedFaceAppearsInTheSignalColourWhereItProjects) {
       }
   EXPECT_GT(changed, 0u);
   EXPECT_LT(changed, 200u);
+}
+
+TEST(MeshRenderer, RenderingAtAnotherSizeKeepsTheFraming) {
+  const Mesh sphere = unit_sphere(16, 32);
+  MeshRenderer renderer(sphere, "unit sphere");
+  const Camera camera = frame_camera(View::kSide, bounds_of(sphere), 256, 256, true, 0.0);
+  const auto ids = renderer.face_ids(camera, 64, 64);
+  // Spans the diameter at 64 px too: the middle row is covered edge to edge, corners empty.
+  EXPECT_GE(ids[32 * 64 + 0], 0);
+  EXPECT_GE(ids[32 * 64 + 63], 0);
+  EXPECT_EQ(ids[0], -1);
+  EXPECT_EQ(ids[64 * 64 - 1], -1);
+}
+
+TEST(MeshRenderer, HeatMapWithAMissingFontFailsBeforeRendering) {
+  const Mesh sphere = unit_sphere(8, 8);
+  MeshRenderer renderer(sphere, "unit sphere");
+  RenderOptions options;
+  options.width = options.height = 32;
+  options.font = "/no/fonts/here.ttf";
+  Overlay overlay;
+  overlay.vertex_scalar.assign(sphere.vertex_count(), 0.5);
+  const Camera camera = frame_camera(View::kSide, bounds_of(sphere), 32, 32, true);
+  EXPECT_THROW(renderer.render(camera, options, overlay), InputError);
+  options.colour_bar = false;  // without a legend no text is drawn, so no font is needed
+  EXPECT_NO_THROW(renderer.render(camera, options, overlay));
 }
 
 TEST(MeshRenderer, HeatMapFollowsTheScalar) {
