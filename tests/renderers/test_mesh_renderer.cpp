@@ -177,6 +177,31 @@ TEST(MeshRenderer, PaintedFaceAppearsInTheSignalColourWhereItProjects) {
   EXPECT_LT(changed, 200u);
 }
 
+TEST(MeshRenderer, PacketsSeeWhatSingleRaysSee) {
+  CylinderParams params;
+  params.rings = 16;
+  params.segments = 12;
+  const Scene scene = make_cylinder_scene(params);
+  MeshRenderer renderer(scene.rig.bind_mesh, "cylinder");
+  renderer.update(bent_cylinder(scene, 60.0).positions);
+  for (bool orthographic : {true, false}) {
+    const Camera camera =
+        frame_camera(View::kThreeQuarter, renderer.bounds(), 45, 37, orthographic);
+    const auto ids = renderer.face_ids(camera, 45, 37);
+    std::size_t hits = 0;
+    for (int y = 0; y < 37; ++y)
+      for (int x = 0; x < 45; ++x) {
+        Vec3 origin, direction;
+        camera.primary_ray(x, y, origin, direction);
+        const auto hit = renderer.intersect(origin, direction);
+        const std::int64_t expected = hit ? static_cast<std::int64_t>(hit->face) : -1;
+        EXPECT_EQ(ids[y * 45 + x], expected) << x << ", " << y;
+        hits += hit ? 1 : 0;
+      }
+    EXPECT_GT(hits, 45u * 37u / 10u);
+  }
+}
+
 TEST(MeshRenderer, RenderingAtAnotherSizeKeepsTheFraming) {
   const Mesh sphere = unit_sphere(16, 32);
   MeshRenderer renderer(sphere, "unit sphere");
