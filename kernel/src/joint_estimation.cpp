@@ -47,6 +47,21 @@ std::vector<Joint> estimate_joints(const Mesh& mesh, const Skeleton& skeleton,
     int parent = skeleton.bone(child).parent;
     while (parent >= 0 && !influences[parent]) parent = skeleton.bone(parent).parent;
     if (parent < 0) continue;
+    // A joint joins skin: some triangle must carry both bones (rigid parts that merely hang
+    // on a hierarchy, like the wheels of a truck, have no joint between them).
+    bool joined = false;
+    for (const Triangle& t : mesh.triangles) {
+      bool has_parent = false, has_child = false;
+      for (const auto v : t) {
+        has_parent = has_parent || weight_of(weights, v, parent) > 0.0;
+        has_child = has_child || weight_of(weights, v, static_cast<int>(child)) > 0.0;
+      }
+      if (has_parent && has_child) {
+        joined = true;
+        break;
+      }
+    }
+    if (!joined) continue;
     Joint j;
     j.name = skeleton.bone(child).name;
     j.parent_bone = parent;

@@ -63,7 +63,7 @@ void collect_mesh_uses(const aiScene* scene, const aiNode* node, std::vector<Mes
 }
 
 std::string mesh_label(const aiMesh* mesh, const aiNode* node) {
-  if (mesh->mName.length > 0) return mesh->mName.C_Str();
+  if (mesh->mName.length > 0) return fmt::format("'{}'", mesh->mName.C_Str());
   return fmt::format("(unnamed mesh on node '{}')", node->mName.C_Str());
 }
 
@@ -170,9 +170,9 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     std::string available;
     for (const MeshUse& u : uses) {
       const std::string label = mesh_label(u.mesh, u.node);
-      if (label == options.mesh_name || options.mesh_name == u.node->mName.C_Str())
+      if (options.mesh_name == u.mesh->mName.C_Str() || options.mesh_name == u.node->mName.C_Str())
         chosen.push_back(u);
-      available += (available.empty() ? "" : ", ") + fmt::format("'{}'", label);
+      available += (available.empty() ? "" : ", ") + label;
     }
     if (chosen.empty())
       throw InputError(fmt::format("{}: no mesh called '{}' (the file has: {})", source,
@@ -181,6 +181,7 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
   }
   if (uses.empty()) throw InputError(fmt::format("{}: the file has no mesh", source));
   std::vector<MeshUse> usable;
+  std::size_t point_or_line_meshes = 0;
   for (const MeshUse& u : uses) {
     if (u.mesh->mNumVertices == 0 || u.mesh->mNumFaces == 0) {
       if (warnings)
@@ -189,6 +190,7 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
       continue;
     }
     if (!(u.mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) {
+      ++point_or_line_meshes;
       if (warnings)
         warnings->add("non_triangle_mesh_skipped",
                       fmt::format("{}: mesh {} has only points or lines", source,
@@ -197,6 +199,11 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     }
     usable.push_back(u);
   }
+  if (usable.empty() && point_or_line_meshes == uses.size())
+    throw InputError(fmt::format("{}: {} has only points or lines, no triangles", source,
+                                 uses.size() == 1
+                                     ? "mesh " + mesh_label(uses.front().mesh, uses.front().node)
+                                     : fmt::format("each of its {} meshes", uses.size())));
   if (usable.empty())
     throw InputError(fmt::format("{}: mesh {} is empty (no vertices or triangles)", source,
                                  mesh_label(uses.front().mesh, uses.front().node)));
@@ -364,7 +371,11 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     for (const Vec3& p : rig.bind_mesh.positions) box.extend(p);
     rig.limb_radius = 0.5 * box.sizes().minCoeff();
   }
-  if (!(rig.limb_radius > 0.0)) rig.limb_radius = 1.0;
+  Eigen::AlignedBox3d bounds;
+  for (const Vec3& p : rig.bind_mesh.positions) bounds.extend(p);
+  // A radius far below the model's size is a joint on a seam, not a limb: use the size.
+  if (!(rig.limb_radius > 1e-6 * bounds.diagonal().norm()))
+    rig.limb_radius = std::max(0.05 * bounds.diagonal().norm(), 1e-12);
   rig.layout = build_auto_ccm_layout(rig.bind_mesh, rig.weights, options.layout, source, warnings);
 
   // Clips, sampled at the frame rate; R_i = L_i^-1 T_i turns the file's local node transform
@@ -415,6 +426,9 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
   }
   if (scene.animations.empty() && !rig.joints.empty())
     scene.animations.push_back(joint_bend_sweep(rig, options.sweep));
+  // Nothing to bend (rigid parts only): the bind pose, so that every method still runs.
+  if (scene.animations.empty())
+    scene.animations.push_back(Animation{"bind", {Frame{0.0, 0.0, Pose::identity(bone_count)}}});
   validate_rig(rig);
   return scene;
 }

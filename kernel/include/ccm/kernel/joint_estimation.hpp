@@ -9,7 +9,8 @@
 namespace ccm {
 
 // One joint per bone that has an influence and an ancestor with an influence (the nearest
-// such ancestor is the joint's parent bone):
+// such ancestor is the joint's parent bone), where some triangle carries both bones (rigid
+// parts merely hanging in a hierarchy have no joint):
 //   centre            = the child bone's bind origin;
 //   limb_axis         = towards the centroid of the vertices the child dominates;
 //   bind_radius       = the smallest distance from the centre to the triangles weighted to

@@ -21,7 +21,9 @@ struct RigImportOptions {
   double scale = 1.0;        // uniform scale applied to positions and translations
   WeightPolicy weights = WeightPolicy::kNormalise;
   AutoLayoutOptions layout;
-  GeneratedBendSweep sweep;  // added as animation "bend" when the file has no clip
+  // Animations: the file's clips sampled at frame_rate; without any, this sweep as "bend";
+  // without joints either, one bind-pose frame called "bind".
+  GeneratedBendSweep sweep;
 };
 
 // Throws InputError naming the file when it is missing or unreadable, has no mesh (or none
