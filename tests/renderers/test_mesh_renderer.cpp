@@ -202,6 +202,30 @@ TEST(MeshRenderer, PacketsSeeWhatSingleRaysSee) {
   }
 }
 
+int pixels_darkened(const Image& with, const Image& without) {
+  int n = 0;
+  for (int y = 0; y < with.height; ++y)
+    for (int x = 0; x < with.width; ++x) n += with.at(x, y)[1] < without.at(x, y)[1] ? 1 : 0;
+  return n;
+}
+
+TEST(MeshRenderer, EdgesShowOnLargeTrianglesAndFadeOnTinyOnes) {
+  RenderOptions plain;
+  plain.width = plain.height = 96;
+  RenderOptions edged = plain;
+  edged.edges = true;
+  const Mesh coarse = unit_sphere(8, 12), fine = unit_sphere(100, 200);
+  MeshRenderer coarse_renderer(coarse, "coarse sphere"), fine_renderer(fine, "fine sphere");
+  const Camera camera = frame_camera(View::kSide, bounds_of(coarse), 96, 96, true);
+  const int coarse_lines =
+      pixels_darkened(coarse_renderer.render(camera, edged), coarse_renderer.render(camera, plain));
+  EXPECT_GT(coarse_lines, 200);   // a visible wireframe
+  EXPECT_LT(coarse_lines, 3000);  // but not the whole disc (about 7200 pixels)
+  // Triangles under a pixel across: no lines rather than a black disc.
+  EXPECT_EQ(
+      pixels_darkened(fine_renderer.render(camera, edged), fine_renderer.render(camera, plain)), 0);
+}
+
 TEST(MeshRenderer, RenderingAtAnotherSizeKeepsTheFraming) {
   const Mesh sphere = unit_sphere(16, 32);
   MeshRenderer renderer(sphere, "unit sphere");
