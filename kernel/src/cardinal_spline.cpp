@@ -56,19 +56,21 @@ Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& after, 
 
 HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, double tension,
                                 TangentRule rule) {
-  const double t1 = knot_interval(p[0], p[1], alpha);
-  const double t2 = t1 + knot_interval(p[1], p[2], alpha);
-  const double t3 = t2 + knot_interval(p[2], p[3], alpha);
+  // Parameter differences from the intervals themselves (not from running sums), the same
+  // arithmetic as CCM's per-chain evaluation.
+  const double d0 = knot_interval(p[0], p[1], alpha);
+  const double d1 = knot_interval(p[1], p[2], alpha);
+  const double d2 = knot_interval(p[2], p[3], alpha);
   HermiteSegment s;
-  s.span = t2 - t1;
+  s.span = d1;
   s.start = p[1];
   s.end = p[2];
   if (rule == TangentRule::kNonUniform) {
-    s.start_tangent = s.span * non_uniform_tangent(p[0], p[1], p[2], 0.0, t1, t2, tension);
-    s.end_tangent = s.span * non_uniform_tangent(p[1], p[2], p[3], t1, t2, t3, tension);
+    s.start_tangent = s.span * non_uniform_tangent(p[0], p[1], p[2], 0.0, d0, d0 + d1, tension);
+    s.end_tangent = s.span * non_uniform_tangent(p[1], p[2], p[3], 0.0, d1, d1 + d2, tension);
   } else {
-    s.start_tangent = s.span * cardinal_tangent(p[0], p[2], 0.0, t2, tension);
-    s.end_tangent = s.span * cardinal_tangent(p[1], p[3], t1, t3, tension);
+    s.start_tangent = s.span * cardinal_tangent(p[0], p[2], 0.0, d0 + d1, tension);
+    s.end_tangent = s.span * cardinal_tangent(p[1], p[3], 0.0, d1 + d2, tension);
   }
   return s;
 }

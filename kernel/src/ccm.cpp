@@ -6,6 +6,7 @@
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/knot_parameterization.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/vertex_normals.hpp>
 #include <cmath>
@@ -51,6 +52,21 @@ std::vector<std::uint32_t> vertices_of_kind(const CcmLayout& layout, ClusterKind
 Vec3 rotate(const Eigen::Vector4d& q, const Vec3& p) {
   const Vec3 r = q.tail<3>();
   return p + 2.0 * r.cross(r.cross(p) + q[0] * p);
+}
+
+// The rotation part of DualQuaternionSkinning::blended (same hemisphere rule, same
+// normalisation), without the dual part the offset frame does not need: this is the hot
+// loop of the free vertices.
+Eigen::Vector4d blended_rotation(std::span<const Influence> influences,
+                                 std::span<const DualQuaternion> bones) {
+  const Eigen::Vector4d& first = bones[influences[0].bone].real;
+  if (influences.size() == 1) return first;
+  Eigen::Vector4d r = influences[0].weight * first;
+  for (std::size_t k = 1; k < influences.size(); ++k) {
+    const Eigen::Vector4d& q = bones[influences[k].bone].real;
+    r += (q.dot(first) < 0.0 ? -influences[k].weight : influences[k].weight) * q;
+  }
+  return r / r.norm();
 }
 
 double influence_row_bytes(const SkinWeights& w, std::uint32_t v) {
@@ -113,12 +129,34 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   std::sort(lbs_vertices_.begin(), lbs_vertices_.end());
 }
 
-std::array<Vec3, 4> ControlClusterMethod::segment_knots(const ChainSegment& s,
-                                                        std::span<const Vec3> p) const {
-  std::array<Vec3, 4> k{p[s.knots[0]], p[s.knots[1]], p[s.knots[2]], p[s.knots[3]]};
-  if (s.phantom & kPhantomBefore) k[0] = phantom_knot(k[1], k[2]);
-  if (s.phantom & kPhantomAfter) k[3] = phantom_knot(k[2], k[1]);
-  return k;
+void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const Vec3> positions,
+                                                HermiteSegment* out, ChainScratch& scratch) const {
+  const std::uint32_t* knot = chain_knots_.data() + chain_knot_offsets_[c];
+  const std::size_t m = chain_knot_offsets_[c + 1] - chain_knot_offsets_[c];
+  std::vector<Vec3>& p = scratch.knots;
+  std::vector<double>& d = scratch.intervals;
+  std::vector<Vec3>& tangent = scratch.tangents;
+  p.resize(m + 2);
+  d.resize(m + 1);
+  tangent.resize(m);
+  for (std::size_t k = 0; k < m; ++k) p[k + 1] = positions[knot[k]];
+  p[0] = phantom_knot(p[1], p[2]);
+  p[m + 1] = phantom_knot(p[m], p[m - 1]);
+  // Knot intervals from the current knots: t follows the deformed shape.
+  for (std::size_t j = 0; j <= m; ++j) d[j] = knot_interval(p[j], p[j + 1], params_.alpha);
+  for (std::size_t k = 0; k < m; ++k)
+    tangent[k] = params_.tangent_rule == TangentRule::kNonUniform
+                     ? non_uniform_tangent(p[k], p[k + 1], p[k + 2], 0.0, d[k], d[k] + d[k + 1],
+                                           params_.tension)
+                     : cardinal_tangent(p[k], p[k + 2], 0.0, d[k] + d[k + 1], params_.tension);
+  for (std::size_t s = 0; s + 1 < m; ++s) {
+    HermiteSegment& seg = out[s];
+    seg.span = d[s + 1];
+    seg.start = p[s + 1];
+    seg.end = p[s + 2];
+    seg.start_tangent = seg.span * tangent[s];
+    seg.end_tangent = seg.span * tangent[s + 1];
+  }
 }
 
 void ControlClusterMethod::bind_free_vertices() {
@@ -130,30 +168,29 @@ void ControlClusterMethod::bind_free_vertices() {
 
   std::vector<std::pair<std::uint32_t, FreeBinding>> pairs;
   std::vector<bool> on_chain(n, false);
+  ChainScratch scratch;
   for (std::size_t c = 0; c < layout.chains.size(); ++c) {
     const std::vector<std::uint32_t>& chain = layout.chains[c].vertices;
     std::vector<std::size_t> knot_at;  // positions in the chain of its cluster vertices
     for (std::size_t i = 0; i < chain.size(); ++i)
       if (layout.kind[chain[i]] != ClusterKind::kFree) knot_at.push_back(i);
 
-    // Segments between consecutive knots, with outer knots or phantoms.
-    const std::size_t first_segment = segments_.size();
+    // The chain's bind segments, built by the same code as every frame's.
+    const std::size_t first_segment = segment_count_;
     std::vector<HermiteSegment> bind_segments;
-    for (std::size_t s = 0; s + 1 < knot_at.size(); ++s) {
-      ChainSegment seg;
-      seg.knots[1] = chain[knot_at[s]];
-      seg.knots[2] = chain[knot_at[s + 1]];
-      seg.knots[0] = s > 0 ? chain[knot_at[s - 1]] : seg.knots[1];
-      seg.knots[3] = s + 2 < knot_at.size() ? chain[knot_at[s + 2]] : seg.knots[2];
-      if (s == 0) seg.phantom |= kPhantomBefore;
-      if (s + 2 >= knot_at.size()) seg.phantom |= kPhantomAfter;
-      if ((bind[seg.knots[1]] - bind[seg.knots[2]]).norm() <= tiny)
-        warnings_.add("ccm_coincident_knots",
-                      fmt::format("chain {}: knots {} and {} coincide in the bind pose", c,
-                                  seg.knots[1], seg.knots[2]));
-      segments_.push_back(seg);
-      bind_segments.push_back(cardinal_segment(segment_knots(seg, bind), params_.alpha,
-                                               params_.tension, params_.tangent_rule));
+    if (knot_at.size() >= 2) {
+      for (const std::size_t i : knot_at) chain_knots_.push_back(chain[i]);
+      chain_knot_offsets_.push_back(static_cast<std::uint32_t>(chain_knots_.size()));
+      bind_segments.resize(knot_at.size() - 1);
+      segment_count_ += bind_segments.size();
+      build_chain_segments(chain_knot_offsets_.size() - 2, bind, bind_segments.data(), scratch);
+      for (std::size_t k = 0; k + 1 < knot_at.size(); ++k) {
+        const std::uint32_t a = chain[knot_at[k]], b = chain[knot_at[k + 1]];
+        if ((bind[a] - bind[b]).norm() <= tiny)
+          warnings_.add(
+              "ccm_coincident_knots",
+              fmt::format("chain {}: knots {} and {} coincide in the bind pose", c, a, b));
+      }
     }
 
     std::size_t s = 0;  // the segment whose end knot is the next knot ahead
@@ -253,15 +290,15 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
                       });
   }
 
-  // Pass 2: the chain segments through the deformed knots (t recomputed from them).
-  std::vector<HermiteSegment> segments(segments_.size());
+  // Pass 2: the chain segments through the deformed knots, chain by chain (t recomputed).
+  std::vector<HermiteSegment> segments(segment_count_);
   const std::span<const Vec3> knots(out.data(), out.size());
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, segments_.size(), kGrain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i)
-          segments[i] = cardinal_segment(segment_knots(segments_[i], knots), params_.alpha,
-                                         params_.tension, params_.tangent_rule);
-      });
+  const std::size_t chains = chain_knot_offsets_.size() - 1;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chains, 4), [&](const auto& r) {
+    ChainScratch scratch;
+    for (std::size_t c = r.begin(); c != r.end(); ++c)
+      build_chain_segments(c, knots, segments.data() + (chain_knot_offsets_[c] - c), scratch);
+  });
 
   // Pass 3: free vertices, averaged over their chains.
   const bool any_frame =
@@ -275,8 +312,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
           const std::uint32_t v = free_vertices_[i];
           const std::uint32_t first = binding_offsets_[i], last = binding_offsets_[i + 1];
           Eigen::Vector4d frame(1.0, 0.0, 0.0, 0.0);
-          if (needs_frame_[i])
-            frame = DualQuaternionSkinning::blended(weights.of(v), bone_dqs).real;
+          if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
           Vec3 sum = Vec3::Zero();
           for (std::uint32_t b = first; b != last; ++b) {
             const FreeBinding& fb = bindings_[b];
@@ -299,10 +335,10 @@ double ControlClusterMethod::bytes_per_vertex() const {
     total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
   for (const std::uint32_t v : procedural_vertices_)
     total += cluster(v) + sizeof(Vec3) + sizeof(double);
-  // A segment reads its indices and four knots, writes its Hermite form once and is read by
-  // its free vertices (counted once: it stays in cache).
-  total += static_cast<double>(
-      segments_.size() * (sizeof(ChainSegment) + 4 * sizeof(Vec3) + 2 * sizeof(HermiteSegment)));
+  // Each knot is read once per chain; each segment's Hermite form is written once and read
+  // by its free vertices (counted once: it stays in cache).
+  total += static_cast<double>(chain_knots_.size() * (sizeof(std::uint32_t) + sizeof(Vec3)) +
+                               segment_count_ * 2 * sizeof(HermiteSegment));
   for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
     total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
     total +=

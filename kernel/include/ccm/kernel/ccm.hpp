@@ -51,17 +51,10 @@ class ControlClusterMethod final : public Deformer {
   std::size_t sample_vertices() const { return sample_cluster_size_; }
   // Free vertices placed on splines (excludes those that fell back to LBS).
   std::size_t spline_vertices() const { return free_vertices_.size(); }
-  std::size_t segment_count() const { return segments_.size(); }
+  std::size_t segment_count() const { return segment_count_; }
   const CcmParams& params() const { return params_; }
 
  private:
-  // A chain segment: knots[1] -> knots[2] with outer knots[0], knots[3]. A missing outer knot
-  // is the phantom 2 P_end - P_neighbour (flags kPhantomBefore / kPhantomAfter).
-  struct ChainSegment {
-    std::array<std::uint32_t, 4> knots{};
-    std::uint32_t phantom = 0;
-  };
-  static constexpr std::uint32_t kPhantomBefore = 1, kPhantomAfter = 2;
   // One free vertex on one chain.
   struct FreeBinding {
     std::uint32_t segment = 0;
@@ -69,7 +62,16 @@ class ControlClusterMethod final : public Deformer {
     Vec3 offset = Vec3::Zero();  // in the bind frame; rotated by the vertex's DQS rotation
   };
 
-  std::array<Vec3, 4> segment_knots(const ChainSegment& s, std::span<const Vec3> p) const;
+  // The Hermite segments of spline chain `c` through `positions`, one per pair of consecutive
+  // knots, into `out`; `scratch` is reused between calls. The same code binds and deforms, so
+  // the bind pose is reproduced to the last bit of the spline.
+  struct ChainScratch {
+    std::vector<Vec3> knots;        // with a phantom knot at each end
+    std::vector<double> intervals;  // between consecutive entries of `knots`
+    std::vector<Vec3> tangents;     // m_k of the real knots
+  };
+  void build_chain_segments(std::size_t c, std::span<const Vec3> positions, HermiteSegment* out,
+                            ChainScratch& scratch) const;
   void bind_free_vertices();
 
   const Rig& rig_;
@@ -85,7 +87,12 @@ class ControlClusterMethod final : public Deformer {
   ProceduralBulge bulge_;
   int bulge_joint_ = -1;
 
-  std::vector<ChainSegment> segments_;
+  // Knots of every chain that has at least two, flat: spline chain c owns
+  // chain_knots_[chain_knot_offsets_[c], chain_knot_offsets_[c + 1]) and its segment s is
+  // segment chain_knot_offsets_[c] - c + s.
+  std::vector<std::uint32_t> chain_knots_;
+  std::vector<std::uint32_t> chain_knot_offsets_{0};
+  std::size_t segment_count_ = 0;
   std::vector<std::uint32_t> free_vertices_;
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
   std::vector<FreeBinding> bindings_;
