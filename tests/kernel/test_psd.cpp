@@ -10,7 +10,9 @@
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/lbs.hpp>
+#include <ccm/kernel/pose_space.hpp>
 #include <ccm/kernel/psd.hpp>
+#include <ccm/kernel/rbf_interpolator.hpp>
 #include <cmath>
 
 namespace ccm {
@@ -39,15 +41,16 @@ double max_distance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return d;
 }
 
+CylinderParams small_cylinder() {
+  CylinderParams p;
+  p.rings = 24;
+  p.segments = 16;
+  return p;
+}
+
 class PsdOnCylinder : public ::testing::Test {
  protected:
-  static CylinderParams small() {
-    CylinderParams p;
-    p.rings = 24;
-    p.segments = 16;
-    return p;
-  }
-  Scene scene = make_cylinder_scene(small());
+  Scene scene = make_cylinder_scene(small_cylinder());
   const Rig& rig = scene.rig;
   std::vector<ShapeSample> samples{dqs_sample(rig, 45), dqs_sample(rig, 90), dqs_sample(rig, 135)};
 };
@@ -129,6 +132,38 @@ TEST_F(PsdOnCylinder, RejectsBadSamplesNamingThem) {
   std::vector<Vec3> out(3);
   const PoseSpaceDeformation psd(rig, samples);
   EXPECT_THROW(psd.deform(Pose::identity(2), out), InputError);
+}
+
+TEST(GaussianRbf, WeightsAreCardinalAtTheCentresAndSmoothBetween) {
+  Eigen::MatrixXd centres(2, 4);
+  centres << 0.0, 1.0, 0.0, 1.5, 0.0, 0.0, 1.0, 1.2;
+  const GaussianRbfInterpolator rbf(centres, 0.8);
+  for (Eigen::Index k = 0; k < centres.cols(); ++k) {
+    const Eigen::VectorXd r = rbf.weights(centres.col(k));
+    for (Eigen::Index j = 0; j < r.size(); ++j) EXPECT_NEAR(r[j], j == k ? 1.0 : 0.0, 1e-12);
+  }
+  const Eigen::Vector2d x(0.5, 0.4), dx(1e-4, -2e-4);
+  EXPECT_LT((rbf.weights(x + dx) - rbf.weights(x)).norm(), 1e-2);
+  EXPECT_THROW(GaussianRbfInterpolator(centres, 0.0), InputError);
+  Eigen::MatrixXd twice(2, 2);
+  twice << 1.0, 1.0, 2.0, 2.0;
+  EXPECT_THROW(GaussianRbfInterpolator(twice, 1.0), InputError);
+}
+
+TEST(PoseSpace, UsesRotationVectorsOfNonRootBonesOnly) {
+  const Scene scene = make_cylinder_scene(small_cylinder());
+  const Rig& rig = scene.rig;
+  const std::vector<std::uint32_t> all{
+      0, static_cast<std::uint32_t>(rig.bind_mesh.vertex_count() - 1)};
+  const PoseSpace space = PoseSpace::for_vertices(rig, all);
+  ASSERT_EQ(space.bones(), std::vector<int>{1});  // bone 0 is the root
+  Pose pose = Pose::identity(2);
+  const Vec3 axis = Vec3(1, 2, -1).normalized();
+  pose.local[1] = Affine(Eigen::AngleAxisd(0.7, axis));
+  pose.local[0] = Affine(Eigen::AngleAxisd(1.3, Vec3::UnitY()));  // ignored: the root
+  const Eigen::VectorXd x = space.coordinates(pose);
+  ASSERT_EQ(x.size(), 3);
+  EXPECT_LT((Vec3(x) - 0.7 * axis).norm(), 1e-12);
 }
 
 }  // namespace
