@@ -1,5 +1,8 @@
 #include "arap_energy.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <Eigen/SVD>
 #include <algorithm>
 #include <map>
@@ -42,8 +45,22 @@ ArapEnergy::ArapEnergy(const Mesh& bind) : bind_(bind.positions) {
 }
 
 double ArapEnergy::operator()(std::span<const Vec3> deformed) const {
+  // Per-vertex terms in parallel, summed in vertex order: the same sum at any thread count.
+  const std::size_t n = offsets_.size() - 1;
+  std::vector<double> terms(n, 0.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 256),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t i = range.begin(); i != range.end(); ++i)
+                        terms[i] = vertex_term(i, deformed);
+                    });
   double energy = 0.0;
-  for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
+  for (const double t : terms) energy += t;
+  return energy;
+}
+
+double ArapEnergy::vertex_term(std::size_t i, std::span<const Vec3> deformed) const {
+  double energy = 0.0;
+  {
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
     for (std::uint32_t s = offsets_[i]; s < offsets_[i + 1]; ++s) {
       const Spoke& sp = spokes_[s];

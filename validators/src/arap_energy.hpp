@@ -20,6 +20,8 @@ class ArapEnergy {
   double scale() const { return scale_; }
 
  private:
+  double vertex_term(std::size_t i, std::span<const Vec3> deformed) const;
+
   struct Spoke {
     std::uint32_t j;
     double w;

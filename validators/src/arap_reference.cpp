@@ -4,11 +4,13 @@
 #include <CGAL/Surface_mesh_deformation.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <ccm/kernel/errors.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 
 #include "arap_energy.hpp"
 
@@ -19,10 +21,11 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
 using VertexIndex = SurfaceMesh::Vertex_index;
-// The original ARAP energy (Sorkine and Alexa 2007) with clamped cotangent weights: the
-// energy ArapEnergy recomputes for the convergence test.
+// Smooth-rotation-enhanced ARAP (Levi and Gotsman 2014): the original ARAP energy (Sorkine
+// and Alexa 2007, cotangent weights) plus a term pulling neighbouring rotations together,
+// weighted by alpha. alpha = 0 is the original ARAP exactly. One instantiation serves both.
 using Deformation =
-    CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::ORIGINAL_ARAP>;
+    CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::SRE_ARAP>;
 
 // The pose as a flat key: every local transform's matrix entries, exactly.
 std::vector<double> pose_key(const Pose& pose) {
@@ -31,6 +34,33 @@ std::vector<double> pose_key(const Pose& pose) {
   for (const Affine& a : pose.local)
     for (int i = 0; i < 16; ++i) key.push_back(a.matrix().data()[i]);
   return key;
+}
+
+// Steps needed so that no bone's local rotation grows by more than `max_step_deg` per step.
+unsigned load_steps(const Pose& pose, double max_step_deg) {
+  double largest = 0.0;
+  for (const Affine& a : pose.local)
+    largest = std::max(largest, Eigen::AngleAxisd(a.rotation()).angle() * 180.0 / M_PI);
+  if (!(max_step_deg > 0.0)) return 1;
+  return std::max(1u, static_cast<unsigned>(std::ceil(largest / max_step_deg - 1e-9)));
+}
+
+// The pose a fraction t of the way from the rest pose: each local transform's rotation
+// slerped from identity, its translation and scale/shear interpolated linearly.
+Pose interpolate(const Pose& pose, double t) {
+  Pose partial = pose;
+  for (Affine& a : partial.local) {
+    Eigen::Matrix3d rotation, scaling;
+    a.computeRotationScaling(&rotation, &scaling);
+    const Quat q = Quat::Identity().slerp(t, Quat(rotation));
+    const Eigen::Matrix3d s =
+        Eigen::Matrix3d::Identity() + t * (scaling - Eigen::Matrix3d::Identity());
+    const Vec3 translation = t * a.translation();
+    a = Affine::Identity();
+    a.linear() = q.toRotationMatrix() * s;
+    a.translation() = translation;
+  }
+  return partial;
 }
 
 }  // namespace
@@ -79,6 +109,7 @@ ArapReference::ArapReference(const Rig& rig, ArapOptions options)
         rig.name, options.dominance_threshold));
 
   s.deformation = std::make_unique<Deformation>(s.mesh);
+  s.deformation->set_sre_arap_alpha(options.bending_alpha);
   s.deformation->insert_roi_vertices(s.mesh.vertices().begin(), s.mesh.vertices().end());
   for (const std::uint32_t v : s.controls) s.deformation->insert_control_vertex(VertexIndex(v));
   // Factor once: the system depends only on the bind shape and the control set.
@@ -97,6 +128,14 @@ const std::vector<std::uint32_t>& ArapReference::control_vertices() const {
 const std::vector<std::uint32_t>& ArapReference::control_bones() const {
   return state_->control_bones;
 }
+double ArapReference::energy(std::span<const Vec3> positions) const {
+  if (positions.size() != state_->rig.bind_mesh.vertex_count())
+    throw std::invalid_argument(fmt::format("{}: ARAP energy of {} positions, the bind mesh has {}",
+                                            state_->rig.name, positions.size(),
+                                            state_->rig.bind_mesh.vertex_count()));
+  return state_->energy(positions);
+}
+
 std::size_t ArapReference::cached_poses() const {
   std::lock_guard lock(state_->mutex);
   return state_->cache.size();
@@ -110,14 +149,6 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
   if (const auto hit = s.cache.find(key); hit != s.cache.end()) return hit->second;
 
   const Mesh& bind = s.rig.bind_mesh;
-  // Start from the bind shape every time: the result depends on the pose only.
-  s.deformation->reset();
-  for (std::size_t k = 0; k < s.controls.size(); ++k) {
-    const std::uint32_t v = s.controls[k];
-    const Vec3 target = skinning[s.control_bones[k]] * bind.positions[v].homogeneous();
-    s.deformation->set_target_position(VertexIndex(v), Point(target.x(), target.y(), target.z()));
-  }
-
   ReferenceShape shape;
   shape.positions.resize(bind.vertex_count());
   auto read_back = [&] {
@@ -126,29 +157,53 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
       shape.positions[v] = Vec3(p.x(), p.y(), p.z());
     }
   };
+  // Runs local/global steps until the relative energy change drops below `tolerance`.
+  // One step per call (CGAL's own energy test off), so the iterations are counted and the
+  // energy recomputed here. Returns true when converged.
   const double rigid_floor = 1e-14 * s.energy.scale();
-  double previous = 0.0;
-  for (unsigned it = 1; it <= s.options.max_iterations; ++it) {
-    // One local/global step per call (tolerance 0: CGAL's own energy test is off), so the
-    // iterations are counted and the energy recomputed here.
-    s.deformation->deform(1, 0.0);
-    read_back();
-    const double energy = s.energy(shape.positions);
-    shape.iterations = it;
-    shape.final_energy = energy;
-    if (energy <= rigid_floor) {  // a rigid motion: nothing left to minimise
-      shape.final_energy_change = 0.0;
-      shape.converged = true;
-      break;
-    }
-    if (it > 1) {
-      shape.final_energy_change = std::abs(previous - energy) / energy;
-      if (shape.final_energy_change < s.options.tolerance) {
-        shape.converged = true;
-        break;
+  auto iterate = [&](unsigned budget, double tolerance) {
+    double previous = 0.0;
+    for (unsigned it = 1; it <= budget; ++it) {
+      s.deformation->deform(1, 0.0);
+      read_back();
+      const double energy = s.energy(shape.positions);
+      ++shape.iterations;
+      shape.final_energy = energy;
+      if (energy <= rigid_floor) {  // a rigid motion: nothing left to minimise
+        shape.final_energy_change = 0.0;
+        return true;
       }
+      if (it > 1) {
+        shape.final_energy_change = std::abs(previous - energy) / energy;
+        if (shape.final_energy_change < tolerance) return true;
+      }
+      previous = energy;
     }
-    previous = energy;
+    return false;
+  };
+
+  // Start from the bind shape every time (the result depends on the pose only) and load the
+  // pose in steps of at most max_step_deg: one big step lets the first Laplacian solve
+  // collapse the joint, and ARAP then settles in a folded local minimum.
+  s.deformation->reset();
+  const unsigned steps = load_steps(pose, s.options.max_step_deg);
+  for (unsigned step = 1; step <= steps; ++step) {
+    const double t = static_cast<double>(step) / steps;
+    const std::vector<Mat34> partial =
+        step == steps ? skinning : s.rig.skeleton.skinning_matrices(interpolate(pose, t));
+    for (std::size_t k = 0; k < s.controls.size(); ++k) {
+      const std::uint32_t v = s.controls[k];
+      const Vec3 target = partial[s.control_bones[k]] * bind.positions[v].homogeneous();
+      s.deformation->set_target_position(VertexIndex(v), Point(target.x(), target.y(), target.z()));
+    }
+    if (step < steps) {
+      iterate(s.options.max_iterations, s.options.step_tolerance);
+    } else {
+      // Convergence is judged on the final pose alone.
+      const unsigned before = shape.iterations;
+      shape.converged = iterate(s.options.max_iterations, s.options.tolerance);
+      shape.final_step_iterations = shape.iterations - before;
+    }
   }
   for (const Vec3& p : shape.positions)
     if (!p.allFinite())

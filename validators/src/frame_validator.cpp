@@ -89,6 +89,10 @@ void FrameValidator::State::prepare_surface() {
   }
   original.set_points(mesh.positions);
   original_faces = original.face_count();
+  if (original.isolated_vertices() > 0)
+    bind_warnings.add("isolated_vertices",
+                      fmt::format("{}: {} vertices lie on no face and are not measured", rig.name,
+                                  original.isolated_vertices()));
   if (original.is_closed()) {
     surface.emplace(original);
     return;

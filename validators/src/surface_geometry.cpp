@@ -45,6 +45,7 @@ struct SurfaceGeometry::Impl {
   // Surface_mesh face index -> position in the triangle list (faces it refused are skipped).
   std::vector<std::uint32_t> face_to_triangle;
   std::size_t rejected = 0;
+  std::size_t isolated = 0;
 };
 
 SurfaceGeometry::SurfaceGeometry(std::span<const Triangle> triangles, std::size_t vertex_count)
@@ -64,6 +65,14 @@ SurfaceGeometry::SurfaceGeometry(std::span<const Triangle> triangles, std::size_
     }
     impl_->face_to_triangle.push_back(static_cast<std::uint32_t>(t));
   }
+  // Vertices on no face (an imported mesh's strays, a removed cap's centre) are marked
+  // removed: CGAL's volume and orientation code assumes every vertex has a halfedge and
+  // crashes otherwise. Removal without garbage collection keeps every index in place.
+  std::vector<VertexIndex> isolated;
+  for (const VertexIndex v : m.vertices())
+    if (m.is_isolated(v)) isolated.push_back(v);
+  for (const VertexIndex v : isolated) m.remove_vertex(v);
+  impl_->isolated = isolated.size();
 }
 
 SurfaceGeometry::SurfaceGeometry(const SurfaceGeometry& other)
@@ -73,6 +82,9 @@ SurfaceGeometry::~SurfaceGeometry() = default;
 
 std::size_t SurfaceGeometry::rejected_faces() const {
   return impl_->rejected;
+}
+std::size_t SurfaceGeometry::isolated_vertices() const {
+  return impl_->isolated;
 }
 std::size_t SurfaceGeometry::face_count() const {
   return impl_->mesh.number_of_faces();

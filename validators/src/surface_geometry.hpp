@@ -29,6 +29,7 @@ class SurfaceGeometry {
   ~SurfaceGeometry();
 
   std::size_t rejected_faces() const;
+  std::size_t isolated_vertices() const;  // on no face; left out of every CGAL computation
   std::size_t face_count() const;
   void set_points(std::span<const Vec3> points);
 

@@ -6,6 +6,7 @@
 #include <ccm/kernel/rig.hpp>
 #include <cstddef>
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace ccm::validators {
@@ -15,14 +16,23 @@ struct ArapOptions {
   unsigned max_iterations = 200;      // local/global iterations at most
   // Converged when |E_k - E_k-1| / E_k < tolerance (E: the ARAP energy, cotangent weights).
   double tolerance = 1e-6;
+  // The pose is loaded in steps of at most this many degrees of any bone's rotation, each
+  // step starting from the last one's solution; a single 90-degree step lets the first
+  // global solve collapse the joint and ARAP settles in a folded local minimum.
+  double max_step_deg = 30.0;
+  // Convergence tolerance of the intermediate steps (only the final pose needs `tolerance`).
+  double step_tolerance = 1e-4;
+  // Weight of the rotation-smoothness (bending) term of SRE-ARAP; 0 is the original ARAP.
+  double bending_alpha = 0.0;
 };
 
 struct ReferenceShape {
-  std::vector<Vec3> positions;       // one per bind-mesh vertex
-  unsigned iterations = 0;           // local/global iterations run
-  double final_energy_change = 0.0;  // relative energy change of the last iteration
-  double final_energy = 0.0;         // ARAP energy of the result
-  bool converged = false;            // final_energy_change < tolerance within max_iterations
+  std::vector<Vec3> positions;         // one per bind-mesh vertex
+  unsigned iterations = 0;             // local/global iterations, all load steps
+  unsigned final_step_iterations = 0;  // of which at the final pose
+  double final_energy_change = 0.0;    // relative energy change of the last iteration
+  double final_energy = 0.0;           // ARAP energy of the result
+  bool converged = false;              // final_energy_change < tolerance within max_iterations
 };
 
 class ArapReference {
@@ -37,6 +47,11 @@ class ArapReference {
   // shape, so the result depends only on the pose: deterministic and order-independent.
   // Thread-safe; concurrent solves of different poses are serialised.
   ReferenceShape solve(const Pose& pose) const;
+
+  // The ARAP energy of any shape of this rig against its bind shape (cotangent weights, each
+  // vertex's best rotation): what the solve minimises, so a reference's energy is below any
+  // other shape's that puts the control vertices in the same places.
+  double energy(std::span<const Vec3> positions) const;
 
   // Control vertices (ascending) and the bone that places each one.
   const std::vector<std::uint32_t>& control_vertices() const;

@@ -1,0 +1,64 @@
+#pragma once
+// Small scenes and helpers shared by the validator tests. Meshes stay small (32 x 24) so the
+// whole suite runs in seconds.
+#include <ccm/kernel/animation.hpp>
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/deformer.hpp>
+#include <cmath>
+#include <vector>
+
+namespace ccm::testing {
+
+inline CylinderParams small_cylinder_params() {
+  CylinderParams p;
+  p.rings = 32;
+  p.segments = 24;
+  return p;
+}
+
+inline const Scene& small_cylinder() {
+  static const Scene scene = make_cylinder_scene(small_cylinder_params());
+  return scene;
+}
+
+// The pose rotating `bone` by `deg` degrees about `axis` (the generators' own recipe).
+inline Pose rotation_pose(const Rig& rig, int bone, const Vec3& axis, double deg) {
+  return rotation_sweep("test", rig.skeleton, bone, axis, {deg}).frames.front().pose;
+}
+inline Pose bend_pose(const Rig& rig, double deg) {
+  return rotation_pose(rig, 1, Vec3::UnitZ(), deg);
+}
+
+inline std::vector<Vec3> deformed(const Deformer& d, const Rig& rig, const Pose& pose) {
+  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
+  d.deform(pose, out);
+  return out;
+}
+
+// A rig with one bone and no joints around an arbitrary mesh: enough for the surface metrics.
+inline Rig single_bone_rig(Mesh mesh, const std::string& name) {
+  Rig rig;
+  rig.name = name;
+  rig.bind_mesh = std::move(mesh);
+  rig.skeleton = Skeleton({Bone{"root", -1, Affine::Identity()}});
+  std::vector<std::vector<Influence>> w(rig.bind_mesh.vertex_count(), {{0, 1.0}});
+  rig.weights = SkinWeights::from_lists(w, 1, WeightPolicy::kStrict, name);
+  rig.limb_radius = 1.0;
+  return rig;
+}
+
+// The small cylinder's mesh with its two cap fans removed: an open tube with two holes. The
+// cap centres stay as unused vertices (indices must not move).
+inline Mesh open_tube(const Mesh& closed, int segments) {
+  Mesh open = closed;
+  open.triangles.resize(open.triangles.size() - 2 * static_cast<std::size_t>(segments));
+  return open;
+}
+
+// Volume of the generator's polygonal prism: a regular `segments`-gon of circumradius
+// `radius`, extruded over `length`, closed by flat fans.
+inline double analytic_prism_volume(const CylinderParams& p) {
+  return 0.5 * p.segments * p.radius * p.radius * std::sin(2.0 * M_PI / p.segments) * p.length;
+}
+
+}  // namespace ccm::testing
