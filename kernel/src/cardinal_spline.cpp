@@ -45,6 +45,12 @@ const char* to_string(TangentRule rule) {
   return "unknown";
 }
 
+std::optional<TangentRule> tangent_rule_from_string(std::string_view name) {
+  for (const TangentRule r : {TangentRule::kPaper, TangentRule::kNonUniform})
+    if (name == to_string(r)) return r;
+  return std::nullopt;
+}
+
 Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& after, double t_before,
                          double t_at, double t_after, double tension) {
   Vec3 m = Vec3::Zero();

@@ -190,6 +190,12 @@ TEST(CardinalSpline, NonUniformTangentsAgreeWithEq1OnEvenKnotsAndLeanToTheShortC
   }
 }
 
+TEST(CardinalSpline, TangentRuleNamesRoundTrip) {
+  for (const TangentRule r : {TangentRule::kPaper, TangentRule::kNonUniform})
+    EXPECT_EQ(tangent_rule_from_string(to_string(r)), r);
+  EXPECT_FALSE(tangent_rule_from_string("catmull").has_value());
+}
+
 TEST(CardinalSpline, RejectsBadParameters) {
   EXPECT_THROW(CardinalSpline({Vec3::Zero()}, 1.0, 0.0), std::invalid_argument);
   EXPECT_THROW(CardinalSpline(wavy_knots(), 1.5, 0.0), std::invalid_argument);

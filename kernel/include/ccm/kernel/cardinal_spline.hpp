@@ -6,6 +6,9 @@
 #include <array>
 #include <ccm/kernel/geometry_types.hpp>
 #include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 namespace ccm {
@@ -50,6 +53,8 @@ enum class TangentRule : std::uint8_t {
 };
 
 const char* to_string(TangentRule rule);
+// "paper" or "non_uniform" (the names to_string gives); nullopt for anything else.
+std::optional<TangentRule> tangent_rule_from_string(std::string_view name);
 
 // Paper eq. 1. Returns zero (a defined, flat tangent) when t_after == t_before, which only
 // happens when both chords around the knot vanish under a non-uniform parameterisation.
