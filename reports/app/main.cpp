@@ -1,7 +1,7 @@
 // ccm-suite: a thin main; everything lives in the ccm_reports library (command_line.hpp).
-#include <ccm/reports/command_line.hpp>
 #include <unistd.h>
 
+#include <ccm/reports/command_line.hpp>
 #include <iostream>
 
 int main(int argc, char** argv) {

@@ -1,3 +1,8 @@
+#include <fmt/format.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <CLI/CLI.hpp>
 #include <ccm/kernel/atomic_file.hpp>
 #include <ccm/kernel/mesh_io.hpp>
 #include <ccm/reports/bench_results.hpp>
@@ -13,11 +18,6 @@
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm/reports/scene_factory.hpp>
-#include <fmt/format.h>
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -93,8 +93,8 @@ std::string timing_text(const StageTimes& t) {
       "wall {:.2f} s = deform {:.2f} s + reference {:.2f} s + validate {:.2f} s + render {:.2f} s "
       "+ write {:.2f} s (+ {:.2f} s set-up)",
       t.total_s, t.deform_s, t.reference_s, t.validate_s, t.render_s, t.write_s,
-      std::max(0.0, t.total_s - t.deform_s - t.reference_s - t.validate_s - t.render_s -
-                        t.write_s));
+      std::max(0.0,
+               t.total_s - t.deform_s - t.reference_s - t.validate_s - t.render_s - t.write_s));
 }
 
 json timing_json(const StageTimes& t) {
@@ -160,9 +160,10 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     } catch (...) {
     }
     const fs::path failed = folder.fail(error.what());
-    err << fmt::format("ccm-suite run: FAILED: {}\nccm-suite run: the incomplete output is in {} "
-                       "(marked FAILED); {} was not touched\n",
-                       error.what(), failed.string(), folder.target().string());
+    err << fmt::format(
+        "ccm-suite run: FAILED: {}\nccm-suite run: the incomplete output is in {} "
+        "(marked FAILED); {} was not touched\n",
+        error.what(), failed.string(), folder.target().string());
     return dynamic_cast<const InputError*>(&error) ? 2 : 1;
   }
   std::size_t failed_checks = 0, frames = 0;
@@ -179,10 +180,10 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
                .dump(1)
         << "\n";
   } else if (!global.quiet) {
-    out << fmt::format("ccm-suite run: report written to {} ({} runs, {} frames, {} of {} checks "
-                       "failed)\n",
-                       folder.target().string(), report.runs.size(), frames, failed_checks,
-                       report.checks.size());
+    out << fmt::format(
+        "ccm-suite run: report written to {} ({} runs, {} frames, {} of {} checks "
+        "failed)\n",
+        folder.target().string(), report.runs.size(), frames, failed_checks, report.checks.size());
     out << "ccm-suite run: " << timing_text(report.times) << "\n";
   }
   return 0;
@@ -196,7 +197,8 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
   Tolerances tolerances = default_scenario().tolerances;
   if (!tolerances_file.empty()) {
     const Tolerances from_file = load_tolerances(tolerances_file);
-    for (const auto& [metric, tolerance] : from_file.metrics) tolerances.metrics[metric] = tolerance;
+    for (const auto& [metric, tolerance] : from_file.metrics)
+      tolerances.metrics[metric] = tolerance;
     tolerances.images = from_file.images;
   } else if (!baseline.scenario_text.empty()) {
     // The tolerances the baseline was accepted with.
@@ -232,9 +234,8 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
                          m.allowed);
     }
     for (const ImageChange& i : result.images)
-      out << fmt::format("{} image {} frame {} {}: {}\n",
-                         i.passed ? "changed" : "REGRESSION", i.run, i.frame, i.current_path,
-                         i.summary);
+      out << fmt::format("{} image {} frame {} {}: {}\n", i.passed ? "changed" : "REGRESSION",
+                         i.run, i.frame, i.current_path, i.summary);
     out << fmt::format(
         "ccm-suite compare: {} ({} metric values, {} images compared; see {}/compare.json)\n",
         result.regressed() ? fmt::format("{} regressions", result.regression_count())
@@ -266,19 +267,18 @@ std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
     for (const SceneSpec& s : job->scenario.scenes)
       if (s.name == args.scene) spec = &s;
     if (!spec)
-      throw InputError(fmt::format("--scene: no scene named '{}' in {}", args.scene,
-                                   job->scenario.source));
+      throw InputError(
+          fmt::format("--scene: no scene named '{}' in {}", args.scene, job->scenario.source));
   }
   job->scene = build_scene(*spec);
-  const std::string animation =
-      !args.animation.empty() ? args.animation
-      : spec->kind == SceneKind::kRig || spec->animations.empty()
-          ? job->scene.animations.front().name
-          : spec->animations.front();
+  const std::string animation = !args.animation.empty() ? args.animation
+                                : spec->kind == SceneKind::kRig || spec->animations.empty()
+                                    ? job->scene.animations.front().name
+                                    : spec->animations.front();
   job->animation = job->scene.find_animation(animation);
   if (!job->animation)
-    throw InputError(fmt::format("--animation: scene '{}' has no animation '{}'",
-                                 job->scene.name, animation));
+    throw InputError(
+        fmt::format("--animation: scene '{}' has no animation '{}'", job->scene.name, animation));
   const auto& frames = job->animation->frames;
   if (args.frame) {
     if (*args.frame < 0 || static_cast<std::size_t>(*args.frame) >= frames.size())
@@ -360,9 +360,7 @@ int command_validate(const SingleJobArguments& args, const GlobalOptions& global
   validators::FrameValidator validator(job->scene.rig);
   const validators::FrameMetrics metrics =
       validator.measure(pose, job->positions, job->reference->solve(pose).positions);
-  auto put = [](json& j, const validators::Metric& m) {
-    j = m.value ? json(*m.value) : json();
-  };
+  auto put = [](json& j, const validators::Metric& m) { j = m.value ? json(*m.value) : json(); };
   json table;
   put(table["volume"], metrics.volume);
   put(table["volume_ratio"], metrics.volume_ratio);
@@ -388,8 +386,9 @@ int command_validate(const SingleJobArguments& args, const GlobalOptions& global
                        job->animation->name, job->frame,
                        job->animation->frames[job->frame].angle_deg);
     for (auto it = table.begin(); it != table.end(); ++it)
-      out << fmt::format("  {:<26} {}\n", it.key(),
-                         it->is_null() ? std::string("n/a") : fmt::format("{:.6g}", it->get<double>()));
+      out << fmt::format(
+          "  {:<26} {}\n", it.key(),
+          it->is_null() ? std::string("n/a") : fmt::format("{:.6g}", it->get<double>()));
   }
   return 0;
 #else
@@ -419,9 +418,10 @@ void add_single_job_options(CLI::App& command, SingleJobArguments& args, bool ne
 
 int run_command_line(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                      bool err_is_terminal) {
-  CLI::App app{"ccm-suite: validation and benchmarking of the Control Cluster Method and the "
-               "skinning methods it is compared with (LBS, DQS, PSD)",
-               "ccm-suite"};
+  CLI::App app{
+      "ccm-suite: validation and benchmarking of the Control Cluster Method and the "
+      "skinning methods it is compared with (LBS, DQS, PSD)",
+      "ccm-suite"};
   app.require_subcommand(1);
   app.fallthrough();
   GlobalOptions global;
@@ -454,12 +454,14 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
 
   std::string baseline_dir, current_dir, tolerances_file;
   CLI::App* compare = app.add_subcommand(
-      "compare", "Compare a report with a baseline: exit 0 no regression, 1 regression, 2 bad "
-                 "input; writes CURRENT/compare.json and a section of CURRENT/index.html");
+      "compare",
+      "Compare a report with a baseline: exit 0 no regression, 1 regression, 2 bad "
+      "input; writes CURRENT/compare.json and a section of CURRENT/index.html");
   compare->add_option("BASELINE", baseline_dir, "Baseline report folder")->required();
   compare->add_option("CURRENT", current_dir, "Current report folder")->required();
-  compare->add_option("--tolerances", tolerances_file,
-                      "TOML file with a [tolerances] table (default: the baseline's scenario)")
+  compare
+      ->add_option("--tolerances", tolerances_file,
+                   "TOML file with a [tolerances] table (default: the baseline's scenario)")
       ->check(CLI::ExistingFile);
 
   CLI::App* baseline = app.add_subcommand("baseline", "Manage baselines");

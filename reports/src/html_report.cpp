@@ -1,7 +1,7 @@
-#include <ccm/reports/html_report.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/reports/html_report.hpp>
 #include <cmath>
 #include <map>
 #include <set>
@@ -14,11 +14,20 @@ std::string escape(const std::string& text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -28,12 +37,18 @@ std::string escape(const std::string& text) {
 std::string url(const std::string& path) {
   std::string out;
   for (char c : path) {
-    if (c == '+') out += "%2B";
-    else if (c == ' ') out += "%20";
-    else if (c == '#') out += "%23";
-    else if (c == '?') out += "%3F";
-    else if (c == '%') out += "%25";
-    else out += c;
+    if (c == '+')
+      out += "%2B";
+    else if (c == ' ')
+      out += "%20";
+    else if (c == '#')
+      out += "%23";
+    else if (c == '?')
+      out += "%3F";
+    else if (c == '%')
+      out += "%25";
+    else
+      out += c;
   }
   return escape(out);
 }
@@ -71,6 +86,17 @@ function showFrame(link) {
   return false;
 }
 function hideFrame() { document.getElementById('viewer').style.display = 'none'; }
+// After loading, count pictures that failed to load, so a test (or a curious reader with the
+// inspector) can tell a complete page from one with missing files.
+window.addEventListener('load', function () {
+  var broken = 0;
+  for (var i = 0; i < document.images.length; ++i) {
+    var img = document.images[i];
+    if (img.getAttribute('src') && !(img.complete && img.naturalWidth > 0)) ++broken;
+  }
+  document.body.setAttribute('data-images', String(document.images.length));
+  document.body.setAttribute('data-broken-images', String(broken));
+});
 )js";
 
 struct Summary {
@@ -113,7 +139,8 @@ void summary_section(std::string& html, const Report& report) {
     v.first += !check.passed;
     v.second += 1;
   }
-  html += "<h2 id=\"summary\">Summary</h2>\n<table class=\"summary\"><tr><th class=\"l\">method</th>";
+  html +=
+      "<h2 id=\"summary\">Summary</h2>\n<table class=\"summary\"><tr><th class=\"l\">method</th>";
   for (const std::string& scene : scenes) html += fmt::format("<th>{}</th>", escape(scene));
   html += "</tr>\n";
   for (const std::string& method : methods) {
@@ -138,8 +165,9 @@ void summary_section(std::string& html, const Report& report) {
     }
     html += "</tr>\n";
   }
-  html += "</table>\n<table><tr><th class=\"l\">scene</th><th class=\"l\">method</th>"
-          "<th class=\"l\">check</th><th class=\"l\">result</th><th class=\"l\">detail</th></tr>\n";
+  html +=
+      "</table>\n<table><tr><th class=\"l\">scene</th><th class=\"l\">method</th>"
+      "<th class=\"l\">check</th><th class=\"l\">result</th><th class=\"l\">detail</th></tr>\n";
   for (const CheckRecord& check : report.checks)
     html += fmt::format(
         "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td "
@@ -160,16 +188,21 @@ void comparison_section(std::string& html, const ComparisonResult& c) {
                     : std::string("no regression"),
       c.metrics_compared, c.images_compared);
   if (!c.presence.empty()) {
-    html += "<table><tr><th class=\"l\">what</th><th class=\"l\">item</th><th class=\"l\">status</th></tr>\n";
+    html +=
+        "<table><tr><th class=\"l\">what</th><th class=\"l\">item</th><th "
+        "class=\"l\">status</th></tr>\n";
     for (const PresenceChange& p : c.presence)
-      html += fmt::format("<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td></tr>\n",
-                          escape(p.what), escape(p.item), p.missing ? "regression" : "",
-                          p.missing ? "missing (regression)" : "new");
+      html += fmt::format(
+          "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td></tr>\n",
+          escape(p.what), escape(p.item), p.missing ? "regression" : "",
+          p.missing ? "missing (regression)" : "new");
     html += "</table>\n";
   }
   if (!c.metric_changes.empty()) {
-    html += "<table><tr><th class=\"l\">run</th><th>frame</th><th>angle</th><th class=\"l\">metric</th>"
-            "<th>baseline</th><th>current</th><th>delta</th><th>allowed</th><th class=\"l\">verdict</th></tr>\n";
+    html +=
+        "<table><tr><th class=\"l\">run</th><th>frame</th><th>angle</th><th class=\"l\">metric</th>"
+        "<th>baseline</th><th>current</th><th>delta</th><th>allowed</th><th "
+        "class=\"l\">verdict</th></tr>\n";
     for (const MetricChange& m : c.metric_changes) {
       const std::string delta = m.baseline && m.current
                                     ? fmt::format("{:+.4g}", *m.current - *m.baseline)
@@ -183,17 +216,21 @@ void comparison_section(std::string& html, const ComparisonResult& c) {
     html += "</table>\n";
   }
   if (!c.images.empty()) {
-    html += "<table class=\"diffs\"><tr><th class=\"l\">frame</th><th>reference</th><th>new</th>"
-            "<th>diff</th><th class=\"l\">result</th></tr>\n";
+    html +=
+        "<table class=\"diffs\"><tr><th class=\"l\">frame</th><th>reference</th><th>new</th>"
+        "<th>diff</th><th class=\"l\">result</th></tr>\n";
     for (const ImageChange& i : c.images) {
       // The baseline may live anywhere: link it with a file:// URL so the page still opens.
       html += fmt::format(
-          "<tr><td class=\"l\">{} frame {} ({})</td><td><img src=\"file://{}\" alt=\"baseline\"></td>"
-          "<td><img src=\"{}\" alt=\"current\"></td><td>{}</td><td class=\"l {}\">{}<br>{}</td></tr>\n",
+          "<tr><td class=\"l\">{} frame {} ({})</td><td><img src=\"file://{}\" "
+          "alt=\"baseline\"></td>"
+          "<td><img src=\"{}\" alt=\"current\"></td><td>{}</td><td class=\"l "
+          "{}\">{}<br>{}</td></tr>\n",
           escape(i.run), i.frame, escape(i.view), url(i.baseline_path), url(i.current_path),
           i.diff_path.empty() ? std::string("-")
                               : fmt::format("<img src=\"{}\" alt=\"diff\">", url(i.diff_path)),
-          i.passed ? "" : "regression", i.passed ? (i.warned ? "changed (within tolerance)" : "changed") : "REGRESSION",
+          i.passed ? "" : "regression",
+          i.passed ? (i.warned ? "changed (within tolerance)" : "changed") : "REGRESSION",
           escape(i.summary));
     }
     html += "</table>\n";
@@ -219,8 +256,9 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
       "<p>Wall time {:.1f} s: deform {:.1f} s, reference shapes {:.1f} s, validate {:.1f} s, "
       "render {:.1f} s, write {:.1f} s.</p>\n",
       t.total_s, t.deform_s, t.reference_s, t.validate_s, t.render_s, t.write_s);
-  html += "<p><a href=\"#summary\">summary</a> | <a href=\"#plots\">plots</a> | <a "
-          "href=\"#sheets\">contact sheets</a> | <a href=\"#frames\">frames</a>";
+  html +=
+      "<p><a href=\"#summary\">summary</a> | <a href=\"#plots\">plots</a> | <a "
+      "href=\"#sheets\">contact sheets</a> | <a href=\"#frames\">frames</a>";
   if (comparison) html += " | <a href=\"#comparison\">comparison</a>";
   if (!report.bench.empty()) html += " | <a href=\"#bench\">benchmarks</a>";
   html += " | <a href=\"report.json\">report.json</a> | <a href=\"junit.xml\">junit.xml</a></p>\n";
@@ -230,8 +268,8 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
 
   html += "<h2 id=\"plots\">Metrics against the pose</h2>\n<div class=\"plots\">\n";
   for (const std::string& plot : report.plots)
-    html += fmt::format("<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a>\n", url(plot),
-                        escape(plot));
+    html +=
+        fmt::format("<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a>\n", url(plot), escape(plot));
   html += "</div>\n";
 
   html += "<h2 id=\"sheets\">Contact sheets</h2>\n<p>Methods as rows, poses as columns.</p>\n";
@@ -242,7 +280,9 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
         escape(sheet.scene), escape(sheet.animation), escape(sheet.view), url(sheet.path),
         url(sheet.path));
 
-  html += "<h2 id=\"frames\">Frames</h2>\n<p>Click a picture to enlarge it.</p>\n<div class=\"frames\">\n";
+  html +=
+      "<h2 id=\"frames\">Frames</h2>\n<p>Click a picture to enlarge it.</p>\n<div "
+      "class=\"frames\">\n";
   for (const RunRecord& run : report.runs) {
     html += fmt::format("<h3>{} / {} / {}</h3>\n<p>", escape(run.scene), escape(run.method),
                         escape(run.animation));
@@ -277,8 +317,9 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
       html += fmt::format("<tr><td class=\"l\">{}</td><td>{}</td></tr>", escape(kind), count);
     html += "</table>\n";
   }
-  html += "<div id=\"viewer\" onclick=\"hideFrame()\"><img id=\"viewer-img\" alt=\"frame\"><p "
-          "id=\"viewer-caption\"></p></div>\n</body></html>\n";
+  html +=
+      "<div id=\"viewer\" onclick=\"hideFrame()\"><img id=\"viewer-img\" alt=\"frame\"><p "
+      "id=\"viewer-caption\"></p></div>\n</body></html>\n";
   return html;
 }
 

@@ -71,11 +71,11 @@ std::vector<std::string> selected_methods(const Scenario& scenario, const RunOpt
 
 std::vector<const SceneSpec*> selected_scenes(const Scenario& scenario, const RunOptions& options) {
   std::vector<const SceneSpec*> scenes;
-  std::set<std::string> wanted(options.scenes.begin(), options.scenes.end());
+  std::set<std::string> not_found(options.scenes.begin(), options.scenes.end());
   for (const SceneSpec& spec : scenario.scenes)
-    if (wanted.empty() || wanted.erase(spec.name)) scenes.push_back(&spec);
-  if (!wanted.empty())
-    throw InputError(fmt::format("--scenes: no scene named '{}' in scenario {}", *wanted.begin(),
+    if (options.scenes.empty() || not_found.erase(spec.name)) scenes.push_back(&spec);
+  if (!not_found.empty())
+    throw InputError(fmt::format("--scenes: no scene named '{}' in scenario {}", *not_found.begin(),
                                  scenario.source));
   return scenes;
 }

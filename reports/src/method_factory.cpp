@@ -1,8 +1,9 @@
+#include <fmt/format.h>
+
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
-#include <fmt/format.h>
 
 #if CCM_HAVE_CCM_PSD
 #include <ccm/kernel/ccm.hpp>
@@ -34,8 +35,8 @@ std::vector<ShapeSample> reference_samples(const Scene& scene, const std::vector
 
 }  // namespace
 
-MethodInstance make_method(const std::string& method, const Scene& scene,
-                           const Scenario& scenario, const ReferenceShapeFunction& reference) {
+MethodInstance make_method(const std::string& method, const Scene& scene, const Scenario& scenario,
+                           const ReferenceShapeFunction& reference) {
   (void)scenario;  // unused when PSD and CCM are not built
   (void)reference;
   MethodInstance instance;
@@ -61,8 +62,8 @@ MethodInstance make_method(const std::string& method, const Scene& scene,
     instance.deformer = std::move(ccm);
 #endif
   } else {
-    throw InputError(fmt::format("scene '{}': method '{}' is not available in this build",
-                                 scene.name, method));
+    throw InputError(
+        fmt::format("scene '{}': method '{}' is not available in this build", scene.name, method));
   }
   return instance;
 }

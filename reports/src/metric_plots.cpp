@@ -1,8 +1,8 @@
-#include <ccm/reports/gnuplot_svg.hpp>
-#include <ccm/reports/metric_plots.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/reports/gnuplot_svg.hpp>
+#include <ccm/reports/metric_plots.hpp>
 #include <map>
 
 namespace ccm::reports {

@@ -1,8 +1,8 @@
-#include <ccm/kernel/errors.hpp>
-#include <ccm/reports/report_comparison.hpp>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/kernel/errors.hpp>
+#include <ccm/reports/report_comparison.hpp>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -22,10 +22,14 @@ bool ends_with(const std::string& text, const std::string& suffix) {
 // How much worse `current` is than `baseline` in the metric's direction (negative: better).
 double worsening(Better better, double baseline, double current) {
   switch (better) {
-    case Better::kLower: return current - baseline;
-    case Better::kHigher: return baseline - current;
-    case Better::kCloserToOne: return std::abs(current - 1.0) - std::abs(baseline - 1.0);
-    case Better::kEqual: return std::abs(current - baseline);
+    case Better::kLower:
+      return current - baseline;
+    case Better::kHigher:
+      return baseline - current;
+    case Better::kCloserToOne:
+      return std::abs(current - 1.0) - std::abs(baseline - 1.0);
+    case Better::kEqual:
+      return std::abs(current - baseline);
   }
   return std::abs(current - baseline);
 }
@@ -34,17 +38,19 @@ double worsening(Better better, double baseline, double current) {
 
 const char* to_string(Verdict verdict) {
   switch (verdict) {
-    case Verdict::kRegression: return "regression";
-    case Verdict::kImprovement: return "improvement";
-    case Verdict::kChanged: return "changed";
+    case Verdict::kRegression:
+      return "regression";
+    case Verdict::kImprovement:
+      return "improvement";
+    case Verdict::kChanged:
+      return "changed";
   }
   return "changed";
 }
 
 std::size_t ComparisonResult::regression_count() const {
   std::size_t count = 0;
-  for (const MetricChange& change : metric_changes)
-    count += change.verdict == Verdict::kRegression;
+  for (const MetricChange& change : metric_changes) count += change.verdict == Verdict::kRegression;
   for (const ImageChange& image : images) count += !image.passed;
   for (const PresenceChange& change : presence) count += change.missing;
   return count;
@@ -72,8 +78,7 @@ MetricTolerance tolerance_for(const Tolerances& tolerances, const std::string& m
 
 ComparisonResult compare_reports(const Report& baseline,
                                  const std::filesystem::path& baseline_folder,
-                                 const Report& current,
-                                 const std::filesystem::path& current_folder,
+                                 const Report& current, const std::filesystem::path& current_folder,
                                  const Tolerances& tolerances) {
   ComparisonResult result;
   result.baseline_folder = baseline_folder.string();
@@ -125,8 +130,9 @@ ComparisonResult compare_reports(const Report& baseline,
         }
         ++result.metrics_compared;
         const std::optional<double>& value = it->second;
-        MetricChange change{run.key(), static_cast<int>(f), after.angle_deg, metric, base_value,
-                            value, 0.0, Verdict::kChanged};
+        MetricChange change{run.key(), static_cast<int>(f), after.angle_deg,
+                            metric,    base_value,          value,
+                            0.0,       Verdict::kChanged};
         if (!base_value && !value) continue;
         if (base_value && !value) {
           change.verdict = Verdict::kRegression;  // a measurable frame became unmeasurable
@@ -159,19 +165,18 @@ ComparisonResult compare_reports(const Report& baseline,
 #if CCM_HAVE_RENDERERS
         ++result.images_compared;
         const std::string diff_relative = "compare/diff/" + it->second;
-        const render::ImageComparison comparison = render::compare_image_files(
-            current_folder / it->second, baseline_folder / base_image, thresholds,
-            current_folder / diff_relative);
+        const render::ImageComparison comparison =
+            render::compare_image_files(current_folder / it->second, baseline_folder / base_image,
+                                        thresholds, current_folder / diff_relative);
         if (comparison.passed && comparison.failing_pixels == 0 && comparison.warning_pixels == 0 &&
             comparison.max_error == 0.0)
           continue;
         std::error_code ec;
         const bool diff_written = std::filesystem::exists(current_folder / diff_relative, ec);
-        result.images.push_back({run.key(), static_cast<int>(f), view,
-                                 (baseline_folder / base_image).string(), it->second,
-                                 diff_written ? diff_relative : "", comparison.passed,
-                                 comparison.warned, comparison.failing_pixels, comparison.max_error,
-                                 comparison.summary});
+        result.images.push_back(
+            {run.key(), static_cast<int>(f), view, (baseline_folder / base_image).string(),
+             it->second, diff_written ? diff_relative : "", comparison.passed, comparison.warned,
+             comparison.failing_pixels, comparison.max_error, comparison.summary});
 #endif
       }
     }
@@ -206,7 +211,8 @@ std::string comparison_to_json_text(const ComparisonResult& result) {
                       {"summary", i.summary}});
   json presence = json::array();
   for (const PresenceChange& p : result.presence)
-    presence.push_back({{"what", p.what}, {"item", p.item}, {"status", p.missing ? "missing" : "new"}});
+    presence.push_back(
+        {{"what", p.what}, {"item", p.item}, {"status", p.missing ? "missing" : "new"}});
   json root = {{"baseline", result.baseline_folder},
                {"current", result.current_folder},
                {"regressed", result.regressed()},

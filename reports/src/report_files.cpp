@@ -1,10 +1,11 @@
+#include <fmt/format.h>
+
 #include <ccm/kernel/atomic_file.hpp>
 #include <ccm/reports/html_report.hpp>
 #include <ccm/reports/junit_report.hpp>
 #include <ccm/reports/report_files.hpp>
 #include <ccm/reports/report_folder.hpp>
 #include <ccm/reports/report_json.hpp>
-#include <fmt/format.h>
 
 namespace ccm::reports {
 
@@ -32,8 +33,8 @@ void update_baseline(const fs::path& current, const fs::path& baseline) {
                                    entry.path().string(), baseline.string(), ec.message()));
   }
   if (ec)
-    throw InputError(fmt::format("{}: cannot list the report folder: {}", current.string(),
-                                 ec.message()));
+    throw InputError(
+        fmt::format("{}: cannot list the report folder: {}", current.string(), ec.message()));
   // The HTML of a baseline must not show a comparison that belongs to another run.
   const Report report = read_report_folder(target.staging());
   write_report_files(report, target.staging());

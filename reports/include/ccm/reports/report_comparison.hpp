@@ -69,8 +69,7 @@ bool is_timing_metric(const std::string& metric);
 // <current_folder>/compare/diff/. Throws InputError when an image cannot be read.
 ComparisonResult compare_reports(const Report& baseline,
                                  const std::filesystem::path& baseline_folder,
-                                 const Report& current,
-                                 const std::filesystem::path& current_folder,
+                                 const Report& current, const std::filesystem::path& current_folder,
                                  const Tolerances& tolerances);
 
 std::string comparison_to_json_text(const ComparisonResult& result);

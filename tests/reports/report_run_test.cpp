@@ -1,0 +1,176 @@
+// `ccm-suite run` on the smoke scenario: a complete, schema-valid report folder with every
+// scene x method x frame, written atomically.
+#include <gtest/gtest.h>
+
+#include <ccm/reports/report_json.hpp>
+#include <ccm/reports/scenario.hpp>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "report_test_support.hpp"
+
+namespace ccm::reports {
+namespace {
+
+using testing::ccm_suite;
+using testing::fresh_folder;
+using testing::read_text;
+namespace fs = std::filesystem;
+
+// Frames per animation of the smoke scenario, from the scenario itself.
+std::size_t sweep_frames(const AngleSweepSpec& sweep) {
+  return static_cast<std::size_t>(
+             std::ceil((sweep.last_deg - sweep.first_deg) / sweep.step_deg - 1e-9)) +
+         1;
+}
+
+TEST(ReportRun, SmokeReportValidatesAndHoldsEverySceneMethodAndFrame) {
+  const fs::path folder = fresh_folder();
+  const fs::path out = folder / "report";
+  const auto result =
+      ccm_suite({"run", "--scenario", testing::smoke_scenario().string(), "--out", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+
+  const std::string text = read_text(out / "report.json");
+  const std::vector<std::string> problems = validate_against_report_schema(text);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+
+  const Scenario scenario = load_scenario(testing::smoke_scenario());
+  const Report report = read_report_folder(out);
+  EXPECT_EQ(report.status, "complete");
+  EXPECT_FALSE(report.git_revision.empty());
+  EXPECT_GT(report.machine.cores, 0u);
+  EXPECT_TRUE(report.machine.libraries.count("cgal"));
+  std::set<std::string> expected, seen;
+  for (const SceneSpec& scene : scenario.scenes)
+    for (const std::string& animation : scene.animations)
+      for (const std::string& method : scenario.methods)
+        expected.insert(scene.name + "/" + method + "/" + animation);
+  for (const RunRecord& run : report.runs) {
+    seen.insert(run.key());
+    const SceneSpec& spec = run.scene == "arm" ? scenario.scenes[1] : scenario.scenes[0];
+    EXPECT_EQ(run.frames.size(), sweep_frames(run.animation == "twist" ? spec.twist : spec.bend))
+        << run.key();
+    EXPECT_EQ(run.sample_vertices.has_value(), run.method == "psd" || run.method == "ccm")
+        << run.key();
+    for (const FrameRecord& frame : run.frames) {
+      for (const char* metric :
+           {"volume_ratio", "self_intersections", "rms_to_reference", "max_to_reference",
+            "hausdorff_to_reference", "joint_min_distance_ratio", "max_dihedral_deg",
+            "edge_strain_max", "edge_strain_rms"})
+        EXPECT_TRUE(frame.metrics.count(metric)) << run.key() << " " << metric;
+      ASSERT_EQ(frame.images.count("side"), 1u) << run.key();
+      EXPECT_TRUE(fs::exists(out / frame.images.at("side"))) << frame.images.at("side");
+      EXPECT_GE(frame.frame_ms, 0.0);
+    }
+    // The bind pose is the bind mesh: volume ratio 1 at angle 0.
+    ASSERT_FALSE(run.frames.empty());
+    EXPECT_DOUBLE_EQ(run.frames.front().angle_deg, 0.0);
+    EXPECT_NEAR(run.frames.front().metrics.at("volume_ratio").value_or(0.0), 1.0, 1e-6)
+        << run.key();
+  }
+  EXPECT_EQ(seen, expected);
+  EXPECT_EQ(report.runs.size(), expected.size());
+  EXPECT_EQ(report.contact_sheets.size(), 3u);  // cylinder bend, arm bend, arm twist
+  for (const ContactSheetRecord& sheet : report.contact_sheets)
+    EXPECT_TRUE(fs::exists(out / sheet.path)) << sheet.path;
+  EXPECT_FALSE(report.plots.empty());
+  for (const std::string& plot : report.plots) {
+    ASSERT_TRUE(fs::exists(out / plot)) << plot;
+    EXPECT_NE(read_text(out / plot).find("<svg"), std::string::npos) << plot;
+  }
+
+  // junit.xml: one test case per scene x method x check.
+  const std::string junit = read_text(out / "junit.xml");
+  std::size_t testcases = 0;
+  for (auto at = junit.find("<testcase"); at != std::string::npos;
+       at = junit.find("<testcase", at + 1))
+    ++testcases;
+  EXPECT_EQ(testcases, scenario.scenes.size() * scenario.methods.size() * 4);
+  EXPECT_EQ(report.checks.size(), testcases);
+  EXPECT_NE(read_text(out / "index.html").find("Summary"), std::string::npos);
+  // Nothing left beside the report: no temporary or failed folder.
+  for (const auto& entry : fs::directory_iterator(folder))
+    EXPECT_EQ(entry.path().filename(), "report") << entry.path();
+}
+
+TEST(ReportRun, RefusesAnExistingFolderWithoutForce) {
+  const fs::path out = fresh_folder() / "report";
+  fs::create_directories(out);
+  testing::write_text(out / "keep.txt", "old");
+  const auto refused = ccm_suite({"run", "--scenario", testing::smoke_scenario().string(), "--out",
+                                  out.string(), "--methods", "lbs", "--no-images"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("--force"), std::string::npos) << refused.err;
+  EXPECT_TRUE(fs::exists(out / "keep.txt"));
+  const auto forced =
+      ccm_suite({"--quiet", "run", "--scenario", testing::smoke_scenario().string(), "--out",
+                 out.string(), "--methods", "lbs", "--no-images", "--force"});
+  EXPECT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_FALSE(fs::exists(out / "keep.txt"));
+  EXPECT_TRUE(fs::exists(out / "report.json"));
+  EXPECT_TRUE(forced.out.empty()) << forced.out;
+}
+
+TEST(ReportRun, FailedRunLeavesAnExplicitFailedFolderAndNoReport) {
+  const fs::path folder = fresh_folder();
+  testing::write_text(
+      folder / "missing_rig.toml",
+      "[[scene]]\nkind = \"rig\"\nname = \"ghost\"\npath = \"no_such_file.gltf\"\n");
+  const fs::path out = folder / "report";
+  const auto result = ccm_suite(
+      {"run", "--scenario", (folder / "missing_rig.toml").string(), "--out", out.string()});
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.err.find("no_such_file.gltf"), std::string::npos) << result.err;
+  EXPECT_FALSE(fs::exists(out));
+  const fs::path failed = folder / "report.failed";
+  ASSERT_TRUE(fs::exists(failed / "FAILED.txt"));
+  const nlohmann::json json = nlohmann::json::parse(read_text(failed / "report.json"));
+  EXPECT_EQ(json["status"], "failed");
+  // A failed report is never accepted as a report to compare with.
+  EXPECT_EQ(ccm_suite({"compare", failed.string(), failed.string()}).exit_code, 2);
+}
+
+TEST(ReportRun, JsonOutputAndTimingSplit) {
+  const fs::path out = fresh_folder() / "report";
+  const auto result = ccm_suite({"--json", "run", "--scenario", testing::smoke_scenario().string(),
+                                 "--out", out.string(), "--scenes", "cylinder", "--threads", "1"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_EQ(json["status"], "complete");
+  EXPECT_EQ(json["runs"], 4);
+  for (const char* stage : {"deform", "reference", "validate", "render", "write", "total"})
+    EXPECT_GE(json["timing_s"][stage].get<double>(), 0.0) << stage;
+  EXPECT_EQ(read_report_folder(out).machine.threads, 1);
+}
+
+TEST(ReportRun, ProgressLinesWhenNotATerminal) {
+  const fs::path out = fresh_folder() / "report";
+  const auto result =
+      ccm_suite({"run", "--scenario", testing::smoke_scenario().string(), "--out", out.string(),
+                 "--scenes", "cylinder", "--methods", "lbs,ccm", "--no-images"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("cylinder/bend/ccm frame 3/3 deform"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("ETA"), std::string::npos);
+  EXPECT_EQ(result.err.find('\r'), std::string::npos);      // no bar redraws in a log
+  EXPECT_NE(result.out.find("deform"), std::string::npos);  // the timing split
+}
+
+TEST(ReportSchema, CheckerRejectsViolations) {
+  EXPECT_FALSE(validate_against_report_schema("{\"schema_version\": 1}").empty());
+  EXPECT_FALSE(validate_against_report_schema("{").empty());
+  Report report;
+  report.runs.push_back({});
+  report.runs[0].method = "lbs";
+  const std::string valid = report_to_json_text(report);
+  EXPECT_TRUE(validate_against_report_schema(valid).empty());
+  nlohmann::json wrong = nlohmann::json::parse(valid);
+  wrong["runs"][0]["method"] = "xyz";
+  wrong["runs"][0]["vertex_count"] = -3;
+  wrong["extra"] = true;
+  const auto problems = validate_against_report_schema(wrong.dump());
+  EXPECT_EQ(problems.size(), 3u);
+}
+
+}  // namespace
+}  // namespace ccm::reports

@@ -1,0 +1,117 @@
+// Scenario files: the built-in default matches the issue, and bad input names file, line, key.
+#include <gtest/gtest.h>
+
+#include <ccm/reports/scenario.hpp>
+
+#include "report_test_support.hpp"
+
+namespace ccm::reports {
+namespace {
+
+using testing::fresh_folder;
+using testing::read_text;
+using testing::write_text;
+
+TEST(Scenario, BuiltInDefaultIsTheShippedFile) {
+  const std::string shipped =
+      read_text(std::filesystem::path(CCM_SOURCE_DIR) / "scenarios/default.toml");
+  EXPECT_EQ(std::string(default_scenario_text()), shipped);
+  const auto printed = testing::ccm_suite({"run", "--print-default"});
+  EXPECT_EQ(printed.exit_code, 0);
+  EXPECT_EQ(printed.out, shipped);
+}
+
+TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
+  const Scenario scenario = default_scenario();
+  EXPECT_EQ(scenario.methods, (std::vector<std::string>{"lbs", "dqs", "psd", "ccm"}));
+  ASSERT_EQ(scenario.scenes.size(), 2u);
+  EXPECT_EQ(scenario.scenes[0].kind, SceneKind::kCylinder);
+  EXPECT_EQ(scenario.scenes[1].kind, SceneKind::kArm);
+  for (const SceneSpec& scene : scenario.scenes) {
+    EXPECT_DOUBLE_EQ(scene.bend.first_deg, 0.0);
+    EXPECT_DOUBLE_EQ(scene.bend.last_deg, 150.0);
+    EXPECT_DOUBLE_EQ(scene.bend.step_deg, 10.0);
+  }
+  EXPECT_EQ(scenario.scenes[1].animations, (std::vector<std::string>{"bend", "twist"}));
+  EXPECT_DOUBLE_EQ(scenario.scenes[1].twist.last_deg, 180.0);
+  EXPECT_DOUBLE_EQ(scenario.scenes[1].twist.step_deg, 15.0);
+  EXPECT_EQ(scenario.images.width, 512);
+  EXPECT_EQ(scenario.images.height, 512);
+  EXPECT_DOUBLE_EQ(scenario.ccm.tension, -0.5);
+  EXPECT_DOUBLE_EQ(scenario.ccm.alpha, 1.0);
+  EXPECT_EQ(scenario.tolerances.metrics.at("volume_ratio").better, Better::kCloserToOne);
+  EXPECT_EQ(scenario.tolerances.metrics.at("self_intersections").better, Better::kLower);
+}
+
+// Writes `text` to a file and expects load_scenario to fail naming "file:line" and the key.
+void expect_error(const std::string& text, int line, const std::string& key,
+                  const std::string& problem) {
+  const std::filesystem::path path = fresh_folder() / "bad.toml";
+  write_text(path, text);
+  try {
+    load_scenario(path);
+    FAIL() << "no error for:\n" << text;
+  } catch (const ScenarioError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find(path.string() + ":" + std::to_string(line) + ":"), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("'" + key + "'"), std::string::npos) << message;
+    EXPECT_NE(message.find(problem), std::string::npos) << message;
+  }
+}
+
+constexpr const char* kScene = "[[scene]]\nkind = \"cylinder\"\n";
+
+TEST(Scenario, UnknownKeyNamesFileLineAndKey) {
+  expect_error(std::string(kScene) + "rings = 8\nringz = 8\n", 4, "scene[0].ringz", "unknown key");
+  expect_error(std::string(kScene) + "[ccm]\ntension = 0.1\nbulge = 2\n", 5, "ccm.bulge",
+               "unknown key");
+  expect_error(std::string("colour = 1\n") + kScene, 1, "colour", "unknown key");
+}
+
+TEST(Scenario, WrongTypeNamesFileLineAndKey) {
+  expect_error(std::string(kScene) + "rings = \"many\"\n", 3, "scene[0].rings",
+               "expected an integer, got a string");
+  expect_error(std::string(kScene) + "[images]\nwidth = 64.5\n", 4, "images.width",
+               "expected an integer, got a float");
+  expect_error(std::string("methods = \"lbs\"\n") + kScene, 1, "methods", "expected an array");
+}
+
+TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
+  expect_error(std::string(kScene) + "[ccm]\ntension = 1.5\n", 4, "ccm.tension",
+               "must lie in [-1, 1]");
+  expect_error(
+      std::string(kScene) + "bend = { first_deg = 0.0, last_deg = 90.0, step_deg = 0.0 }\n", 3,
+      "scene[0].bend.step_deg", "must be > 0");
+  expect_error(std::string(kScene) + "segments = 2\n", 3, "scene[0].segments", "must be >= 3");
+  expect_error(std::string("methods = [\"lbs\", \"xyz\"]\n") + kScene, 1, "methods",
+               "'xyz' is not a method");
+  expect_error(std::string(kScene) + "[tolerances.volume_ratio]\nbetter = \"sideways\"\n", 4,
+               "tolerances.volume_ratio.better", "is not one of");
+}
+
+TEST(Scenario, SyntaxErrorNamesFileAndLine) {
+  const std::filesystem::path path = fresh_folder() / "broken.toml";
+  write_text(path, "name = \"x\"\n[[scene]\n");
+  try {
+    load_scenario(path);
+    FAIL();
+  } catch (const ScenarioError& error) {
+    EXPECT_NE(std::string(error.what()).find(path.string() + ":2:"), std::string::npos)
+        << error.what();
+  }
+}
+
+TEST(Scenario, CommandLineReportsScenarioErrorsWithExitCode2) {
+  const std::filesystem::path folder = fresh_folder();
+  write_text(folder / "bad.toml", std::string(kScene) + "rings = 7\n");
+  const auto result = testing::ccm_suite(
+      {"run", "--scenario", (folder / "bad.toml").string(), "--out", (folder / "out").string()});
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.err.find("bad.toml:3:"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("scene[0].rings"), std::string::npos) << result.err;
+  EXPECT_FALSE(std::filesystem::exists(folder / "out"));
+}
+
+}  // namespace
+}  // namespace ccm::reports
