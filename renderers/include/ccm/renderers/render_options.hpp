@@ -12,11 +12,11 @@ namespace ccm::render {
 struct RenderOptions {
   int width = 512, height = 512;
   Rgb background = {0.92f, 0.92f, 0.92f};
-  Rgb surface = {0.70f, 0.72f, 0.78f};  // base colour without a heat map
+  Rgb surface = {0.55f, 0.58f, 0.65f};  // base colour without a heat map
   Rgb signal = {1.0f, 0.0f, 1.0f};      // highlighted (self-intersecting) faces, unlit
   // Lambert: a headlight along the view plus a fixed key light from above, front and left,
   // both on the two-sided normal so back faces seen through holes are lit too.
-  float ambient = 0.15f, headlight = 0.55f, key_light = 0.35f;
+  float ambient = 0.08f, headlight = 0.5f, key_light = 0.5f;
   bool ambient_occlusion = false;
   double ao_radius = 0.0;  // 0: a tenth of the mesh's bounding-box diagonal
   bool edges = false;      // draw triangle edges so the mesh resolution is visible
