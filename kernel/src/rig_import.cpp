@@ -311,8 +311,9 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
       const Vec3 p = mesh_global * detail::to_vec3(m->mVertices[v]);
       auto& candidates = welded[WeldKey{p.x(), p.y(), p.z()}];
       std::uint32_t target = static_cast<std::uint32_t>(rig.bind_mesh.positions.size());
-      for (const std::uint32_t c : candidates)
-        if (same_influences(influences[c], list)) target = c;
+      if (options.weld_vertices)
+        for (const std::uint32_t c : candidates)
+          if (same_influences(influences[c], list)) target = c;
       if (target == rig.bind_mesh.positions.size()) {
         rig.bind_mesh.positions.push_back(p);
         influences.push_back(list);

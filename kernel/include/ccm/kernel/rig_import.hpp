@@ -20,6 +20,9 @@ struct RigImportOptions {
   double frame_rate = 30.0;  // clips are sampled at this rate, first and last key included
   double scale = 1.0;        // uniform scale applied to positions and translations
   WeightPolicy weights = WeightPolicy::kNormalise;
+  // Weld coincident vertices whose influences agree (closes UV and normal seams, so that
+  // volumes can be measured). Off keeps the file's vertices one for one.
+  bool weld_vertices = true;
   AutoLayoutOptions layout;
   // Animations: the file's clips sampled at frame_rate; without any, this sweep as "bend";
   // without joints either, one bind-pose frame called "bind".
