@@ -83,6 +83,10 @@ def seconds(record):
     return record["real_time"] * UNIT_SECONDS[record["time_unit"]]
 
 
+def cpu_seconds(record):
+    return record["cpu_time"] * UNIT_SECONDS[record["time_unit"]]
+
+
 def summarise(data):
     runs, errors = representative_runs(data["benchmarks"])
     stream, frames, binds, fits, others = {}, {}, {}, {}, {}
@@ -131,6 +135,10 @@ def summarise(data):
             "bytes_per_second": r.get("bytes_per_second"),
             "fraction_of_triad": (r["bytes_per_second"] / triad) if triad else None,
             "time_vs_lbs": (seconds(r) / seconds(lbs)) if lbs else None,
+            # On one thread the CPU time is the work itself, whatever else the machine runs:
+            # the ratio that survives a busy machine (wall-clock ratios are the targets).
+            "cpu_ms": cpu_seconds(r) * 1e3 if threads == 1 else None,
+            "cpu_time_vs_lbs": (cpu_seconds(r) / cpu_seconds(lbs)) if lbs and threads == 1 else None,
         }
         per_frame.append(row)
 
@@ -227,7 +235,11 @@ def print_summary(s, out=sys.stdout):
             for r in s["per_frame"]]
     print_table(rows, [("method", "method"), ("threads", "threads"), ("vertices", "nominal_vertices"),
                        ("frame ms", "frame_ms"), ("Mvert/s", "mvps"), ("B/vertex", "bytes_per_vertex"),
-                       ("GB/s", "gbps"), ("x triad", "fraction_of_triad"), ("x LBS", "time_vs_lbs")], out)
+                       ("GB/s", "gbps"), ("x triad", "fraction_of_triad"), ("x LBS", "time_vs_lbs"),
+                       ("cpu ms", "cpu_ms"), ("x LBS cpu", "cpu_time_vs_lbs")], out)
+    out.write("(x triad: bytes_per_vertex x vertices/s over the triad bandwidth at the same thread\n"
+              " count; x LBS: wall time over LBS's, same mesh and threads; cpu: the benchmark\n"
+              " thread's CPU time, meaningful on 1 thread, robust to a busy machine.)\n")
     if s["bind_ms"]:
         out.write("\nBind (constructor, all bind-pose work; 2 threads):\n")
         print_table(s["bind_ms"], [("method", "method"), ("vertices", "nominal_vertices"),
