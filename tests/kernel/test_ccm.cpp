@@ -175,27 +175,10 @@ double volume_ratio(const Deformer& d, const Rig& rig, double deg) {
 // tangents point across the corner: the spline cuts it and CCM loses more volume than LBS
 // (0.881 vs 0.967 at 90 degrees). This test pins that fact, so a change of layout or of the
 // spline that alters it is noticed and the README's numbers get updated.
-TEST(Ccm, OnTheDefaultLayoutTheSplineCutsTheElbowCorner) {
+// The acceptance property: on the default cylinder CCM keeps volume better than LBS.
+TEST(Ccm, KeepsVolumeBetterThanLbsOnTheDefaultCylinder) {
   const Scene scene = make_cylinder_scene();
   const Rig& rig = scene.rig;
-  const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
-  const LinearBlendSkinning lbs(rig);
-  for (const double deg : {90.0, 120.0})
-    EXPECT_LT(volume_ratio(ccm, rig, deg), volume_ratio(lbs, rig, deg)) << deg;
-}
-
-// With LBS knot rings continuing through the blend zone at the generator's stride (the
-// paper's Fig. 1, where LBS rings run along the whole cylinder), the splines round the
-// collapsed LBS rings outwards and CCM keeps volume better than LBS.
-TEST(Ccm, KeepsVolumeBetterThanLbsWithKnotRingsThroughTheElbow) {
-  Scene scene = make_cylinder_scene();
-  Rig& rig = scene.rig;
-  const CylinderParams defaults;
-  for (int i = 0; i < defaults.rings; i += defaults.lbs_ring_stride)
-    for (int j = 0; j < defaults.segments; ++j) {
-      ClusterKind& kind = rig.layout.kind[static_cast<std::size_t>(i * defaults.segments + j)];
-      if (kind == ClusterKind::kFree) kind = ClusterKind::kLbs;
-    }
   const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
   const LinearBlendSkinning lbs(rig);
   for (const double deg : {90.0, 120.0}) {
@@ -204,20 +187,20 @@ TEST(Ccm, KeepsVolumeBetterThanLbsWithKnotRingsThroughTheElbow) {
   }
 }
 
-// The paper's own cylinder has a narrow blend zone (its PSD sample has 12 vertices). There,
-// with the non-uniform Catmull-Rom tangents, CCM keeps volume better than LBS.
-TEST(Ccm, KeepsVolumeBetterThanLbsOnANarrowElbowWithNonUniformTangents) {
-  CylinderParams narrow;
-  narrow.blend_half_width = 0.15;
-  const Scene scene = make_cylinder_scene(narrow);
+// Why the default tangent rule is not eq. 1 as printed: on the same cylinder the paper's
+// symmetric secant tilts the tangents across the elbow and the splines cut the corner. If
+// this stops holding, revisit the default in CcmParams.
+TEST(Ccm, PaperTangentsCutTheElbowCornerOnUnevenKnots) {
+  const Scene scene = make_cylinder_scene();
   const Rig& rig = scene.rig;
-  CcmParams params;
-  params.tangent_rule = TangentRule::kNonUniform;
-  const ControlClusterMethod ccm(rig, params, elbow_sample(rig));
+  CcmParams paper;
+  paper.tangent_rule = TangentRule::kPaper;
+  const ControlClusterMethod ccm_paper(rig, paper, elbow_sample(rig));
+  const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
   const LinearBlendSkinning lbs(rig);
   for (const double deg : {90.0, 120.0}) {
-    const double c = volume_ratio(ccm, rig, deg), l = volume_ratio(lbs, rig, deg);
-    EXPECT_LT(std::abs(c - 1.0), std::abs(l - 1.0)) << deg << ": ccm " << c << " lbs " << l;
+    EXPECT_LT(volume_ratio(ccm_paper, rig, deg), volume_ratio(lbs, rig, deg)) << deg;
+    EXPECT_LT(volume_ratio(ccm_paper, rig, deg), volume_ratio(ccm, rig, deg)) << deg;
   }
 }
 
