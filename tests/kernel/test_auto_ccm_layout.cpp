@@ -20,10 +20,13 @@
 namespace ccm {
 namespace {
 
+// A wide blend zone (several free rings), where automatic chains have work to do; set here
+// so that the tests do not move with the generator's defaults.
 CylinderParams small_cylinder() {
   CylinderParams p;
   p.rings = 24;
   p.segments = 16;
+  p.blend_half_width = 0.5;
   return p;
 }
 

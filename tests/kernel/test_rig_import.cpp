@@ -130,6 +130,7 @@ TEST(RigImport, ImportedCylinderHasTheGeneratorsJoint) {
   CylinderParams p;
   p.rings = 16;
   p.segments = 12;
+  p.blend_half_width = 0.5;
   const Scene cylinder = make_cylinder_scene(p);
   export_rig_scene(dir / "cylinder.glb", cylinder);
   const Scene imported = import_rig_scene(dir / "cylinder.glb");
@@ -140,8 +141,9 @@ TEST(RigImport, ImportedCylinderHasTheGeneratorsJoint) {
   EXPECT_GT(j.limb_axis.x(), 0.99);
   // The nearest surface point lies on a flat facet between two segments: r cos(pi / S).
   EXPECT_NEAR(j.bind_radius, p.radius * std::cos(M_PI / p.segments), 1e-5);
-  EXPECT_GT(j.region_half_width, 0.0);
-  EXPECT_LE(j.region_half_width, p.blend_half_width + 1e-9);
+  // The blended rings' extent, but never less than the bind radius.
+  EXPECT_GE(j.region_half_width, j.bind_radius);
+  EXPECT_LE(j.region_half_width, std::max(p.blend_half_width, j.bind_radius) + 1e-9);
   fs::remove_all(dir);
 }
 
