@@ -195,6 +195,10 @@ struct StripDefects {
   float weight_scale = 1.0f;
   bool ghost_bone = false;
   bool empty = false;
+  // Extras that are not defects: a clip on the tip bone (two keys, 1 s apart, in ticks of
+  // 1/10 s), and a second, unskinned triangle hanging on the tip bone's node.
+  bool clip = false;
+  bool static_part = false;
 };
 
 fs::path write_strip(const fs::path& file, const StripDefects& d) {
@@ -252,6 +256,41 @@ fs::path write_strip(const fs::path& file, const StripDefects& d) {
   scene.mRootNode->mNumChildren = 2;
   scene.mRootNode->mChildren = new aiNode* [2] { mesh_node, root_bone };
   mesh_node->mParent = root_bone->mParent = scene.mRootNode;
+  if (d.static_part) {
+    auto* part = new aiMesh;
+    part->mName = aiString("badge");
+    part->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    part->mNumVertices = 3;
+    part->mVertices = new aiVector3D[3]{{0.5f, 0, 1}, {1, 0, 1}, {0.5f, 0.5f, 1}};
+    part->mNumFaces = 1;
+    part->mFaces = new aiFace[1];
+    part->mFaces[0].mNumIndices = 3;
+    part->mFaces[0].mIndices = new unsigned[3]{0, 1, 2};
+    aiMesh** both = new aiMesh* [2] { scene.mMeshes[0], part };
+    delete[] scene.mMeshes;
+    scene.mMeshes = both;
+    scene.mNumMeshes = 2;
+    tip_bone->mNumMeshes = 1;
+    tip_bone->mMeshes = new unsigned[1]{1};
+  }
+  if (d.clip) {
+    auto* clip = new aiAnimation;
+    clip->mName = aiString("wave");
+    clip->mTicksPerSecond = 10.0;
+    clip->mDuration = 10.0;
+    clip->mNumChannels = 1;
+    clip->mChannels = new aiNodeAnim*[1];
+    auto* ch = new aiNodeAnim;
+    ch->mNodeName = aiString("tip_bone");
+    ch->mNumPositionKeys = 2;
+    ch->mPositionKeys = new aiVectorKey[2]{{0.0, {1, 0, 0}}, {10.0, {1, 0, 2}}};
+    ch->mNumRotationKeys = 2;
+    const aiQuaternion quarter(aiVector3D(0, 0, 1), static_cast<float>(M_PI / 2));
+    ch->mRotationKeys = new aiQuatKey[2]{{0.0, aiQuaternion()}, {10.0, quarter}};
+    clip->mChannels[0] = ch;
+    scene.mNumAnimations = 1;
+    scene.mAnimations = new aiAnimation* [1] { clip };
+  }
   Assimp::Exporter exporter;
   EXPECT_EQ(exporter.Export(&scene, "assbin", file.string()), AI_SUCCESS)
       << exporter.GetErrorString();
@@ -286,6 +325,51 @@ TEST(RigImport, HandMadeStripImportsWithItsWeightsAndBind) {
   const Pose& last = s.animations[0].frames.back().pose;
   const auto moved = lbs_positions(rig, last);
   EXPECT_LT((moved[4] - Vec3(1, 1, 0)).norm(), 1e-6);  // (2,0,0) turned 90 degrees about (1,0,0)
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, ClipKeysAreInterpolatedAtTheFrameRate) {
+  const fs::path dir = scratch_folder("clip");
+  RigImportOptions options;
+  options.frame_rate = 4.0;  // frames at 0, 0.25, ..., 1 s between keys at 0 and 1 s
+  const Scene s = import_rig_scene(write_strip(dir / "wave.assbin", {.clip = true}), options);
+  const Animation* wave = s.find_animation("wave");
+  ASSERT_NE(wave, nullptr);
+  ASSERT_EQ(wave->frames.size(), 5u);
+  const int tip = s.rig.skeleton.find("tip_bone");
+  for (std::size_t f = 0; f < wave->frames.size(); ++f) {
+    const double t = 0.25 * static_cast<double>(f);
+    EXPECT_NEAR(wave->frames[f].time_s, t, 1e-12);
+    // The tip's world transform: translation lerped, rotation slerped about +z.
+    const Affine world = s.rig.skeleton.world_pose(wave->frames[f].pose)[tip];
+    EXPECT_LT((world.translation() - Vec3(1, 0, 2 * t)).norm(), 1e-6) << f;
+    const Eigen::AngleAxisd turn(Eigen::Quaterniond(world.linear()));
+    EXPECT_NEAR(turn.angle(), t * M_PI / 2, 1e-6) << f;
+    if (f > 0) {
+      EXPECT_GT(turn.axis().z(), 0.999) << f;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, MeshesAreMergedAndAnUnskinnedOneRidesItsNode) {
+  const fs::path dir = scratch_folder("merge");
+  const fs::path file = write_strip(dir / "two.assbin", {.clip = true, .static_part = true});
+  const Scene s = import_rig_scene(file);
+  ASSERT_EQ(s.rig.bind_mesh.vertex_count(), 9u);
+  ASSERT_EQ(s.rig.bind_mesh.triangle_count(), 5u);
+  const int tip = s.rig.skeleton.find("tip_bone");
+  // The badge sits on the tip bone's node: bind positions in world space, weight 1 to it.
+  EXPECT_LT((s.rig.bind_mesh.positions[6] - Vec3(1.5, 0, 1)).norm(), 1e-6);
+  EXPECT_EQ(s.rig.weights.dominant(6).bone, static_cast<std::uint32_t>(tip));
+  EXPECT_DOUBLE_EQ(s.rig.weights.dominant(6).weight, 1.0);
+  // ... and moves rigidly with it: at the end of the clip the tip turned 90 degrees about +z
+  // and rose by 2.
+  const auto moved = lbs_positions(s.rig, s.find_animation("wave")->frames.back().pose);
+  EXPECT_LT((moved[6] - Vec3(1, 0.5, 3)).norm(), 1e-5);
+  RigImportOptions only_badge;
+  only_badge.mesh_name = "tip_bone";  // assbin drops mesh names: the node that carries it
+  EXPECT_EQ(import_rig_scene(file, only_badge).rig.bind_mesh.vertex_count(), 3u);
   fs::remove_all(dir);
 }
 
