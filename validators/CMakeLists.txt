@@ -12,3 +12,8 @@ target_link_libraries(ccm_validators
   PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb)
 # Surface_mesh_deformation's default sparse solver and closest-rotation traits are Eigen's.
 target_compile_definitions(ccm_validators PRIVATE CGAL_EIGEN3_ENABLED)
+
+# The timing tool behind the figures in docs/validators.md (not a test: nothing is asserted).
+add_executable(ccm-validation-timing tools/validation_timing.cpp)
+target_link_libraries(ccm-validation-timing PRIVATE ccm_validators TBB::tbb fmt::fmt)
+ccm_target_defaults(ccm-validation-timing)

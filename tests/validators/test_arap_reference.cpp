@@ -50,9 +50,9 @@ TEST(ArapReference, ConvergesOnTheCylinderAt90DegreesWithControlsRigid) {
 }
 
 TEST(ArapReference, MinimisesTheArapEnergyBelowLbsWithTheSameControls) {
-  // At 90 degrees the inner points of the two clamped rings coincide on this scene (blend
-  // half width = radius), so every method keeping them rigid folds the inner elbow, ARAP
-  // included: compare what ARAP minimises, not volume.
+  // With a blend zone no wider than the tube, the inner points of the two clamped rings meet
+  // by 90 degrees, so every method keeping them rigid folds the inner elbow, ARAP included:
+  // compare what ARAP minimises, not volume.
   Rig rig = small_cylinder().rig;
   const ArapReference arap(rig);
   const LinearBlendSkinning lbs(rig);
@@ -64,10 +64,12 @@ TEST(ArapReference, MinimisesTheArapEnergyBelowLbsWithTheSameControls) {
     EXPECT_NEAR(arap.energy(shape.positions), shape.final_energy, 1e-12 * lbs_energy);
   }
   EXPECT_NEAR(arap.energy(rig.bind_mesh.positions), 0.0, 1e-20);
-  // Before the clamps meet, the reference is a clean surface.
-  const FrameValidator validator(rig);
-  const Pose p30 = ccm::testing::bend_pose(rig, 30.0);
-  const FrameMetrics m = validator.measure(p30, arap.solve(p30).positions);
+  // On a wide elbow at 30 degrees, before the clamped rings meet, the reference is clean.
+  const Rig& wide = ccm::testing::wide_elbow_cylinder().rig;
+  const ArapReference wide_arap(wide);
+  const FrameValidator validator(wide);
+  const Pose p30 = ccm::testing::bend_pose(wide, 30.0);
+  const FrameMetrics m = validator.measure(p30, wide_arap.solve(p30).positions);
   EXPECT_EQ(*m.self_intersections.value, 0.0);
   EXPECT_LT(*m.edge_strain_max.value, 0.5);
 }

@@ -45,7 +45,7 @@ TEST(FrameValidatorJoints, RigidMotionChangesNoJointMetric) {
 }
 
 TEST(FrameValidatorJoints, LbsElbowCollapsesAndFoldsAsItBends) {
-  const Rig& rig = small_cylinder().rig;
+  const Rig& rig = ccm::testing::wide_elbow_cylinder().rig;
   const FrameValidator validator(rig);
   const LinearBlendSkinning lbs(rig);
   const Pose p60 = ccm::testing::bend_pose(rig, 60.0);

@@ -21,6 +21,17 @@ inline const Scene& small_cylinder() {
   return scene;
 }
 
+// A wide blend zone (as wide as the tube): the elbow folds gradually with the angle instead of
+// within the first 30 degrees, for tests about how metrics grow with the bend.
+inline const Scene& wide_elbow_cylinder() {
+  static const Scene scene = [] {
+    CylinderParams p = small_cylinder_params();
+    p.blend_half_width = 0.5;
+    return make_cylinder_scene(p);
+  }();
+  return scene;
+}
+
 // The pose rotating `bone` by `deg` degrees about `axis` (the generators' own recipe).
 inline Pose rotation_pose(const Rig& rig, int bone, const Vec3& axis, double deg) {
   return rotation_sweep("test", rig.skeleton, bone, axis, {deg}).frames.front().pose;

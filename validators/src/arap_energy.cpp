@@ -58,6 +58,19 @@ double ArapEnergy::operator()(std::span<const Vec3> deformed) const {
   return energy;
 }
 
+double ArapEnergy::partial(std::span<const std::uint32_t> vertices,
+                           std::span<const Vec3> deformed) const {
+  std::vector<double> terms(vertices.size(), 0.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t k = range.begin(); k != range.end(); ++k)
+                        terms[k] = vertex_term(vertices[k], deformed);
+                    });
+  double energy = 0.0;
+  for (const double t : terms) energy += t;
+  return energy;
+}
+
 double ArapEnergy::vertex_term(std::size_t i, std::span<const Vec3> deformed) const {
   double energy = 0.0;
   {

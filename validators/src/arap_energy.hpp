@@ -15,6 +15,8 @@ class ArapEnergy {
   explicit ArapEnergy(const Mesh& bind);
   // E = sum_i sum_j w_ij |(p'_i - p'_j) - R_i (p_i - p_j)|^2, R_i the best rotation of i.
   double operator()(std::span<const Vec3> deformed) const;
+  // The same sum restricted to the terms of `vertices` (in the given order).
+  double partial(std::span<const std::uint32_t> vertices, std::span<const Vec3> deformed) const;
   // sum_ij w_ij |p_i - p_j|^2: the energy's natural scale (an energy below ~1e-14 of this
   // is a rigid motion, where a relative change means nothing).
   double scale() const { return scale_; }

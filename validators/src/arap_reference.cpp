@@ -75,6 +75,13 @@ struct ArapReference::State {
   std::unique_ptr<Deformation> deformation;
   std::vector<std::uint32_t> controls;
   std::vector<std::uint32_t> control_bones;
+  // The region CGAL solves: free vertices and the controls within two edges of one. Farther
+  // controls only move rigidly and are placed directly (see the constructor).
+  std::vector<std::uint32_t> roi;
+  std::vector<std::size_t> roi_controls;  // indices into `controls` of the controls in `roi`
+  // Vertices whose energy term depends on a free position: free vertices and controls next
+  // to one. The convergence test sums only these (the rest is constant for the pose).
+  std::vector<std::uint32_t> energy_vertices;
   mutable std::mutex mutex;
   std::map<std::vector<double>, ReferenceShape> cache;
 };
@@ -108,10 +115,50 @@ ArapReference::ArapReference(const Rig& rig, ArapOptions options)
         "{}: ARAP reference: no vertex has a bone weight >= {} (nothing to anchor the solve)",
         rig.name, options.dominance_threshold));
 
+  // Graph distance (in edges, capped at 3) from the nearest free vertex.
+  std::vector<std::vector<std::uint32_t>> neighbours(bind.vertex_count());
+  for (const Triangle& t : bind.triangles)
+    for (int k = 0; k < 3; ++k) {
+      neighbours[t[k]].push_back(t[(k + 1) % 3]);
+      neighbours[t[(k + 1) % 3]].push_back(t[k]);
+    }
+  std::vector<bool> is_control(bind.vertex_count(), false);
+  for (const std::uint32_t v : s.controls) is_control[v] = true;
+  std::vector<int> distance(bind.vertex_count(), 3);
+  std::vector<std::uint32_t> frontier;
+  for (std::uint32_t v = 0; v < bind.vertex_count(); ++v)
+    if (!is_control[v]) {
+      distance[v] = 0;
+      frontier.push_back(v);
+    }
+  for (int d = 1; d <= 2; ++d) {
+    std::vector<std::uint32_t> next;
+    for (const std::uint32_t v : frontier)
+      for (const std::uint32_t w : neighbours[v])
+        if (distance[w] > d) {
+          distance[w] = d;
+          next.push_back(w);
+        }
+    frontier = std::move(next);
+  }
+  // A free vertex's right-hand side uses its neighbours' rotations, and a neighbour's
+  // rotation uses that neighbour's own neighbours: so controls up to two edges away must
+  // sit at their targets inside the region. Controls beyond are rigid copies of their bone.
+  for (std::uint32_t v = 0; v < bind.vertex_count(); ++v) {
+    if (distance[v] <= 2) s.roi.push_back(v);
+    if (distance[v] <= 1) s.energy_vertices.push_back(v);
+  }
+  for (std::size_t k = 0; k < s.controls.size(); ++k)
+    if (distance[s.controls[k]] <= 2) s.roi_controls.push_back(k);
+  if (s.roi.empty()) return;  // every vertex is a control: each pose is a rigid placement
+
   s.deformation = std::make_unique<Deformation>(s.mesh);
   s.deformation->set_sre_arap_alpha(options.bending_alpha);
-  s.deformation->insert_roi_vertices(s.mesh.vertices().begin(), s.mesh.vertices().end());
-  for (const std::uint32_t v : s.controls) s.deformation->insert_control_vertex(VertexIndex(v));
+  std::vector<VertexIndex> roi;
+  for (const std::uint32_t v : s.roi) roi.push_back(VertexIndex(v));
+  s.deformation->insert_roi_vertices(roi.begin(), roi.end());
+  for (const std::size_t k : s.roi_controls)
+    s.deformation->insert_control_vertex(VertexIndex(s.controls[k]));
   // Factor once: the system depends only on the bind shape and the control set.
   if (!s.deformation->preprocess())
     throw InputError(fmt::format(
@@ -151,9 +198,14 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
   const Mesh& bind = s.rig.bind_mesh;
   ReferenceShape shape;
   shape.positions.resize(bind.vertex_count());
+  // Every control sits at its bone's rigid placement; CGAL solves (and rewrites) the region.
+  shape.positions = bind.positions;
+  for (std::size_t k = 0; k < s.controls.size(); ++k)
+    shape.positions[s.controls[k]] =
+        skinning[s.control_bones[k]] * bind.positions[s.controls[k]].homogeneous();
   auto read_back = [&] {
-    for (std::size_t v = 0; v < shape.positions.size(); ++v) {
-      const Point& p = s.mesh.point(VertexIndex(static_cast<SurfaceMesh::size_type>(v)));
+    for (const std::uint32_t v : s.roi) {
+      const Point& p = s.mesh.point(VertexIndex(v));
       shape.positions[v] = Vec3(p.x(), p.y(), p.z());
     }
   };
@@ -166,7 +218,7 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
     for (unsigned it = 1; it <= budget; ++it) {
       s.deformation->deform(1, 0.0);
       read_back();
-      const double energy = s.energy(shape.positions);
+      const double energy = s.energy.partial(s.energy_vertices, shape.positions);
       ++shape.iterations;
       shape.final_energy = energy;
       if (energy <= rigid_floor) {  // a rigid motion: nothing left to minimise
@@ -185,13 +237,19 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
   // Start from the bind shape every time (the result depends on the pose only) and load the
   // pose in steps of at most max_step_deg: one big step lets the first Laplacian solve
   // collapse the joint, and ARAP then settles in a folded local minimum.
+  if (!s.deformation) {  // no free vertex: the rigid placement is the solution
+    shape.converged = true;
+    shape.final_energy = s.energy(shape.positions);
+    s.cache.emplace(key, shape);
+    return shape;
+  }
   s.deformation->reset();
   const unsigned steps = load_steps(pose, s.options.max_step_deg);
   for (unsigned step = 1; step <= steps; ++step) {
     const double t = static_cast<double>(step) / steps;
     const std::vector<Mat34> partial =
         step == steps ? skinning : s.rig.skeleton.skinning_matrices(interpolate(pose, t));
-    for (std::size_t k = 0; k < s.controls.size(); ++k) {
+    for (const std::size_t k : s.roi_controls) {
       const std::uint32_t v = s.controls[k];
       const Vec3 target = partial[s.control_bones[k]] * bind.positions[v].homogeneous();
       s.deformation->set_target_position(VertexIndex(v), Point(target.x(), target.y(), target.z()));
@@ -205,6 +263,7 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
       shape.final_step_iterations = shape.iterations - before;
     }
   }
+  shape.final_energy = s.energy(shape.positions);  // the whole mesh's, as energy() gives it
   for (const Vec3& p : shape.positions)
     if (!p.allFinite())
       throw InputError(

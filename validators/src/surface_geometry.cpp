@@ -169,8 +169,9 @@ std::vector<double> SurfaceGeometry::distances_to_surface(std::span<const Vec3> 
     distances.assign(queries.size(), std::numeric_limits<double>::infinity());
     return distances;
   }
+  // No accelerate_distance_queries(): its k-d tree costs more to build than a handful of
+  // joint-centre queries save.
   AabbTree tree(all.begin(), end, m);
-  tree.accelerate_distance_queries();
   for (const Vec3& q : queries)
     distances.push_back(std::sqrt(tree.squared_distance(Point(q.x(), q.y(), q.z()))));
   return distances;
