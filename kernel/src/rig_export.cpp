@@ -77,6 +77,7 @@ const char* assimp_format(const fs::path& file, bool with_skin) {
   if (ext == ".glb") return "glb2";
   if (ext == ".gltf") return "gltf2";
   if (with_skin && ext == ".dae") return "collada";
+  if (with_skin && ext == ".fbx") return "fbxa";
   return nullptr;
 }
 
@@ -156,7 +157,8 @@ void export_rig_scene(const fs::path& file, const Scene& source, double frame_ra
                       bool overwrite) {
   const char* format = assimp_format(file, true);
   if (!format)
-    throw InputError(fmt::format("{}: rigs are exported as .gltf, .glb or .dae", file.string()));
+    throw InputError(
+        fmt::format("{}: rigs are exported as .gltf, .glb, .dae or .fbx", file.string()));
   if (!(frame_rate > 0.0))
     throw InputError(fmt::format("{}: frame rate must be positive", file.string()));
   // Assimp 5.2's Collada writer gives every clip's sources the same ids, so a reader would

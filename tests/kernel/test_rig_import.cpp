@@ -118,6 +118,11 @@ TEST(RigImport, ColladaRoundTripReproducesGeneratedArmUnderLbs) {
   round_trip(".dae", {"bend+twist"});
 }
 
+// FBX too (Assimp 5.2 writes ASCII FBX that it reads back; its binary FBX it cannot).
+TEST(RigImport, FbxRoundTripReproducesGeneratedArmUnderLbs) {
+  round_trip(".fbx", kAllArmClips);
+}
+
 TEST(RigExport, ColladaWithSeveralClipsIsRefused) {
   const fs::path dir = scratch_folder("daeclips");
   EXPECT_THROW(export_rig_scene(dir / "arm.dae", make_arm_scene(small_arm())), InputError);
