@@ -4,9 +4,11 @@
 // do not depend on the thread count), then render with one camera shared by every method
 // and frame of the animation, so pictures differ only where the meshes differ.
 #include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <ccm/kernel/lbs.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
@@ -35,6 +37,8 @@ using Clock = std::chrono::steady_clock;
 
 // Contact sheet cells: small enough that a 16-pose sweep of 4 methods stays readable.
 constexpr int kThumbnailSize = 160;
+// Room around the reference shapes for methods that bulge or fold outside them.
+constexpr double kFramingMargin = 0.12;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -151,9 +155,18 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     // Methods bind once per scene (binding is part of the deform stage).
     std::vector<MethodInstance> instances;
     for (const std::string& method : methods) {
-      StageTimer timer(times.deform_s);
+      // Binding solves the sample shapes; that time belongs to the reference stage only.
+      const double reference_before = times.reference_s;
+      const Clock::time_point start = Clock::now();
       instances.push_back(make_method(method, scene, scenario, reference));
+      times.deform_s += seconds_since(start) - (times.reference_s - reference_before);
     }
+#if CCM_HAVE_VALIDATORS
+    // ArapReference serialises its solves, so frames are solved in parallel on one instance
+    // per worker thread. Each solve starts from the bind shape and depends only on its pose,
+    // so the shapes do not depend on which instance or thread solved them.
+    tbb::enumerable_thread_specific<std::unique_ptr<validators::ArapReference>> arap_pool;
+#endif
 
     for (const std::string& animation_name : animation_names(spec, scene)) {
       const Animation& animation = *scene.find_animation(animation_name);
@@ -163,19 +176,31 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       // Reference shapes of every frame (cached inside ArapReference for repeated poses).
       std::vector<std::vector<Vec3>> references(frame_count);
       std::vector<FrameRecord> reference_records(frame_count);
-      for (std::size_t f = 0; f < frame_count; ++f) {
 #if CCM_HAVE_VALIDATORS
-        references[f] = reference(animation.frames[f].pose);
-        StageTimer timer(times.validate_s);
-        // The reference's own volume ratio is reported beside the methods'.
-        const validators::FrameMetrics own =
-            validator->measure(animation.frames[f].pose, references[f]);
-        reference_records[f].metrics["reference_volume_ratio"] = own.volume_ratio.value;
-        if (!own.volume_ratio.reason.empty())
-          reference_records[f].null_reasons["reference_volume_ratio"] = own.volume_ratio.reason;
-#endif
-        progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
+      {
+        StageTimer timer(times.reference_s);
+        tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
+          std::unique_ptr<validators::ArapReference>& solver = arap_pool.local();
+          if (!solver) solver = std::make_unique<validators::ArapReference>(rig);
+          references[f] = solver->solve(animation.frames[f].pose).positions;
+          progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
+        });
       }
+      {
+        // The reference's own volume ratio is reported beside the methods'.
+        StageTimer timer(times.validate_s);
+        tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
+          const validators::FrameMetrics own =
+              validator->measure(animation.frames[f].pose, references[f]);
+          reference_records[f].metrics["reference_volume_ratio"] = own.volume_ratio.value;
+          if (!own.volume_ratio.reason.empty())
+            reference_records[f].null_reasons["reference_volume_ratio"] = own.volume_ratio.reason;
+        });
+      }
+#else
+      for (std::size_t f = 0; f < frame_count; ++f)
+        progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
+#endif
 
       std::vector<MethodFrames> runs(methods.size());
       for (std::size_t m = 0; m < methods.size(); ++m) {
@@ -235,11 +260,20 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
 
 #if CCM_HAVE_RENDERERS
       if (options.render) {
+        // Framed on the reference shapes, not on the methods' output: a change in one method
+        // must not move the camera of the others (their pictures would all "regress").
         Eigen::AlignedBox3d bounds;
-        for (const MethodFrames& run : runs)
-          for (const std::vector<Vec3>& frame : run.positions)
-            for (const Vec3& p : frame)
-              if (p.allFinite()) bounds.extend(p);
+        for (const std::vector<Vec3>& frame : references)
+          for (const Vec3& p : frame) bounds.extend(p);
+        if (bounds.isEmpty())
+          for (const Vec3& p : rig.bind_mesh.positions) bounds.extend(p);
+        for (const Frame& frame : animation.frames) {
+          // Without reference shapes, LBS's frames stand in (method-independent as well).
+          if (!references.front().empty()) break;
+          std::vector<Vec3> lbs(rig.bind_mesh.vertex_count());
+          LinearBlendSkinning(rig).deform(frame.pose, lbs);
+          for (const Vec3& p : lbs) bounds.extend(p);
+        }
         render::MeshRenderer renderer(rig.bind_mesh, scene.name);
         render::RenderOptions render_options;
         render_options.width = scenario.images.width;
@@ -247,7 +281,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         for (const std::string& view_name : scenario.images.views) {
           const render::Camera camera =
               render::frame_camera(render::parse_view(view_name), bounds, scenario.images.width,
-                                   scenario.images.height, /*orthographic=*/true);
+                                   scenario.images.height, /*orthographic=*/true, kFramingMargin);
           std::vector<std::string> column_labels;
           for (const Frame& frame : animation.frames)
             column_labels.push_back(fmt::format("{:g} deg", frame.angle_deg));

@@ -28,6 +28,7 @@ std::string Progress::eta_text() const {
 }
 
 void Progress::step(const std::string& label) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   ++done_;
   if (style_ == ProgressStyle::kQuiet) return;
   const double fraction =
@@ -50,6 +51,7 @@ void Progress::step(const std::string& label) {
 }
 
 void Progress::message(const std::string& line) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   if (style_ == ProgressStyle::kQuiet) return;
   if (bar_drawn_) out_ << "\r" << std::string(110, ' ') << "\r";
   out_ << line << "\n";

@@ -174,3 +174,31 @@ TEST(ReportSchema, CheckerRejectsViolations) {
 
 }  // namespace
 }  // namespace ccm::reports
+
+namespace ccm::reports {
+namespace {
+
+TEST(ReportRun, SameNumbersAndImagesWithOneOrTwoThreads) {
+  const fs::path folder = fresh_folder();
+  for (const char* threads : {"1", "2"})
+    ASSERT_EQ(ccm_suite({"--quiet", "--threads", threads, "run", "--scenario",
+                         testing::smoke_scenario().string(), "--out", (folder / threads).string(),
+                         "--scenes", "arm"})
+                  .exit_code,
+              0);
+  const Report one = read_report_folder(folder / "1");
+  const Report two = read_report_folder(folder / "2");
+  ASSERT_EQ(one.runs.size(), two.runs.size());
+  for (std::size_t r = 0; r < one.runs.size(); ++r) {
+    ASSERT_EQ(one.runs[r].frames.size(), two.runs[r].frames.size());
+    for (std::size_t f = 0; f < one.runs[r].frames.size(); ++f) {
+      EXPECT_EQ(one.runs[r].frames[f].metrics, two.runs[r].frames[f].metrics)
+          << one.runs[r].key() << " frame " << f;
+      for (const auto& [view, path] : one.runs[r].frames[f].images)
+        EXPECT_EQ(read_text(folder / "1" / path), read_text(folder / "2" / path)) << path;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ccm::reports

@@ -4,6 +4,7 @@
 // frame, so logs stay readable. Quiet prints nothing.
 #include <chrono>
 #include <cstddef>
+#include <mutex>
 #include <ostream>
 #include <string>
 
@@ -16,6 +17,7 @@ class Progress {
   Progress(std::ostream& out, ProgressStyle style);
   void begin(std::size_t total_steps);
   // One unit of work finished; `label` says what (e.g. "arm/ccm/bend frame 3/16 render").
+  // Thread-safe: parallel stages report as their frames finish.
   void step(const std::string& label);
   void message(const std::string& line);  // a line that stays (clears the bar first)
   void finish();
@@ -30,6 +32,7 @@ class Progress {
   std::size_t total_ = 0;
   std::size_t done_ = 0;
   bool bar_drawn_ = false;
+  std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
 };
 

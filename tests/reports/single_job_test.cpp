@@ -1,0 +1,95 @@
+// The single-job commands (deform, render, validate) and the --rig shortcut of run.
+#include <gtest/gtest.h>
+
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/kernel/rig_export.hpp>
+#include <ccm/renderers/image_io.hpp>
+#include <ccm/reports/report_json.hpp>
+#include <nlohmann/json.hpp>
+
+#include "report_test_support.hpp"
+
+namespace ccm::reports {
+namespace {
+
+using testing::ccm_suite;
+using testing::fresh_folder;
+namespace fs = std::filesystem;
+
+TEST(SingleJob, DeformWritesTheFrameAndRefusesToOverwrite) {
+  const fs::path out = fresh_folder() / "ccm_60.ply";
+  const std::vector<std::string> args{"deform",  "--scenario", testing::smoke_scenario().string(),
+                                      "--scene", "cylinder",   "--method",
+                                      "ccm",     "--angle",    "60",
+                                      "--out",   out.string()};
+  const auto result = ccm_suite(args);
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Mesh mesh = read_mesh(out);
+  EXPECT_EQ(mesh.vertex_count(), 16u * 12u + 2u);
+  // Bent: the far end of the tube has left the x axis.
+  double max_y = 0.0;
+  for (const Vec3& p : mesh.positions) max_y = std::max(max_y, std::abs(p.y()));
+  EXPECT_GT(max_y, 1.0);
+  EXPECT_EQ(ccm_suite(args).exit_code, 2);  // exists, no --force
+}
+
+TEST(SingleJob, ValidatePrintsMetricsAsJson) {
+  const auto result =
+      ccm_suite({"--json", "validate", "--scenario", testing::smoke_scenario().string(), "--scene",
+                 "cylinder", "--method", "lbs", "--frame", "0"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(result.out);
+  EXPECT_NEAR(json["metrics"]["volume_ratio"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(json["metrics"]["self_intersections"].get<double>(), 0.0);
+}
+
+TEST(SingleJob, RenderWritesAPicture) {
+  const fs::path out = fresh_folder() / "frame.png";
+  const auto result =
+      ccm_suite({"render", "--scenario", testing::smoke_scenario().string(), "--scene", "arm",
+                 "--animation", "twist", "--method", "dqs", "--size", "40", "--out", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const render::Image image = render::read_image(out);
+  EXPECT_EQ(image.width, 40);
+  EXPECT_EQ(image.height, 40);
+}
+
+TEST(SingleJob, BadFrameOrSceneIsAClearError) {
+  const auto angle =
+      ccm_suite({"validate", "--scenario", testing::smoke_scenario().string(), "--angle", "45"});
+  EXPECT_EQ(angle.exit_code, 2);
+  EXPECT_NE(angle.err.find("--angle: 45 is not a frame of cylinder/bend"), std::string::npos)
+      << angle.err;
+  const auto scene =
+      ccm_suite({"validate", "--scenario", testing::smoke_scenario().string(), "--scene", "leg"});
+  EXPECT_EQ(scene.exit_code, 2);
+  EXPECT_NE(scene.err.find("'leg'"), std::string::npos) << scene.err;
+  EXPECT_EQ(ccm_suite({"deform", "--method", "xyz", "--out", "x.ply"}).exit_code, 2);
+}
+
+TEST(RigShortcut, RunsAllFourMethodsOnAnExportedRig) {
+  const fs::path folder = fresh_folder();
+  CylinderParams params;
+  params.rings = 16;
+  params.segments = 12;
+  params.bend_first_deg = 0.0;
+  params.bend_last_deg = 90.0;
+  params.bend_step_deg = 45.0;
+  const fs::path file = folder / "tube.gltf";
+  export_rig_scene(file, make_cylinder_scene(params));
+  const fs::path out = folder / "report";
+  const auto result = ccm_suite({"--quiet", "run", "--rig", file.string(), "--out", out.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Report report = read_report_folder(out);
+  ASSERT_EQ(report.runs.size(), 4u);
+  for (const RunRecord& run : report.runs) {
+    EXPECT_EQ(run.scene, "tube");
+    EXPECT_GE(run.frames.size(), 2u);
+    EXPECT_TRUE(run.frames.back().metrics.count("volume_ratio"));
+    EXPECT_EQ(run.frames.back().images.count("side"), 1u);
+  }
+}
+
+}  // namespace
+}  // namespace ccm::reports
