@@ -10,11 +10,12 @@
 #include <algorithm>
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/lbs.hpp>
+#include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
 #include <chrono>
 #include <thread>
 
-    using namespace ccm;
+using namespace ccm;
 using namespace ccm::render;
 using Clock = std::chrono::steady_clock;
 
@@ -65,6 +66,20 @@ int main(int argc, char** argv) {
         "\ncylinder {} vertices, {} triangles ({} deg bend): build {:.1f} ms, refit "
         "(update) {:.1f} ms\n",
         bind.vertex_count(), bind.triangle_count(), frame.angle_deg, build * 1e3, refit * 1e3);
+    {
+      // How much the refit costs in ray speed: the same frame from a BVH built for it.
+      Mesh bent_mesh = bind;
+      bent_mesh.positions = bent;
+      const MeshRenderer fresh(bent_mesh, "bent cylinder");
+      const Camera camera = frame_camera(View::kSide, fresh.bounds(), 512, 512, false);
+      const double refitted_s =
+          best_seconds(repeats, [&] { (void)renderer.face_ids(camera, 512, 512); });
+      const double fresh_s = best_seconds(repeats, [&] { (void)fresh.face_ids(camera, 512, 512); });
+      fmt::print(
+          "  primary rays only, 512x512: {:.1f} ms on the refitted BVH, {:.1f} ms on a BVH "
+          "built for this pose\n",
+          refitted_s * 1e3, fresh_s * 1e3);
+    }
     for (int size : {512, 1024}) {
       const Camera camera = frame_camera(View::kSide, renderer.bounds(), size, size, false);
       std::size_t hits = 0;
