@@ -107,6 +107,23 @@ TEST(ArapReference, SolvesTheSamePoseIdenticallyFromAFreshInstance) {
   EXPECT_EQ(a.solve(pose).positions, b.solve(pose).positions);
 }
 
+TEST(ArapReference, SolvingNearTheFreeVerticesOnlyGivesTheWholeMeshSolution) {
+  const Rig& rig = small_cylinder().rig;
+  ArapOptions whole;
+  whole.solve_near_free_vertices_only = false;
+  whole.tolerance = 1e-10;  // both tight: what is compared is the minimiser, not the stopping
+  ArapOptions near = whole;
+  near.solve_near_free_vertices_only = true;
+  const Pose pose = ccm::testing::bend_pose(rig, 90.0);
+  const ReferenceShape a = ArapReference(rig, whole).solve(pose);
+  const ReferenceShape b = ArapReference(rig, near).solve(pose);
+  double worst = 0.0;
+  for (std::size_t v = 0; v < a.positions.size(); ++v)
+    worst = std::max(worst, (a.positions[v] - b.positions[v]).norm());
+  EXPECT_LT(worst / rig.limb_radius, 1e-6);
+  EXPECT_NEAR(a.final_energy, b.final_energy, 1e-6 * a.final_energy);
+}
+
 TEST(ArapReference, RigWithoutDominatedVerticesIsRejectedByName) {
   Rig rig = small_cylinder().rig;
   ArapOptions options;

@@ -144,12 +144,15 @@ ArapReference::ArapReference(const Rig& rig, ArapOptions options)
   // A free vertex's right-hand side uses its neighbours' rotations, and a neighbour's
   // rotation uses that neighbour's own neighbours: so controls up to two edges away must
   // sit at their targets inside the region. Controls beyond are rigid copies of their bone.
+  const int roi_reach = options.solve_near_free_vertices_only ? 2 : 3;
+  const int energy_reach = options.solve_near_free_vertices_only ? 1 : 3;
+  const bool any_free = s.controls.size() < bind.vertex_count();
   for (std::uint32_t v = 0; v < bind.vertex_count(); ++v) {
-    if (distance[v] <= 2) s.roi.push_back(v);
-    if (distance[v] <= 1) s.energy_vertices.push_back(v);
+    if (any_free && distance[v] <= roi_reach) s.roi.push_back(v);
+    if (distance[v] <= energy_reach) s.energy_vertices.push_back(v);
   }
   for (std::size_t k = 0; k < s.controls.size(); ++k)
-    if (distance[s.controls[k]] <= 2) s.roi_controls.push_back(k);
+    if (any_free && distance[s.controls[k]] <= roi_reach) s.roi_controls.push_back(k);
   if (s.roi.empty()) return;  // every vertex is a control: each pose is a rigid placement
 
   s.deformation = std::make_unique<Deformation>(s.mesh);

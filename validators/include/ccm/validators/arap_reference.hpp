@@ -24,6 +24,10 @@ struct ArapOptions {
   double step_tolerance = 1e-4;
   // Weight of the rotation-smoothness (bending) term of SRE-ARAP; 0 is the original ARAP.
   double bending_alpha = 0.0;
+  // Solve only the free vertices and the controls within two edges of one (the rest is placed
+  // rigidly: it enters no free vertex's equations). False solves the whole mesh, which gives
+  // the same shape more slowly; kept for checking exactly that.
+  bool solve_near_free_vertices_only = true;
 };
 
 struct ReferenceShape {
