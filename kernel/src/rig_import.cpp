@@ -299,6 +299,7 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     }
     const auto own_node = static_cast<std::uint32_t>(table.index.at(u.node));
     std::vector<std::uint32_t> remap(m->mNumVertices);
+    const bool mirrored = mesh_global.linear().determinant() < 0.0;
     for (unsigned v = 0; v < m->mNumVertices; ++v) {
       auto& list = local[v];
       if (list.empty()) {
@@ -339,6 +340,9 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
         ++degenerate;
         continue;
       }
+      // A mirroring node transform turns the file's outward faces inward: turn them back so
+      // that volumes stay positive.
+      if (mirrored) std::swap(t[1], t[2]);
       rig.bind_mesh.triangles.push_back(t);
     }
   }
