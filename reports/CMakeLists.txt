@@ -6,29 +6,17 @@ target_link_libraries(ccm_reports
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt tomlplusplus::tomlplusplus
           TBB::tbb assimp::assimp)
 
-# The other libraries of the suite land at the same time as this one: link what exists, and
-# tell the sources which parts they may call.
-# TODO(reports): once validators/ and renderers/ are complete, make these unconditional.
-set(ccm_validators_ready FALSE)
-if(TARGET ccm_validators AND EXISTS ${PROJECT_SOURCE_DIR}/validators/src/frame_validator.cpp
-   AND EXISTS ${PROJECT_SOURCE_DIR}/validators/src/arap_reference.cpp)
-  set(ccm_validators_ready TRUE)
-endif()
-set(ccm_renderers_ready FALSE)
-if(TARGET ccm_renderers AND EXISTS ${PROJECT_SOURCE_DIR}/renderers/src/contact_sheet.cpp
-   AND EXISTS ${PROJECT_SOURCE_DIR}/renderers/src/image_comparison.cpp)
-  set(ccm_renderers_ready TRUE)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/kernel/src/ccm.cpp AND EXISTS ${PROJECT_SOURCE_DIR}/kernel/src/psd.cpp)
-  target_compile_definitions(ccm_reports PRIVATE CCM_HAVE_CCM_PSD=1)
-endif()
+# The parts the reports call: the validators (metrics, ARAP reference shapes) and the
+# renderers (pictures, contact sheets, image comparison). The CCM_HAVE_* guards in the sources
+# keep the reports buildable on a tree where one of them is being reworked.
 foreach(part validators renderers)
-  if(ccm_${part}_ready)
+  if(TARGET ccm_${part})
     target_link_libraries(ccm_reports PUBLIC ccm_${part})
     string(TOUPPER ${part} part_upper)
     target_compile_definitions(ccm_reports PUBLIC CCM_HAVE_${part_upper}=1)
   endif()
 endforeach()
+target_compile_definitions(ccm_reports PRIVATE CCM_HAVE_CCM_PSD=1)
 
 # The built-in default scenario is a real file shipped with the suite, and also compiled into
 # the binary so `ccm-suite run --print-default` works from anywhere.
