@@ -284,6 +284,7 @@ void trace_primary_rays(RTCScene scene, const Camera& camera, int width, int hei
         FlushDenormals flush;
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
+        context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // neighbouring pixels: coherent rays
         for (int tile = r.begin(); tile != r.end(); ++tile) {
           const int tx = (tile % tiles_x) * kTileSize, ty = (tile / tiles_x) * kTileSize;
           for (int y = ty; y < std::min(ty + kTileSize, height); ++y) {
