@@ -2,15 +2,6 @@
 # sheets. Embree and OpenImageIO stay PRIVATE: the public headers hide them (pimpl), so the
 # reports library compiles without their headers.
 
-# Debian's OpenImageIO 2.4 config lists /usr/include/opencv4 as an include directory, which
-# only exists with libopencv-dev (which OpenImageIO's headers never need); CMake refuses a
-# missing include path, so drop it rather than install OpenCV.
-get_target_property(ccm_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-list(FILTER ccm_oiio_includes EXCLUDE REGEX "opencv")
-set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
-  INTERFACE_INCLUDE_DIRECTORIES "${ccm_oiio_includes}"
-  INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "")
-
 ccm_folder_library(ccm_renderers)
 target_link_libraries(ccm_renderers
   PUBLIC ccm_kernel
