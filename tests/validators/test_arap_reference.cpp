@@ -124,6 +124,39 @@ TEST(ArapReference, SolvingNearTheFreeVerticesOnlyGivesTheWholeMeshSolution) {
   EXPECT_NEAR(a.final_energy, b.final_energy, 1e-6 * a.final_energy);
 }
 
+TEST(ArapReference, ComponentWithoutAControlVertexIsPinnedToLbsWithAWarning) {
+  // The small cylinder plus a second, separate tube weighted half and half everywhere: ARAP
+  // could move that tube anywhere (and the factorisation does not notice), so it is placed by
+  // LBS and counted; the first tube is solved as if alone.
+  const Rig& base = small_cylinder().rig;
+  Rig rig = base;
+  rig.name = "two-tubes";
+  const auto offset = static_cast<std::uint32_t>(base.bind_mesh.vertex_count());
+  for (const Vec3& p : base.bind_mesh.positions)
+    rig.bind_mesh.positions.push_back(p + Vec3(0, 3, 0));
+  for (const Triangle& t : base.bind_mesh.triangles)
+    rig.bind_mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  std::vector<std::vector<Influence>> w;
+  for (std::size_t v = 0; v < base.bind_mesh.vertex_count(); ++v)
+    w.emplace_back(base.weights.of(v).begin(), base.weights.of(v).end());
+  for (std::size_t v = 0; v < base.bind_mesh.vertex_count(); ++v) w.push_back({{0, 0.5}, {1, 0.5}});
+  rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "two-tubes");
+  rig.layout.kind.resize(rig.bind_mesh.vertex_count(), ClusterKind::kLbs);
+  rig.layout.procedural_weight.resize(rig.bind_mesh.vertex_count(), 0.0);
+  const ArapReference arap(rig);
+  EXPECT_EQ(arap.warnings().count("arap_unanchored_component"), 1u);
+  const Pose pose = ccm::testing::bend_pose(rig, 30.0);
+  const ReferenceShape shape = arap.solve(pose);
+  const std::vector<Vec3> lbs = ccm::testing::deformed(LinearBlendSkinning(rig), rig, pose);
+  for (std::size_t v = offset; v < rig.bind_mesh.vertex_count(); ++v)
+    ASSERT_LT((shape.positions[v] - lbs[v]).norm(), 1e-12) << "vertex " << v;
+  const ReferenceShape alone = ArapReference(base).solve(pose);
+  double worst = 0.0;
+  for (std::size_t v = 0; v < offset; ++v)
+    worst = std::max(worst, (shape.positions[v] - alone.positions[v]).norm());
+  EXPECT_LT(worst, 1e-6);
+}
+
 TEST(ArapReference, RigWithoutDominatedVerticesIsRejectedByName) {
   Rig rig = small_cylinder().rig;
   ArapOptions options;

@@ -6,11 +6,14 @@
 
 #include <algorithm>
 #include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/lbs.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "arap_energy.hpp"
 
@@ -26,6 +29,8 @@ using VertexIndex = SurfaceMesh::Vertex_index;
 // weighted by alpha. alpha = 0 is the original ARAP exactly. One instantiation serves both.
 using Deformation =
     CGAL::Surface_mesh_deformation<SurfaceMesh, CGAL::Default, CGAL::Default, CGAL::SRE_ARAP>;
+
+constexpr std::uint32_t kLbsPlacement = ArapReference::kLbsPlacement;
 
 // The pose as a flat key: every local transform's matrix entries, exactly.
 std::vector<double> pose_key(const Pose& pose) {
@@ -74,7 +79,8 @@ struct ArapReference::State {
   SurfaceMesh mesh;  // the deformation writes its solution here; guarded by `mutex`
   std::unique_ptr<Deformation> deformation;
   std::vector<std::uint32_t> controls;
-  std::vector<std::uint32_t> control_bones;
+  std::vector<std::uint32_t> control_bones;  // kLbsPlacement: placed by LBS, not one bone
+  WarningLog warnings;
   // The region CGAL solves: free vertices and the controls within two edges of one. Farther
   // controls only move rigidly and are placed directly (see the constructor).
   std::vector<std::uint32_t> roi;
@@ -84,6 +90,15 @@ struct ArapReference::State {
   std::vector<std::uint32_t> energy_vertices;
   mutable std::mutex mutex;
   std::map<std::vector<double>, ReferenceShape> cache;
+
+  // Where control k goes under the skinning matrices: rigidly with its bone, or by LBS.
+  Vec3 place(std::size_t k, std::span<const Mat34> skinning) const {
+    const Vec3& v0 = rig.bind_mesh.positions[controls[k]];
+    if (control_bones[k] == kLbsPlacement)
+      return LinearBlendSkinning::blended_matrix(rig.weights.of(controls[k]), skinning) *
+             v0.homogeneous();
+    return skinning[control_bones[k]] * v0.homogeneous();
+  }
 };
 
 ArapReference::ArapReference(const Rig& rig, ArapOptions options)
@@ -114,6 +129,46 @@ ArapReference::ArapReference(const Rig& rig, ArapOptions options)
     throw InputError(fmt::format(
         "{}: ARAP reference: no vertex has a bone weight >= {} (nothing to anchor the solve)",
         rig.name, options.dominance_threshold));
+
+  // A connected component with no control vertex would leave ARAP free to move it anywhere
+  // (the factorisation need not notice the singularity: the result would be silently
+  // arbitrary). Its vertices, and vertices on no face, are pinned to their LBS placement.
+  {
+    std::vector<std::uint32_t> parent(bind.vertex_count());
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (const Triangle& t : bind.triangles) {
+      parent[find(t[1])] = find(t[0]);
+      parent[find(t[2])] = find(t[0]);
+    }
+    std::vector<bool> anchored(bind.vertex_count(), false);
+    for (const std::uint32_t v : s.controls) anchored[find(v)] = true;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> all;
+    for (std::size_t k = 0; k < s.controls.size(); ++k)
+      all.emplace_back(s.controls[k], s.control_bones[k]);
+    std::size_t pinned = 0;
+    for (std::uint32_t v = 0; v < bind.vertex_count(); ++v)
+      if (!anchored[find(v)]) {
+        all.emplace_back(v, kLbsPlacement);
+        ++pinned;
+      }
+    if (pinned > 0) {
+      std::sort(all.begin(), all.end());
+      s.controls.clear();
+      s.control_bones.clear();
+      for (const auto& [v, bone] : all) {
+        s.controls.push_back(v);
+        s.control_bones.push_back(bone);
+      }
+      s.warnings.add("arap_unanchored_component",
+                     fmt::format("{}: {} vertices lie in connected components with no vertex "
+                                 "dominated by one bone; the ARAP reference places them by LBS",
+                                 rig.name, pinned));
+    }
+  }
 
   // Graph distance (in edges, capped at 3) from the nearest free vertex.
   std::vector<std::vector<std::uint32_t>> neighbours(bind.vertex_count());
@@ -175,6 +230,10 @@ ArapReference::~ArapReference() = default;
 const std::vector<std::uint32_t>& ArapReference::control_vertices() const {
   return state_->controls;
 }
+const WarningLog& ArapReference::warnings() const {
+  return state_->warnings;
+}
+
 const std::vector<std::uint32_t>& ArapReference::control_bones() const {
   return state_->control_bones;
 }
@@ -204,8 +263,7 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
   // Every control sits at its bone's rigid placement; CGAL solves (and rewrites) the region.
   shape.positions = bind.positions;
   for (std::size_t k = 0; k < s.controls.size(); ++k)
-    shape.positions[s.controls[k]] =
-        skinning[s.control_bones[k]] * bind.positions[s.controls[k]].homogeneous();
+    shape.positions[s.controls[k]] = s.place(k, skinning);
   auto read_back = [&] {
     for (const std::uint32_t v : s.roi) {
       const Point& p = s.mesh.point(VertexIndex(v));
@@ -254,7 +312,7 @@ ReferenceShape ArapReference::solve(const Pose& pose) const {
         step == steps ? skinning : s.rig.skeleton.skinning_matrices(interpolate(pose, t));
     for (const std::size_t k : s.roi_controls) {
       const std::uint32_t v = s.controls[k];
-      const Vec3 target = partial[s.control_bones[k]] * bind.positions[v].homogeneous();
+      const Vec3 target = s.place(k, partial);
       s.deformation->set_target_position(VertexIndex(v), Point(target.x(), target.y(), target.z()));
     }
     if (step < steps) {

@@ -4,6 +4,7 @@
 // threshold) are control vertices placed rigidly by that bone; all others are solved. The
 // same reference serves any rig, generated or imported. CGAL stays behind this header.
 #include <ccm/kernel/rig.hpp>
+#include <ccm/kernel/warnings.hpp>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -42,8 +43,8 @@ struct ReferenceShape {
 class ArapReference {
  public:
   // Keeps a reference to `rig`. Throws InputError naming the rig when no vertex is dominated
-  // by a bone (nothing to anchor the solve) or when CGAL cannot factor the system (a
-  // connected component without a control vertex, or a non-manifold mesh).
+  // by a bone (nothing to anchor the solve), when the mesh is non-manifold, or when CGAL
+  // cannot factor the system (degenerate faces).
   explicit ArapReference(const Rig& rig, ArapOptions options = {});
   ~ArapReference();
 
@@ -57,10 +58,15 @@ class ArapReference {
   // other shape's that puts the control vertices in the same places.
   double energy(std::span<const Vec3> positions) const;
 
-  // Control vertices (ascending) and the bone that places each one.
+  // Control vertices (ascending) and the bone that places each one. kLbsPlacement marks a
+  // vertex of a connected component without any dominated vertex (an imported rig's loose
+  // part): ARAP could move such a component anywhere, so it is pinned to its LBS placement
+  // and counted in warnings() ("arap_unanchored_component").
+  static constexpr std::uint32_t kLbsPlacement = 0xffffffffu;
   const std::vector<std::uint32_t>& control_vertices() const;
   const std::vector<std::uint32_t>& control_bones() const;
   std::size_t cached_poses() const;
+  const WarningLog& warnings() const;
 
  private:
   struct State;
