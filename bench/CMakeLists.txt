@@ -30,12 +30,14 @@ if(TARGET ccm_validators)
   target_link_libraries(ccm-bench PRIVATE ccm_bench_cgal)
 endif()
 
-# Smoke test: the smallest size of every benchmark runs a few iterations and checks its own
+# Smoke test: the smallest size of every deformer benchmark, one copy over small arrays and
+# one small case of each validator and renderer kind run a few iterations and check their own
 # output once (a failed check is reported by Google Benchmark as "ERROR OCCURRED" while the
 # exit status stays 0, hence the regular expressions). No figure is asserted.
+set(bench_smoke_filter
+  "vertices:1000/|stream_copy/tbb_threads:1/|triangles:10000/bend_deg:90/|render_[a-z_]*/(tbb_threads:2/)?vertices:10000/(pixels:512/)?real")
 add_test(NAME bench_smoke
-  COMMAND ccm-bench "--benchmark_filter=vertices:1000/|stream_copy/tbb_threads:1/|smoke"
-          --benchmark_min_time=0.001)
+  COMMAND ccm-bench "--benchmark_filter=${bench_smoke_filter}" --benchmark_min_time=0.001)
 set_tests_properties(bench_smoke PROPERTIES
   ENVIRONMENT CCM_BENCH_STREAM_MIB=8
   PASS_REGULAR_EXPRESSION "lbs/tbb_threads:1/vertices:1000/"
