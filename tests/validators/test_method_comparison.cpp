@@ -12,10 +12,8 @@
 namespace ccm::validators {
 namespace {
 
-using ccm::testing::small_cylinder;
-
-TEST(MethodComparison, LbsJointCollapsesBelowCcmAt120Degrees) {
-  const Rig& rig = small_cylinder().rig;
+TEST(MethodComparison, LbsJointCollapsesBelowCcmAt120DegreesOnTheDefaultCylinder) {
+  const Rig& rig = ccm::testing::default_cylinder().rig;
   const ArapReference arap(rig);
   ShapeSample elbow;
   elbow.pose = ccm::testing::bend_pose(rig, 90.0);
@@ -34,9 +32,10 @@ TEST(MethodComparison, LbsJointCollapsesBelowCcmAt120Degrees) {
             << *with_ccm.joint_min_distance_ratio.value << "; volume_ratio: lbs "
             << with_lbs.volume_ratio.value.value_or(-1) << ", ccm "
             << with_ccm.volume_ratio.value.value_or(-1) << "\n";
-  // Issue 4's acceptance test. When it fails, look at CCM's free vertices on the OUTER side
-  // of the elbow: at 60-120 degrees the vertex nearest the joint centre has been a free
-  // (spline) vertex there, its chain cutting the corner towards the joint.
+  // Issue 4's acceptance test, on the default cylinder as the issue states it. When it
+  // fails, look at the vertex of CCM's frame nearest the joint centre: so far it has been a
+  // free (spline) vertex in the blend zone (at 120 degrees: ring 32, segment 10, inner side,
+  // pulled 0.05 nearer the axis than LBS puts it).
   EXPECT_LT(*with_lbs.joint_min_distance_ratio.value, *with_ccm.joint_min_distance_ratio.value)
       << "CCM's elbow collapses further than LBS's";
 }

@@ -90,8 +90,8 @@ TEST(FrameValidatorVolume, CappedOpenMeshGivesTheCappedVolumeInEveryFrame) {
   EXPECT_TRUE(big.volume_capped);
 }
 
-TEST(FrameValidatorVolume, LbsVolumeRatioDecreasesMonotonicallyOverTheBendSweep) {
-  const Scene& scene = small_cylinder();
+TEST(FrameValidatorVolume, LbsVolumeRatioDecreasesMonotonicallyOverTheDefaultBendSweep) {
+  const Scene& scene = ccm::testing::default_cylinder();
   const Rig& rig = scene.rig;
   const FrameValidator validator(rig);
   const LinearBlendSkinning lbs(rig);

@@ -21,6 +21,13 @@ inline const Scene& small_cylinder() {
   return scene;
 }
 
+// The default cylinder (64 x 48, 3074 vertices): issue 4 states its acceptance tests on it.
+// Still fast enough for a test: one validation is a few tens of milliseconds.
+inline const Scene& default_cylinder() {
+  static const Scene scene = make_cylinder_scene();
+  return scene;
+}
+
 // A wide blend zone (as wide as the tube): the elbow folds gradually with the angle instead of
 // within the first 30 degrees, for tests about how metrics grow with the bend.
 inline const Scene& wide_elbow_cylinder() {
