@@ -272,8 +272,9 @@ def svg_loglog(series, width=640, height=400):
         return "<p>No throughput figures in this run.</p>"
     lx = [math.log10(p[0]) for p in points]
     ly = [math.log10(p[1]) for p in points]
-    x0, x1 = math.floor(min(lx)), math.ceil(max(lx))
-    y0, y1 = math.floor(min(ly)), math.ceil(max(ly))
+    # A decade boundary within 1 % counts as reached (1000002 vertices is "1e6").
+    x0, x1 = math.floor(min(lx) + 0.005), math.ceil(max(lx) - 0.005)
+    y0, y1 = math.floor(min(ly) + 0.005), math.ceil(max(ly) - 0.005)
     if x1 == x0: x1 += 1
     if y1 == y0: y1 += 1
     left, right, top, bottom = 70, 160, 20, 50
@@ -296,8 +297,13 @@ def svg_loglog(series, width=640, height=400):
                  'mesh size (vertices)</text>')
     parts.append(f'<text transform="translate(15,{(top + height - bottom) / 2}) rotate(-90)" '
                  'text-anchor="middle">vertices per second</text>')
+    methods = []
+    for label, _ in series:
+        if label.split(",")[0] not in methods:
+            methods.append(label.split(",")[0])
     for i, (label, pts) in enumerate(series):
-        c = colours[i % len(colours)]
+        # One colour per method; 1 thread dashed, 2 threads solid.
+        c = colours[methods.index(label.split(",")[0]) % len(colours)]
         dash = ' stroke-dasharray="5,3"' if "1 thread" in label else ""
         path = " ".join(f"{px(x):.1f},{py(y):.1f}" for x, y in pts)
         parts.append(f'<polyline points="{path}" fill="none" stroke="{c}" stroke-width="2"{dash}/>')
