@@ -4,7 +4,6 @@
 // do not depend on the thread count), then render with one camera shared by every method
 // and frame of the animation, so pictures differ only where the meshes differ.
 #include <fmt/format.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -161,12 +160,6 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       instances.push_back(make_method(method, scene, scenario, reference));
       times.deform_s += seconds_since(start) - (times.reference_s - reference_before);
     }
-#if CCM_HAVE_VALIDATORS
-    // ArapReference serialises its solves, so frames are solved in parallel on one instance
-    // per worker thread. Each solve starts from the bind shape and depends only on its pose,
-    // so the shapes do not depend on which instance or thread solved them.
-    tbb::enumerable_thread_specific<std::unique_ptr<validators::ArapReference>> arap_pool;
-#endif
 
     for (const std::string& animation_name : animation_names(spec, scene)) {
       const Animation& animation = *scene.find_animation(animation_name);
@@ -180,9 +173,11 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       {
         StageTimer timer(times.reference_s);
         tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
-          std::unique_ptr<validators::ArapReference>& solver = arap_pool.local();
-          if (!solver) solver = std::make_unique<validators::ArapReference>(rig);
-          references[f] = solver->solve(animation.frames[f].pose).positions;
+          // A fresh solver per frame: a reused CGAL deformation object carries state from
+          // its previous solve (differences of 1e-13 at the 180 degree twist), which would
+          // make the shapes depend on how frames were spread over threads.
+          const validators::ArapReference solver(rig);
+          references[f] = solver.solve(animation.frames[f].pose).positions;
           progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
         });
       }
