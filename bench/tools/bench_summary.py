@@ -342,6 +342,18 @@ def html_page(s):
             "<h2>Figures and targets</h2><pre>" + html.escape(text.getvalue()) + "</pre></body></html>\n")
 
 
+def strict_json(value):
+    """Google Benchmark writes NaN for undefined aggregates (the cv of a counter whose mean is
+    0); strict JSON readers (nlohmann::json in ccm-suite, browsers) reject it: use null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: strict_json(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [strict_json(v) for v in value]
+    return value
+
+
 def write_atomically(path, text):
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
@@ -374,7 +386,8 @@ def main():
     print_summary(summary)
     if not args.no_store:
         data["ccm_summary"] = summary
-        write_atomically(args.bench_json, json.dumps(data, indent=1) + "\n")
+        write_atomically(args.bench_json,
+                         json.dumps(strict_json(data), indent=1, allow_nan=False) + "\n")
     if args.html:
         write_atomically(args.html, html_page(summary))
 
