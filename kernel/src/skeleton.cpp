@@ -40,6 +40,11 @@ std::vector<Affine> Skeleton::world_pose(const Pose& pose) const {
                                     pose.local.size(), bones_.size()));
   std::vector<Affine> world(bones_.size());
   for (std::size_t i = 0; i < bones_.size(); ++i) {
+    // One check per bone per frame: a NaN key in an imported clip would otherwise turn every
+    // vertex it influences into NaN without a word.
+    if (!pose.local[i].matrix().allFinite())
+      throw SkeletonError(
+          fmt::format("pose: bone {} ('{}') has a non-finite transform", i, bones_[i].name));
     const Affine local = bones_[i].local_bind * pose.local[i];
     const int p = bones_[i].parent;
     world[i] = p < 0 ? local : world[p] * local;

@@ -3,6 +3,8 @@
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/skeleton.hpp>
 #include <cmath>
+#include <limits>
+#include <string>
 
 namespace ccm {
 namespace {
@@ -51,6 +53,21 @@ TEST(Skeleton, RejectsParentAfterChild) {
 
 TEST(Skeleton, RejectsPoseOfWrongSize) {
   EXPECT_THROW(two_bones().skinning_matrices(Pose::identity(3)), SkeletonError);
+}
+
+TEST(Skeleton, RejectsNonFinitePoseNamingTheBone) {
+  // A NaN key in an imported clip must be an error naming the bone, not a mesh of NaNs.
+  Pose pose = Pose::identity(2);
+  pose.local[1].matrix()(0, 3) = std::numeric_limits<double>::quiet_NaN();
+  try {
+    two_bones().skinning_matrices(pose);
+    FAIL() << "expected SkeletonError";
+  } catch (const SkeletonError& e) {
+    EXPECT_NE(std::string(e.what()).find("bone 1 ('child')"), std::string::npos) << e.what();
+  }
+  pose = Pose::identity(2);
+  pose.local[0].linear()(1, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(two_bones().world_pose(pose), SkeletonError);
 }
 
 }  // namespace

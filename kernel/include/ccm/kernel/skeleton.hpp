@@ -37,7 +37,8 @@ class Skeleton {
   const std::vector<Affine>& world_bind() const { return world_bind_; }
   const std::vector<Affine>& inverse_world_bind() const { return inverse_world_bind_; }
 
-  // W_i for a pose. Throws SkeletonError when the pose has the wrong bone count.
+  // W_i for a pose. Throws SkeletonError when the pose has the wrong bone count or a
+  // non-finite transform (naming the bone).
   std::vector<Affine> world_pose(const Pose& pose) const;
   // S_i = W_i B_i^-1 as 3x4 blocks, the form every deformer consumes.
   std::vector<Mat34> skinning_matrices(const Pose& pose) const;
