@@ -2,6 +2,7 @@
 
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/rig.hpp>
+#include <cmath>
 
 namespace ccm {
 
@@ -21,6 +22,12 @@ void validate_rig(const Rig& rig) {
   if (!layout.procedural_weight.empty() && layout.procedural_weight.size() != n)
     throw InputError(fmt::format("{}: {} procedural weights for {} vertices", rig.name,
                                  layout.procedural_weight.size(), n));
+  // CCM clamps the profile to [0, 1], but std::clamp passes NaN through: the bulge would
+  // turn the whole procedural cluster into NaN.
+  for (std::size_t v = 0; v < layout.procedural_weight.size(); ++v)
+    if (!std::isfinite(layout.procedural_weight[v]))
+      throw InputError(fmt::format("{}: vertex {}: procedural weight {} is not finite", rig.name, v,
+                                   layout.procedural_weight[v]));
   for (std::size_t c = 0; c < layout.chains.size(); ++c)
     for (const auto v : layout.chains[c].vertices)
       if (v >= n)

@@ -30,7 +30,8 @@ struct Rig {
   double limb_radius = 1.0;  // the unit in which distance metrics are reported
 };
 
-// Checks that the parts agree (vertex counts, bone counts, chain indices, layout kinds).
+// Checks that the parts agree (vertex counts, bone counts, chain indices, layout kinds) and
+// that procedural weights are finite.
 // Throws InputError naming `rig.name` and the first disagreement.
 void validate_rig(const Rig& rig);
 
