@@ -34,6 +34,10 @@ SkinWeights SkinWeights::from_lists(const std::vector<std::vector<Influence>>& p
     if (w.influences_.size() == first)
       throw WeightError(
           fmt::format("{}: vertex {}: no influence with a positive weight", source, v));
+    // Finite weights can still overflow their sum; normalising by it would zero them all.
+    if (!std::isfinite(sum))
+      throw WeightError(
+          fmt::format("{}: vertex {}: weights sum to {}, cannot normalise", source, v, sum));
     if (std::abs(sum - 1.0) > kSumTolerance) {
       if (policy == WeightPolicy::kStrict)
         throw WeightError(

@@ -61,5 +61,18 @@ TEST(SkinWeights, NormalisesWithACountedWarningWhenAsked) {
   EXPECT_NEAR(w.of(0)[0].weight, 0.625, 1e-15);
 }
 
+TEST(SkinWeights, NormalisingRejectsASumThatOverflows) {
+  // Two finite weights whose sum is infinite would normalise to zero weights: LBS would send
+  // the vertex to the origin and DQS would divide by a zero norm.
+  WarningLog log;
+  try {
+    SkinWeights::from_lists({{{0, 1.0}}, {{0, 1e308}, {1, 1e308}}}, 2, WeightPolicy::kNormalise,
+                            "weights.txt", &log);
+    FAIL() << "expected WeightError";
+  } catch (const WeightError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("weights.txt: vertex 1"));
+  }
+}
+
 }  // namespace
 }  // namespace ccm
