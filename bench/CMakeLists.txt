@@ -35,7 +35,7 @@ endif()
 # output once (a failed check is reported by Google Benchmark as "ERROR OCCURRED" while the
 # exit status stays 0, hence the regular expressions). No figure is asserted.
 set(bench_smoke_filter
-  "vertices:1000/|stream_copy/tbb_threads:1/|triangles:10000/bend_deg:90/|render_[a-z_]*/(tbb_threads:2/)?vertices:10000/(pixels:512/)?real")
+  "vertices:1000/|stream_copy/tbb_threads:1/|triangles:10000/bend_deg:90/|render_[a-z_]*/(tbb_threads:2/)?vertices:10000/(pixels:512/)?(process_time/)?real")
 add_test(NAME bench_smoke
   COMMAND ccm-bench "--benchmark_filter=${bench_smoke_filter}" --benchmark_min_time=0.001)
 set_tests_properties(bench_smoke PROPERTIES

@@ -90,8 +90,11 @@ void register_deformer_benchmarks() {
       auto* b = benchmark::RegisterBenchmark(
           fmt::format("{}/tbb_threads:{}", method.name, threads).c_str(), deform_frame, &method,
           threads);
+      // Process CPU time beside the wall time: cpu / real is the number of cores the run
+      // really got, which says whether a missed 2-thread speed-up is the code or a busy box.
       b->ArgName("vertices")
           ->Complexity(benchmark::oN)
+          ->MeasureProcessCPUTime()
           ->UseRealTime()
           ->Unit(benchmark::kMicrosecond);
       for (const std::int64_t n : nominal_vertex_counts()) b->Arg(n);

@@ -110,10 +110,12 @@ void register_memory_bandwidth_benchmarks() {
   for (const int threads : kThreadCounts) {
     benchmark::RegisterBenchmark(fmt::format("stream_copy/tbb_threads:{}", threads).c_str(),
                                  stream_copy, threads)
+        ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(fmt::format("stream_triad/tbb_threads:{}", threads).c_str(),
                                  stream_triad, threads)
+        ->MeasureProcessCPUTime()
         ->UseRealTime()
         ->Unit(benchmark::kMillisecond);
   }

@@ -83,6 +83,11 @@ def seconds(record):
     return record["real_time"] * UNIT_SECONDS[record["time_unit"]]
 
 
+def plain_name(name):
+    """Names without Google Benchmark's "/process_time" marker (process CPU time measured)."""
+    return name.replace("/process_time", "")
+
+
 def cpu_seconds(record):
     return record["cpu_time"] * UNIT_SECONDS[record["time_unit"]]
 
@@ -91,6 +96,7 @@ def summarise(data):
     runs, errors = representative_runs(data["benchmarks"])
     stream, frames, binds, fits, others = {}, {}, {}, {}, {}
     for name, r in runs.items():
+        name = plain_name(name)
         if m := STREAM.match(name):
             stream[(m["kind"], int(m["threads"]))] = r["bytes_per_second"]
         elif m := FRAME.match(name):
@@ -100,7 +106,7 @@ def summarise(data):
         else:
             others[name] = r
     for b in data["benchmarks"]:
-        if m := FIT.match(b["name"]):
+        if m := FIT.match(plain_name(b["name"])):
             key = (m["method"], int(m["threads"]))
             if m["what"] == "BigO":
                 fits.setdefault(key, {})["coefficient_ns"] = b["real_coefficient"] * UNIT_SECONDS[
@@ -135,9 +141,11 @@ def summarise(data):
             "bytes_per_second": r.get("bytes_per_second"),
             "fraction_of_triad": (r["bytes_per_second"] / triad) if triad else None,
             "time_vs_lbs": (seconds(r) / seconds(lbs)) if lbs else None,
-            # On one thread the CPU time is the work itself, whatever else the machine runs:
-            # the ratio that survives a busy machine (wall-clock ratios are the targets).
-            "cpu_ms": cpu_seconds(r) * 1e3 if threads == 1 else None,
+            # cpu_time is the process's CPU time. On one thread it is the work itself, whatever
+            # else the machine runs: the ratio that survives a busy machine (wall-clock ratios
+            # are the targets). cores = CPU / wall: how many cores the run really got.
+            "cpu_ms": cpu_seconds(r) * 1e3,
+            "cores": cpu_seconds(r) / seconds(r),
             "cpu_time_vs_lbs": (cpu_seconds(r) / cpu_seconds(lbs)) if lbs and threads == 1 else None,
         }
         per_frame.append(row)
@@ -176,10 +184,16 @@ def summarise(data):
         one, two = frames.get((method, 1, LARGEST)), frames.get((method, 2, LARGEST))
         if one and two:
             speedup = seconds(one) / seconds(two)
+            # cpu_time is the process's CPU time: cpu / real = cores the run really got, and
+            # 2 x (CPU at 1 thread / CPU at 2 threads) = the speed-up two free cores would give.
+            cores = cpu_seconds(two) / seconds(two)
+            free_core_estimate = 2.0 * cpu_seconds(one) / cpu_seconds(two)
             check(f"{method.upper()} speed-up 1 -> 2 threads at 1M vertices", speedup,
-                  f">= {TARGET_THREAD_SPEEDUP}", speedup >= TARGET_THREAD_SPEEDUP)
-    if RENDER_TARGET in runs:
-        ms = seconds(runs[RENDER_TARGET]) * 1e3
+                  f">= {TARGET_THREAD_SPEEDUP}", speedup >= TARGET_THREAD_SPEEDUP,
+                  f"got {cores:.2f} cores; CPU-time estimate {free_core_estimate:.2f}")
+    render = {plain_name(k): v for k, v in runs.items()}.get(RENDER_TARGET)
+    if render:
+        ms = seconds(render) * 1e3
         check("Render 512x512 frame of the 10k cylinder incl. refit, 2 threads (ms)", ms,
               f"< {TARGET_RENDER_MS:.0f}", ms < TARGET_RENDER_MS)
     else:
@@ -236,10 +250,11 @@ def print_summary(s, out=sys.stdout):
     print_table(rows, [("method", "method"), ("threads", "threads"), ("vertices", "nominal_vertices"),
                        ("frame ms", "frame_ms"), ("Mvert/s", "mvps"), ("B/vertex", "bytes_per_vertex"),
                        ("GB/s", "gbps"), ("x triad", "fraction_of_triad"), ("x LBS", "time_vs_lbs"),
-                       ("cpu ms", "cpu_ms"), ("x LBS cpu", "cpu_time_vs_lbs")], out)
+                       ("cpu ms", "cpu_ms"), ("cores", "cores"), ("x LBS cpu", "cpu_time_vs_lbs")], out)
     out.write("(x triad: bytes_per_vertex x vertices/s over the triad bandwidth at the same thread\n"
-              " count; x LBS: wall time over LBS's, same mesh and threads; cpu: the benchmark\n"
-              " thread's CPU time, meaningful on 1 thread, robust to a busy machine.)\n")
+              " count; x LBS: wall time over LBS's, same mesh and threads; cpu ms: process CPU time\n"
+              " per frame; cores: cpu / wall, the cores the run really got; x LBS cpu: the CPU-time\n"
+              " ratio on 1 thread, robust to a busy machine.)\n")
     if s["bind_ms"]:
         out.write("\nBind (constructor, all bind-pose work; 2 threads):\n")
         print_table(s["bind_ms"], [("method", "method"), ("vertices", "nominal_vertices"),

@@ -188,7 +188,10 @@ void register_renderer_benchmarks() {
   }
   for (const int threads : kThreadCounts) {
     const auto per_image = [](benchmark::internal::Benchmark* b) {
-      b->ArgNames({"vertices", "pixels"})->UseRealTime()->Unit(benchmark::kMillisecond);
+      b->ArgNames({"vertices", "pixels"})
+          ->MeasureProcessCPUTime()
+          ->UseRealTime()
+          ->Unit(benchmark::kMillisecond);
       for (const std::int64_t n : kRenderVertexCounts)
         for (const int side : kImageSides) b->Args({n, side});
     };
