@@ -2,10 +2,12 @@
 #include <tbb/global_control.h>
 
 #include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/mesh_topology.hpp>
+#include <ccm/kernel/psd.hpp>
 #include <cmath>
 #include <cstring>
 
@@ -138,11 +140,26 @@ TEST(Determinism, ScenesAndDeformersAreBitIdenticalAcrossRunsAndThreads) {
   const Pose& pose = a.find_animation("bend+twist")->frames[7].pose;
   const LinearBlendSkinning lbs(a.rig);
   const DualQuaternionSkinning dqs(a.rig);
+  // PSD and CCM too: a sample at 90 degrees of bend (its DQS shape stands in for a sculpt).
+  const Animation* bend = a.find_animation("bend");
+  ASSERT_NE(bend, nullptr);
+  const Frame* at_90 = nullptr;
+  for (const Frame& f : bend->frames)
+    if (f.angle_deg == 90.0) at_90 = &f;
+  ASSERT_NE(at_90, nullptr);
+  std::vector<ShapeSample> samples{{at_90->pose, deform_with_threads(dqs, a.rig, at_90->pose, 1)}};
+  const PoseSpaceDeformation psd(a.rig, samples);
+  const ControlClusterMethod ccm(a.rig, {}, samples);
+  ASSERT_GT(psd.sample_vertices(), 0u);
+  ASSERT_GT(ccm.spline_vertices(), 0u);
   for (const Deformer* d :
-       {static_cast<const Deformer*>(&lbs), static_cast<const Deformer*>(&dqs)}) {
+       {static_cast<const Deformer*>(&lbs), static_cast<const Deformer*>(&dqs),
+        static_cast<const Deformer*>(&psd), static_cast<const Deformer*>(&ccm)}) {
     const auto one = deform_with_threads(*d, a.rig, pose, 1);
     const auto two = deform_with_threads(*d, a.rig, pose, 2);
+    const auto again = deform_with_threads(*d, a.rig, pose, 2);
     EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(Vec3)), 0) << d->name();
+    EXPECT_EQ(std::memcmp(two.data(), again.data(), two.size() * sizeof(Vec3)), 0) << d->name();
   }
 }
 
