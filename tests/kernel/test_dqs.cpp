@@ -55,13 +55,22 @@ TEST(DualQuaternionSkinning, SingleWeightVertexFollowsItsBone) {
   const auto s = rig.skeleton.skinning_matrices(pose);
   std::vector<Vec3> out(rig.bind_mesh.vertex_count());
   dqs.deform(pose, out);
+  int checked = 0;
   for (std::size_t v = 0; v < out.size(); ++v) {
     const auto inf = rig.weights.of(v);
     if (inf.size() != 1) continue;
     const Vec3 expected =
         s[inf[0].bone].leftCols<3>() * rig.bind_mesh.positions[v] + s[inf[0].bone].col(3);
     ASSERT_LT((out[v] - expected).norm(), 1e-9) << "vertex " << v;
+    ++checked;
   }
+  // Both bones, so that a vertex of the moving bone is among them (not only the fixed one).
+  EXPECT_GT(checked, 100);
+  int moved = 0;
+  for (std::size_t v = 0; v < out.size(); ++v)
+    if (rig.weights.of(v).size() == 1 && (out[v] - rig.bind_mesh.positions[v]).norm() > 1e-3)
+      ++moved;
+  EXPECT_GT(moved, 50);
 }
 
 TEST(DualQuaternionSkinning, TwistKeepsTheJointRingRadius) {
