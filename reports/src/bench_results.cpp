@@ -5,7 +5,9 @@
 #include <ccm/reports/bench_results.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 namespace ccm::reports {
@@ -31,9 +33,15 @@ double seconds_per_unit(const std::string& unit) {
 std::vector<BenchPoint> read_deformer_throughput(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the benchmark file", path.string()));
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  // Google Benchmark writes non-finite counters as bare NaN / inf, which JSON does not allow:
+  // read them as null (they are never the throughput we plot).
+  const std::string text = std::regex_replace(
+      contents.str(), std::regex(R"re(:\s*-?(nan|NaN|inf|Inf|Infinity)\b)re"), ": null");
   nlohmann::json root;
   try {
-    root = nlohmann::json::parse(in);
+    root = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& error) {
     throw InputError(fmt::format("{}: not valid JSON ({})", path.string(), error.what()));
   }
@@ -41,6 +49,7 @@ std::vector<BenchPoint> read_deformer_throughput(const std::filesystem::path& pa
     throw InputError(
         fmt::format("{}: not Google Benchmark JSON (no \"benchmarks\" array)", path.string()));
   std::vector<BenchPoint> points;
+  std::map<std::pair<std::string, double>, std::vector<double>> repetitions;
   for (const nlohmann::json& entry : root["benchmarks"]) {
     if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string()) continue;
     if (entry.value("run_type", "iteration") != "iteration") continue;
@@ -76,7 +85,14 @@ std::vector<BenchPoint> read_deformer_throughput(const std::filesystem::path& pa
     if (!(throughput > 0.0)) continue;
     const std::string label =
         threads.empty() ? method : fmt::format("{} ({} threads)", method, threads);
-    points.push_back({label, vertices, throughput});
+    repetitions[{label, vertices}].push_back(throughput);
+  }
+  // Repeated runs of one benchmark (--benchmark_repetitions) become one point: the median.
+  for (auto& [key, values] : repetitions) {
+    std::sort(values.begin(), values.end());
+    const std::size_t n = values.size();
+    const double median = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+    points.push_back({key.first, key.second, median});
   }
   if (points.empty())
     throw InputError(fmt::format(

@@ -430,6 +430,8 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   app.add_option("--threads,-j", global.threads, "Worker threads (default: every core)")
       ->check(CLI::Range(0, 4096));
 
+  const std::string global_footer =
+      "Global options (anywhere on the line): --quiet, --json, --threads N; see ccm-suite --help";
   RunArguments run_args;
   CLI::App* run = app.add_subcommand(
       "run", "Run a scenario's matrix (scenes x methods x frames) and write a report folder");
@@ -452,6 +454,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   run->add_flag("--print-default", run_args.print_default,
                 "Print the built-in default scenario and exit");
 
+  run->footer(global_footer);
   std::string baseline_dir, current_dir, tolerances_file;
   CLI::App* compare = app.add_subcommand(
       "compare",
@@ -464,6 +467,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
                    "TOML file with a [tolerances] table (default: the baseline's scenario)")
       ->check(CLI::ExistingFile);
 
+  compare->footer(global_footer);
   CLI::App* baseline = app.add_subcommand("baseline", "Manage baselines");
   baseline->require_subcommand(1);
   std::string update_current, update_baseline_dir;
@@ -484,6 +488,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       ->check(CLI::Range(8, 8192));
   CLI::App* validate = app.add_subcommand("validate", "Measure one deformed frame");
   add_single_job_options(*validate, validate_args, false, "");
+  for (CLI::App* single : {deform, render, validate}) single->footer(global_footer);
 
   std::vector<const char*> argv;
   for (const std::string& arg : args) argv.push_back(arg.c_str());

@@ -16,6 +16,9 @@ constexpr const char* kBenchJson = R"({
   "benchmarks": [
     {"name": "lbs/tbb_threads:2/vertices:1000/real_time", "run_type": "iteration",
      "real_time": 10.0, "time_unit": "us", "items_per_second": 1.0e8, "vertices": 1000},
+    {"name": "lbs/tbb_threads:2/vertices:1000/real_time", "run_type": "iteration",
+     "real_time": 4.0, "time_unit": "us", "items_per_second": 3.0e8, "vertices": 1000,
+     "pairs": NaN, "ratio": -inf},
     {"name": "lbs/tbb_threads:2/vertices:100000/real_time", "run_type": "iteration",
      "real_time": 500.0, "time_unit": "us", "items_per_second": 2.0e8, "vertices": 100000},
     {"name": "BM_Deform/ccm/4000", "run_type": "iteration", "real_time": 2.0, "time_unit": "ms"},
@@ -31,13 +34,15 @@ TEST(BenchSection, ReadsDeformerThroughputAndSkipsTheRest) {
   const fs::path path = testing::fresh_folder() / "bench.json";
   testing::write_text(path, kBenchJson);
   const std::vector<BenchPoint> points = read_deformer_throughput(path);
-  ASSERT_EQ(points.size(), 3u);
-  EXPECT_EQ(points[0].method, "lbs (2 threads)");
-  EXPECT_DOUBLE_EQ(points[1].vertices, 100000.0);
-  EXPECT_DOUBLE_EQ(points[1].vertices_per_second, 2.0e8);
-  EXPECT_EQ(points[2].method, "ccm");
-  EXPECT_DOUBLE_EQ(points[2].vertices, 4000.0);
-  EXPECT_DOUBLE_EQ(points[2].vertices_per_second, 4000.0 / 2e-3);  // from real_time
+  ASSERT_EQ(points.size(), 3u);  // by series label, then mesh size
+  EXPECT_EQ(points[0].method, "ccm");
+  EXPECT_DOUBLE_EQ(points[0].vertices, 4000.0);
+  EXPECT_DOUBLE_EQ(points[0].vertices_per_second, 4000.0 / 2e-3);  // from real_time
+  EXPECT_EQ(points[1].method, "lbs (2 threads)");
+  EXPECT_DOUBLE_EQ(points[1].vertices, 1000.0);
+  EXPECT_DOUBLE_EQ(points[1].vertices_per_second, 2.0e8);  // median of two repetitions
+  EXPECT_DOUBLE_EQ(points[2].vertices, 100000.0);
+  EXPECT_DOUBLE_EQ(points[2].vertices_per_second, 2.0e8);
 }
 
 TEST(BenchSection, BadFilesNameTheFile) {
