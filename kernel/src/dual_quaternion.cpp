@@ -14,8 +14,22 @@ Eigen::Vector4d quat_mul(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
 
 }  // namespace
 
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& linear) {
+  // Rotations (every generated pose, and imported ones up to float rounding) pass as they
+  // are; only a scaled or sheared matrix pays for the polar decomposition.
+  const bool orthonormal =
+      (linear.transpose() * linear - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+      linear.determinant() > 0.0;
+  if (orthonormal) return linear;
+  Affine a = Affine::Identity();
+  a.linear() = linear;
+  return a.rotation();
+}
+
 DualQuaternion DualQuaternion::from_rigid(const Mat34& m) {
-  const Quat q(Eigen::Matrix3d(m.leftCols<3>()));
+  // Eigen's matrix-to-quaternion formula assumes a rotation: on 2 x Rz(90) it gives about
+  // 106 degrees. Take the rotation of the polar decomposition first.
+  const Quat q(nearest_rotation(m.leftCols<3>()));
   DualQuaternion dq;
   dq.real = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z()).normalized();
   Eigen::Vector4d t(0.0, m(0, 3), m(1, 3), m(2, 3));

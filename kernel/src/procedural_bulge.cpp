@@ -1,13 +1,14 @@
 #include <algorithm>
+#include <ccm/kernel/dual_quaternion.hpp>
 #include <ccm/kernel/procedural_bulge.hpp>
 #include <cmath>
 
 namespace ccm {
 namespace {
 
-// The rotation of a possibly scaled matrix, by the same quaternion extraction DQS uses.
+// The rotation of a possibly scaled matrix, the same one DQS takes.
 Eigen::Matrix3d rotation_of(const Mat34& m) {
-  return Quat(Eigen::Matrix3d(m.leftCols<3>())).normalized().toRotationMatrix();
+  return nearest_rotation(m.leftCols<3>());
 }
 
 }  // namespace

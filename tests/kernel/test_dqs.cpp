@@ -25,6 +25,23 @@ TEST(DualQuaternion, RoundTripsARigidTransform) {
   EXPECT_LT((dq.transform(p) - t * p).norm(), 1e-12);
 }
 
+TEST(DualQuaternion, ScaledMatrixGivesItsRotationNotADistortedOne) {
+  // Imported clips may scale a bone. The quaternion of a scaled matrix (Eigen's trace
+  // formula) is not its rotation's: 2 x Rz(90) came out as a rotation of about 106 degrees.
+  const Eigen::AngleAxisd rotation(M_PI / 2, Vec3(0.3, -0.2, 1.0).normalized());
+  const Vec3 translation(0.5, -1.0, 2.0);
+  for (const Eigen::Vector3d& scale : {Eigen::Vector3d(2, 2, 2), Eigen::Vector3d(0.5, 0.5, 0.5),
+                                       Eigen::Vector3d(1.0 + 1e-3, 1.0, 1.0 - 1e-3)}) {
+    Mat34 m;
+    m.leftCols<3>() = rotation.toRotationMatrix() * scale.asDiagonal();
+    m.col(3) = translation;
+    const auto dq = DualQuaternion::from_rigid(m);
+    const Quat q(dq.real[0], dq.real[1], dq.real[2], dq.real[3]);
+    EXPECT_LT(q.angularDistance(Quat(rotation)), 1e-9) << scale.transpose();
+    EXPECT_LT((dq.transform(Vec3::Zero()) - translation).norm(), 1e-12) << scale.transpose();
+  }
+}
+
 TEST(DualQuaternionSkinning, ReproducesTheBindMeshInTheBindPose) {
   const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
   const DualQuaternionSkinning dqs(scene.rig);

@@ -9,14 +9,18 @@ struct DualQuaternion {
   Eigen::Vector4d real{1, 0, 0, 0};  // (w, x, y, z) of the rotation
   Eigen::Vector4d dual{0, 0, 0, 0};  // 0.5 * translation (as pure quaternion) * real
 
-  // The rigid part of `m` (its rotation is extracted by Eigen's quaternion conversion, so a
-  // scaled matrix gives its nearest rotation's quaternion, not an error).
+  // The rigid part of `m`: the quaternion of nearest_rotation(m's linear part) and m's
+  // translation, so a scaled matrix gives its rotation, not an error.
   static DualQuaternion from_rigid(const Mat34& m);
   // Applies a unit dual quaternion to a point.
   Vec3 transform(const Vec3& p) const;
   // The same rigid motion as a 3x4 matrix (for tests and for CCM's limb frames).
   Mat34 to_matrix() const;
 };
+
+// The rotation of the polar decomposition of `linear` (itself when it is already a rotation
+// to 1e-6): what DQS and the procedural bulge take as a possibly scaled bone's rotation.
+Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& linear);
 
 // Blends with the hemisphere check against `pivot` (the first influence's real part) and
 // normalises by the real part's norm: the DQS rule.
