@@ -94,11 +94,12 @@ def cpu_seconds(record):
 
 def summarise(data):
     runs, errors = representative_runs(data["benchmarks"])
-    stream, frames, binds, fits, others = {}, {}, {}, {}, {}
+    stream, frames, binds, fits, others, stream_cores = {}, {}, {}, {}, {}, {}
     for name, r in runs.items():
         name = plain_name(name)
         if m := STREAM.match(name):
             stream[(m["kind"], int(m["threads"]))] = r["bytes_per_second"]
+            stream_cores[f"{m['kind']}/tbb_threads:{m['threads']}"] = cpu_seconds(r) / seconds(r)
         elif m := FRAME.match(name):
             frames[(m["method"], int(m["threads"]), int(m["n"]))] = r
         elif m := BIND.match(name):
@@ -190,7 +191,7 @@ def summarise(data):
             free_core_estimate = 2.0 * cpu_seconds(one) / cpu_seconds(two)
             check(f"{method.upper()} speed-up 1 -> 2 threads at 1M vertices", speedup,
                   f">= {TARGET_THREAD_SPEEDUP}", speedup >= TARGET_THREAD_SPEEDUP,
-                  f"got {cores:.2f} cores; CPU-time estimate {free_core_estimate:.2f}")
+                  f"got {cores:.2f} cores; even-split CPU estimate {free_core_estimate:.2f}")
     render = {plain_name(k): v for k, v in runs.items()}.get(RENDER_TARGET)
     if render:
         ms = seconds(render) * 1e3
@@ -205,6 +206,7 @@ def summarise(data):
                     ("host_name", "num_cpus", "mhz_per_cpu", "load_avg", "library_build_type",
                      "date")},
         "stream_bytes_per_second": {f"{k}/tbb_threads:{t}": v for (k, t), v in sorted(stream.items())},
+        "stream_cores": stream_cores,
         "per_frame": per_frame,
         "bind_ms": [{"method": m, "nominal_vertices": n, "bind_ms": seconds(r) * 1e3}
                     for (m, n), r in sorted(binds.items())],
@@ -241,9 +243,9 @@ def print_summary(s, out=sys.stdout):
     m = s["machine"]
     out.write(f"\nMachine: {m['host_name']}, {m['num_cpus']} CPUs at {m['mhz_per_cpu']} MHz, "
               f"load average {m['load_avg']}, {m['date']}\n\n")
-    out.write("Memory bandwidth (STREAM-style, GB/s):\n")
+    out.write("Memory bandwidth (STREAM-style, GB/s; cores = CPU / wall time the run got):\n")
     for name, v in s["stream_bytes_per_second"].items():
-        out.write(f"  {name:<28} {v / 1e9:8.2f}\n")
+        out.write(f"  {name:<28} {v / 1e9:8.2f}   cores {s['stream_cores'].get(name, float('nan')):.2f}\n")
     out.write("\nPer frame (90-degree bend):\n")
     rows = [dict(r, mvps=(r["vertices_per_second"] or 0) / 1e6, gbps=(r["bytes_per_second"] or 0) / 1e9)
             for r in s["per_frame"]]
