@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <ccm/kernel/animation.hpp>
 #include <cmath>
 #include <stdexcept>
@@ -20,6 +22,12 @@ std::vector<double> angle_sweep(double first_deg, double last_deg, double step_d
 
 Animation rotation_sweep(const std::string& name, const Skeleton& skeleton, int bone,
                          const Vec3& axis, const std::vector<double>& angles_deg) {
+  if (bone < 0 || static_cast<std::size_t>(bone) >= skeleton.bone_count())
+    throw std::invalid_argument(fmt::format("rotation sweep '{}': bone {} of a {}-bone skeleton",
+                                            name, bone, skeleton.bone_count()));
+  if (!(axis.norm() > 0.0) || !axis.allFinite())
+    throw std::invalid_argument(
+        fmt::format("rotation sweep '{}': the axis must be finite and non-zero", name));
   Animation anim{name, {}};
   for (const double a : angles_deg) {
     Frame f;

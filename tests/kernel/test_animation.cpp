@@ -29,5 +29,13 @@ TEST(RotationSweep, RotatesOnlyTheChosenBone) {
   EXPECT_TRUE((anim.frames[1].pose.local[1] * Vec3::UnitX()).isApprox(Vec3::UnitY()));
 }
 
+TEST(RotationSweep, RejectsAMissingBoneAndAZeroAxis) {
+  // A bone index past the skeleton wrote out of bounds; a zero axis gave NaN poses.
+  const Skeleton sk({Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine::Identity()}});
+  EXPECT_THROW(rotation_sweep("bend", sk, 2, Vec3::UnitZ(), {0, 90}), std::invalid_argument);
+  EXPECT_THROW(rotation_sweep("bend", sk, -1, Vec3::UnitZ(), {0, 90}), std::invalid_argument);
+  EXPECT_THROW(rotation_sweep("bend", sk, 1, Vec3::Zero(), {0, 90}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ccm

@@ -22,6 +22,7 @@ struct Animation {
 std::vector<double> angle_sweep(double first_deg, double last_deg, double step_deg);
 
 // Rotates `bone` about `axis` (in the bone's local frame) by each angle; other bones rest.
+// Throws std::invalid_argument for a bone outside the skeleton or a zero or non-finite axis.
 Animation rotation_sweep(const std::string& name, const Skeleton& skeleton, int bone,
                          const Vec3& axis, const std::vector<double>& angles_deg);
 
