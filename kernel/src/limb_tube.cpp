@@ -99,10 +99,32 @@ Rig build_limb_rig(const LimbSpec& spec) {
     rigid[i] = r;
     for (int j = 0; j < S; ++j) influences[vid(i, j)] = inf;
   }
+  // Knot rings inside a blend zone keep the same stride but are placed symmetrically about
+  // the joint, with the two rings that straddle it left free: the splines then bridge the
+  // joint between knots one stride apart instead of the whole zone, and the rings nearest
+  // the joint (where LBS collapses most) are the ones the splines place.
+  std::vector<int> ring_below_joint;
+  for (const LimbJointSpec& j : spec.joints) {
+    int below = 0;
+    for (int i = 0; i < R; ++i)
+      if (ring_x[i] <= j.x) below = i;
+    ring_below_joint.push_back(std::clamp(below, 0, R - 2));
+  }
+  const int stride = spec.lbs_ring_stride;
+  const auto interior_knot_ring = [&](int i) {
+    for (std::size_t k = 0; k < spec.joints.size(); ++k) {
+      if (std::abs(ring_x[i] - spec.joints[k].x) >= spec.joints[k].blend_half_width) continue;
+      const int below = ring_below_joint[k], above = below + 1;
+      if (i < below) return (below - i) % stride == 1 % stride;
+      if (i > above) return (i - above) % stride == 1 % stride;
+      return false;
+    }
+    return false;
+  };
   for (int i = 0; i < R; ++i) {
     const bool next_to_blend = (i > 0 && !rigid[i - 1]) || (i + 1 < R && !rigid[i + 1]);
-    const bool knot_ring =
-        rigid[i] && (i == 0 || i == R - 1 || i % spec.lbs_ring_stride == 0 || next_to_blend);
+    const bool knot_ring = rigid[i] ? (i == 0 || i == R - 1 || i % stride == 0 || next_to_blend)
+                                    : interior_knot_ring(i);
     if (!knot_ring) continue;
     for (int j = 0; j < S; ++j) layout.kind[vid(i, j)] = ClusterKind::kLbs;
   }

@@ -187,21 +187,19 @@ TEST(Ccm, KeepsVolumeBetterThanLbsOnTheDefaultCylinder) {
   }
 }
 
-// Why the default tangent rule is not eq. 1 as printed: on the same cylinder the paper's
-// symmetric secant tilts the tangents across the elbow and the splines cut the corner. If
-// this stops holding, revisit the default in CcmParams.
-TEST(Ccm, PaperTangentsCutTheElbowCornerOnUnevenKnots) {
+// Why the default tangent rule is not eq. 1 as printed: on the uneven knots around the joint
+// the paper's symmetric secant tilts the tangents across the elbow and the splines cut the
+// corner, keeping less volume than the non-uniform rule. If this stops holding, revisit the
+// default in CcmParams.
+TEST(Ccm, PaperTangentsKeepLessVolumeThanNonUniformOnUnevenKnots) {
   const Scene scene = make_cylinder_scene();
   const Rig& rig = scene.rig;
   CcmParams paper;
   paper.tangent_rule = TangentRule::kPaper;
   const ControlClusterMethod ccm_paper(rig, paper, elbow_sample(rig));
   const ControlClusterMethod ccm(rig, {}, elbow_sample(rig));
-  const LinearBlendSkinning lbs(rig);
-  for (const double deg : {90.0, 120.0}) {
-    EXPECT_LT(volume_ratio(ccm_paper, rig, deg), volume_ratio(lbs, rig, deg)) << deg;
+  for (const double deg : {90.0, 120.0, 150.0})
     EXPECT_LT(volume_ratio(ccm_paper, rig, deg), volume_ratio(ccm, rig, deg)) << deg;
-  }
 }
 
 TEST(Ccm, SameNumbersWhateverTheThreadCount) {

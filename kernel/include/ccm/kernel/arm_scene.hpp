@@ -13,7 +13,7 @@ struct ArmParams {
   double shoulder_radius = 0.55, elbow_radius = 0.42, wrist_radius = 0.30, hand_radius = 0.32;
   double ellipticity = 0.85;    // z radius over y radius
   double biceps_height = 0.08;  // extra radius at the biceps peak
-  double elbow_blend_half_width = 0.15, wrist_blend_half_width = 0.3;  // see CylinderParams
+  double elbow_blend_half_width = 0.3, wrist_blend_half_width = 0.3;  // see CylinderParams
   int lbs_ring_stride = 4;
   double bend_first_deg = 0.0, bend_last_deg = 150.0, bend_step_deg = 10.0;
   double twist_first_deg = 0.0, twist_last_deg = 180.0, twist_step_deg = 15.0;

@@ -26,13 +26,13 @@ struct CcmParams {
   double alpha = 1.0;     // 1 chord length (paper), 0.5 centripetal, 0 uniform
   double tension = -0.5;  // q in [-1, 1]
   // Eq. 1 divides one secant by (t_k+1 - t_k-1); on chord-length knots of unequal spacing
-  // (dense knot rings on the limbs, one long chord across the joint) that tilts the tangent at
-  // the last knot before the joint across the corner, and the spline cuts it: CCM then loses
-  // more volume than LBS (measured on the default cylinder: 0.970 / 0.954 at 90 / 120 degrees
-  // against LBS 0.988 / 0.983). The non-uniform Catmull-Rom tangent (Yuksel et al. 2009, the
-  // paper's ref. 14), scaled by the same (1 - q), equals eq. 1 on evenly spaced knots and
-  // follows the limb on uneven ones (1.001 / 1.010). It is the default; kPaper stays
-  // selectable ("tangent_rule = \"paper\"" in a scenario) so a report can show the difference.
+  // (the knot rings around a joint are one stride apart, the last ones before the blend zone
+  // closer) that tilts the tangent across the corner and the spline cuts it. The non-uniform
+  // Catmull-Rom tangent (Yuksel et al. 2009, the paper's ref. 14), scaled by the same
+  // (1 - q), equals eq. 1 on evenly spaced knots and follows the limb on uneven ones; on the
+  // default cylinder it keeps more volume (0.982 / 0.974 at 90 / 120 degrees against eq. 1's
+  // 0.978 / 0.966 and LBS's 0.977 / 0.965). It is the default; kPaper stays selectable
+  // (tangent_rule = "paper" in a scenario) so a report can show the difference.
   TangentRule tangent_rule = TangentRule::kNonUniform;
   double bulge_amplitude = 0.15;        // in units of Rig::limb_radius at full flexion
   double bulge_full_angle_deg = 120.0;  // angle at which the bulge reaches full amplitude

@@ -10,10 +10,10 @@ struct CylinderParams {
   int segments = 48;    // vertices around each ring
   double length = 4.0;  // both bones are length / 2
   double radius = 0.5;
-  // Weights blend smoothly over |x - joint| < this. Narrow, as in the paper's Fig. 1 (its PSD
-  // sample has 12 vertices): a blend zone as wide as the tube makes every method's elbow soft
-  // and leaves the splines a gap of two radii to bridge.
-  double blend_half_width = 0.15;
+  // Weights blend smoothly over |x - joint| < this (0.7 radii). Narrower zones make the rigid
+  // tubes interpenetrate early in the bend (every method, ARAP included, self-intersects from
+  // 60 degrees at 0.15); much wider ones soften every elbow.
+  double blend_half_width = 0.35;
   int lbs_ring_stride = 4;  // every k-th ring outside the blend zone is an LBS cluster
   double bend_first_deg = 0.0, bend_last_deg = 150.0, bend_step_deg = 10.0;
 };
