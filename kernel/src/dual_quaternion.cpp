@@ -1,4 +1,7 @@
+#include <fmt/format.h>
+
 #include <ccm/kernel/dual_quaternion.hpp>
+#include <stdexcept>
 
 namespace ccm {
 namespace {
@@ -57,6 +60,10 @@ Mat34 DualQuaternion::to_matrix() const {
 
 DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
                                       std::span<const double> weights) {
+  if (dqs.empty() || dqs.size() != weights.size())
+    throw std::invalid_argument(fmt::format(
+        "blend_dual_quaternions: {} dual quaternions and {} weights (need the same, at least one)",
+        dqs.size(), weights.size()));
   DualQuaternion b;
   b.real.setZero();
   b.dual.setZero();
@@ -68,6 +75,9 @@ DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
     b.dual += w * dqs[k].dual;
   }
   const double norm = b.real.norm();
+  // Zero only when the weights are (the pivot's own term keeps the real part off zero).
+  if (!(norm > 0.0))
+    throw std::invalid_argument("blend_dual_quaternions: the weights blend to a zero rotation");
   b.real /= norm;
   b.dual /= norm;
   return b;

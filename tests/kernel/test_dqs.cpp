@@ -42,6 +42,19 @@ TEST(DualQuaternion, ScaledMatrixGivesItsRotationNotADistortedOne) {
   }
 }
 
+TEST(DualQuaternion, BlendRejectsMismatchedEmptyAndZeroWeights) {
+  // Each read past a span or returned NaN from a zero norm.
+  const std::vector<DualQuaternion> two(2);
+  const std::vector<double> one_weight{1.0}, zero_weights{0.0, 0.0};
+  EXPECT_THROW(blend_dual_quaternions(two, one_weight), std::invalid_argument);
+  EXPECT_THROW(blend_dual_quaternions({}, {}), std::invalid_argument);
+  EXPECT_THROW(blend_dual_quaternions(two, zero_weights), std::invalid_argument);
+  const std::vector<double> halves{0.5, 0.5};
+  EXPECT_TRUE(blend_dual_quaternions(two, halves)
+                  .to_matrix()
+                  .isApprox(Mat34(Eigen::Matrix4d::Identity().topRows<3>())));
+}
+
 TEST(DualQuaternionSkinning, ReproducesTheBindMeshInTheBindPose) {
   const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
   const DualQuaternionSkinning dqs(scene.rig);

@@ -23,7 +23,8 @@ struct DualQuaternion {
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& linear);
 
 // Blends with the hemisphere check against `pivot` (the first influence's real part) and
-// normalises by the real part's norm: the DQS rule.
+// normalises by the real part's norm: the DQS rule. Throws std::invalid_argument when the
+// spans are empty or differ in size, or the weights blend to a zero rotation (all zero).
 DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
                                       std::span<const double> weights);
 
