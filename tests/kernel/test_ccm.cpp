@@ -117,10 +117,12 @@ TEST(Ccm, ClusterVerticesSitWhereTheirGroupsDeformerPutsThem) {
 }
 
 TEST(Ccm, RigidMotionOfTheRootIsRigidMotionOfTheMesh) {
-  CcmParams non_uniform;
-  non_uniform.tangent_rule = TangentRule::kNonUniform;
+  // Both tangent rules: the default is kNonUniform, so the second set must be eq. 1's.
+  CcmParams paper;
+  paper.tangent_rule = TangentRule::kPaper;
+  ASSERT_NE(CcmParams{}.tangent_rule, paper.tangent_rule);
   for (const Scene& scene : {make_cylinder_scene(small_cylinder()), make_arm_scene()})
-    for (const CcmParams& params : {CcmParams{}, non_uniform}) {
+    for (const CcmParams& params : {CcmParams{}, paper}) {
       const Rig& rig = scene.rig;
       const ControlClusterMethod ccm(rig, params, elbow_sample(rig));
       const Affine motion = Eigen::Translation3d(0.3, -1.2, 2.0) *
