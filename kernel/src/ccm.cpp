@@ -225,6 +225,8 @@ void ControlClusterMethod::bind_free_vertices() {
     if (i == 0 || pairs[i - 1].first != v) {
       free_vertices_.push_back(v);
       binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
+      // Once here, not a scan of every free vertex each frame.
+      any_frame_ = std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
       needs_frame_.push_back(0);
       bound[v] = true;
     }
@@ -301,11 +303,9 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   });
 
   // Pass 3: free vertices, averaged over their chains.
-  const bool any_frame =
-      std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
   const std::vector<DualQuaternion> bone_dqs =
-      any_frame ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
-                : std::vector<DualQuaternion>{};
+      any_frame_ ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
+                 : std::vector<DualQuaternion>{};
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, free_vertices_.size(), kGrain), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {

@@ -105,6 +105,7 @@ class ControlClusterMethod final : public Deformer {
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
   std::vector<FreeBinding> bindings_;
   std::vector<std::uint8_t> needs_frame_;  // per free vertex: any offset non-zero
+  bool any_frame_ = false;                 // some needs_frame_ entry is set
 };
 
 }  // namespace ccm
