@@ -243,6 +243,13 @@ SceneSpec read_scene(const toml::table& table, std::size_t index, const std::str
       rig_path = std::filesystem::path(source).parent_path() / rig_path;
     scene.rig_path = rig_path;
     reader.get_string("animation", scene.rig_animation);
+    reader.get_string("mesh", scene.rig_mesh);
+    reader.get_strings("joints", scene.rig_joints);
+    reader.get_double("scale", scene.rig_scale);
+    reader.get_double("frame_rate", scene.rig_frame_rate);
+    require(reader, "scale", scene.rig_scale > 0.0, "must be > 0");
+    require(reader, "frame_rate", scene.rig_frame_rate > 0.0 && scene.rig_frame_rate <= 1000.0,
+            "must lie in (0, 1000]");
     read_sweep(reader, "bend", scene.bend);
   } else {
     reader.get_int("rings", scene.rings);

@@ -43,10 +43,17 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
       case SceneKind::kRig: {
 #ifdef CCM_REPORTS_HAVE_RIG_IMPORT
         RigImportOptions options;
+        options.mesh_name = spec.rig_mesh;
+        options.scale = spec.rig_scale;
+        options.frame_rate = spec.rig_frame_rate;
+        options.sweep.joints = spec.rig_joints;
         options.sweep.first_deg = spec.bend.first_deg;
         options.sweep.last_deg = spec.bend.last_deg;
         options.sweep.step_deg = spec.bend.step_deg;
         scene = import_rig_scene(spec.rig_path, options, warnings);
+        // A generated sweep asked for by name, even though the file has clips of its own.
+        if (spec.rig_animation == "bend" && !scene.find_animation("bend"))
+          scene.animations.push_back(joint_bend_sweep(scene.rig, options.sweep));
         break;
 #else
         throw InputError(

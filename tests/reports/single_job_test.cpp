@@ -93,3 +93,39 @@ TEST(RigShortcut, RunsAllFourMethodsOnAnExportedRig) {
 
 }  // namespace
 }  // namespace ccm::reports
+
+namespace ccm::reports {
+namespace {
+
+TEST(RigScenario, PathIsRelativeToTheScenarioAndOptionsAreChecked) {
+  const fs::path folder = fresh_folder();
+  CylinderParams params;
+  params.rings = 16;
+  params.segments = 12;
+  params.bend_last_deg = 90.0;
+  params.bend_step_deg = 45.0;
+  fs::create_directories(folder / "rigs");
+  export_rig_scene(folder / "rigs/tube.gltf", make_cylinder_scene(params));
+  testing::write_text(folder / "rig.toml",
+                      "methods = [\"lbs\", \"ccm\"]\n[[scene]]\nkind = \"rig\"\nname = \"tube\"\n"
+                      "path = \"rigs/tube.gltf\"\nscale = 1.0\nframe_rate = 24.0\n"
+                      "[images]\nwidth = 32\nheight = 32\n");
+  const auto result = ccm_suite({"--quiet", "run", "--scenario", (folder / "rig.toml").string(),
+                                 "--out", (folder / "report").string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Report report = read_report_folder(folder / "report");
+  ASSERT_EQ(report.runs.size(), 2u);
+  EXPECT_EQ(report.runs[1].method, "ccm");
+  EXPECT_TRUE(report.runs[1].sample_vertices.has_value());
+
+  testing::write_text(folder / "bad.toml",
+                      "[[scene]]\nkind = \"rig\"\npath = \"rigs/tube.gltf\"\nscale = -2.0\n");
+  const auto bad = ccm_suite(
+      {"run", "--scenario", (folder / "bad.toml").string(), "--out", (folder / "bad").string()});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bad.toml:4:"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("scene[0].scale"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace ccm::reports

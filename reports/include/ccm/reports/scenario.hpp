@@ -32,8 +32,13 @@ struct SceneSpec {
   std::vector<std::string> animations;  // cylinder: bend; arm: bend, twist, bend+twist
   AngleSweepSpec bend;
   AngleSweepSpec twist{0.0, 180.0, 15.0};
-  std::filesystem::path rig_path;  // kind = rig
-  std::string rig_animation;       // kind = rig: a clip name, empty for the first clip
+  std::filesystem::path rig_path;       // kind = rig
+  std::string rig_animation;            // kind = rig: a clip name, empty for the first clip, or
+                                        // "bend" for a generated sweep of `rig_joints` (`bend`)
+  std::string rig_mesh;                 // kind = rig: one mesh of the file, empty to merge all
+  std::vector<std::string> rig_joints;  // kind = rig: joints of the generated sweep (all)
+  double rig_scale = 1.0;
+  double rig_frame_rate = 30.0;
 };
 
 struct CcmSettings {
