@@ -225,8 +225,6 @@ void ControlClusterMethod::bind_free_vertices() {
     if (i == 0 || pairs[i - 1].first != v) {
       free_vertices_.push_back(v);
       binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
-      // Once here, not a scan of every free vertex each frame.
-      any_frame_ = std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
       needs_frame_.push_back(0);
       bound[v] = true;
     }
@@ -234,6 +232,8 @@ void ControlClusterMethod::bind_free_vertices() {
     bindings_.push_back(pairs[i].second);
   }
   binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
+  // Once here, not a scan of every free vertex each frame.
+  any_frame_ = std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
 
   for (std::size_t v = 0; v < n; ++v) {
     if (layout.kind[v] != ClusterKind::kFree || bound[v]) continue;

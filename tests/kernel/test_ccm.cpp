@@ -204,6 +204,30 @@ TEST(Ccm, PaperTangentsKeepLessVolumeThanNonUniformOnUnevenKnots) {
     EXPECT_LT(volume_ratio(ccm_paper, rig, deg), volume_ratio(ccm, rig, deg)) << deg;
 }
 
+// A one-bone strip whose only free vertex off its chain is the last one bound: the offset
+// frame must still be applied to it (the flag deciding whether any vertex needs one is
+// taken over all free vertices).
+TEST(Ccm, TheLastFreeVertexGetsItsOffsetFrame) {
+  Rig rig;
+  rig.name = "strip";
+  rig.bind_mesh.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(3, 0, 0), Vec3(2, 0.3, 0)};
+  rig.bind_mesh.triangles = {{0, 1, 3}, {1, 2, 3}};
+  rig.skeleton = Skeleton({Bone{"root", -1, Affine::Identity()}});
+  rig.weights = SkinWeights::from_lists({{{0, 1.0}}, {{0, 1.0}}, {{0, 1.0}}, {{0, 1.0}}}, 1,
+                                        WeightPolicy::kStrict, "strip");
+  rig.layout.kind = {ClusterKind::kLbs, ClusterKind::kFree, ClusterKind::kLbs, ClusterKind::kFree};
+  rig.layout.chains = {SplineChain{{0, 1, 3, 2}}};
+  const ControlClusterMethod ccm(rig, {}, {});
+  ASSERT_EQ(ccm.spline_vertices(), 2u);
+  Pose pose = Pose::identity(1);
+  const Affine motion =
+      Eigen::Translation3d(0.5, 1.0, -2.0) * Eigen::AngleAxisd(1.2, Vec3::UnitZ());
+  pose.local[0] = motion;
+  const auto out = run(ccm, rig, pose);
+  for (std::size_t v = 0; v < out.size(); ++v)
+    EXPECT_LT((out[v] - motion * rig.bind_mesh.positions[v]).norm(), 1e-9) << "vertex " << v;
+}
+
 TEST(Ccm, SameNumbersWhateverTheThreadCount) {
   const Scene scene = make_arm_scene();
   const Rig& rig = scene.rig;
