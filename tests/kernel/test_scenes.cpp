@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <ccm/kernel/arm_scene.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
@@ -62,17 +63,39 @@ TEST(CylinderScene, VolumeApproachesTheCylinder) {
 }
 
 TEST(CylinderScene, WeightsBlendSmoothlyAcrossTheJointOnly) {
-  const Scene s = make_cylinder_scene();
+  const CylinderParams p{};
+  const Scene s = make_cylinder_scene(p);
   const Rig& rig = s.rig;
+  const double joint = p.length / 2, half_width = p.blend_half_width;
+  std::vector<std::pair<double, double>> child_weight;  // (x, weight of bone 1)
+  std::size_t blended = 0;
   for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
     const double x = rig.bind_mesh.positions[v].x();
     const auto inf = rig.weights.of(v);
-    if (std::abs(x - 2.0) >= 0.5) {
-      EXPECT_EQ(inf.size(), 1u) << v;
+    // Outside the configured zone (not a looser bound): one bone, the one on that side.
+    if (std::abs(x - joint) >= half_width) {
+      ASSERT_EQ(inf.size(), 1u) << v;
+      EXPECT_EQ(inf[0].bone, x < joint ? 0u : 1u) << v;
+    } else if (inf.size() == 2) {
+      ++blended;
     }
-    double sum = 0;
-    for (const auto& i : inf) sum += i.weight;
+    double sum = 0, w1 = 0;
+    for (const auto& i : inf) {
+      sum += i.weight;
+      if (i.bone == 1) w1 = i.weight;
+    }
     EXPECT_NEAR(sum, 1.0, 1e-12);
+    child_weight.emplace_back(x, w1);
+  }
+  EXPECT_GT(blended, 0u);
+  // Smooth: the child's weight never falls along the limb, and is one half at the joint.
+  std::sort(child_weight.begin(), child_weight.end());
+  for (std::size_t k = 1; k < child_weight.size(); ++k)
+    EXPECT_GE(child_weight[k].second, child_weight[k - 1].second - 1e-12) << child_weight[k].first;
+  for (const auto& [x, w] : child_weight) {
+    if (std::abs(x - joint) < 1e-9) {
+      EXPECT_NEAR(w, 0.5, 1e-9);
+    }
   }
 }
 
