@@ -18,7 +18,7 @@ constexpr double kTriadScalar = 3.0;
 const int kThreadCounts[] = {1, 2};
 
 std::size_t stream_array_length() {
-  std::size_t mib = 256;
+  std::size_t mib = 1024;
   if (const char* env = std::getenv("CCM_BENCH_STREAM_MIB")) {
     char* end = nullptr;
     const unsigned long parsed = std::strtoul(env, &end, 10);
