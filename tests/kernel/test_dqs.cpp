@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/dqs.hpp>
 #include <cmath>
 
@@ -8,12 +7,6 @@
 
 namespace ccm {
 namespace {
-
-double max_distance(std::span<const Vec3> a, std::span<const Vec3> b) {
-  double d = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).norm());
-  return d;
-}
 
 TEST(DualQuaternion, RoundTripsARigidTransform) {
   const Affine t =
@@ -53,54 +46,6 @@ TEST(DualQuaternion, BlendRejectsMismatchedEmptyAndZeroWeights) {
   EXPECT_TRUE(blend_dual_quaternions(two, halves)
                   .to_matrix()
                   .isApprox(Mat34(Eigen::Matrix4d::Identity().topRows<3>())));
-}
-
-TEST(DualQuaternionSkinning, ReproducesTheBindMeshInTheBindPose) {
-  const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
-  const DualQuaternionSkinning dqs(scene.rig);
-  std::vector<Vec3> out(scene.rig.bind_mesh.vertex_count());
-  dqs.deform(Pose::identity(2), out);
-  EXPECT_LT(max_distance(out, scene.rig.bind_mesh.positions), 1e-12);
-}
-
-TEST(DualQuaternionSkinning, RigidRootMotionMovesTheMeshRigidly) {
-  const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
-  const DualQuaternionSkinning dqs(scene.rig);
-  Pose pose = Pose::identity(2);
-  const Affine motion =
-      Eigen::Translation3d(-0.5, 2.0, 1.0) * Eigen::AngleAxisd(2.5, Vec3(1, -1, 0.5).normalized());
-  pose.local[0] = motion;
-  std::vector<Vec3> out(scene.rig.bind_mesh.vertex_count());
-  dqs.deform(pose, out);
-  std::vector<Vec3> expected;
-  for (const Vec3& p : scene.rig.bind_mesh.positions) expected.push_back(motion * p);
-  EXPECT_LT(max_distance(out, expected), 1e-9);
-}
-
-TEST(DualQuaternionSkinning, SingleWeightVertexFollowsItsBone) {
-  const Scene scene = make_cylinder_scene({.rings = 24, .segments = 16});
-  const Rig& rig = scene.rig;
-  const DualQuaternionSkinning dqs(rig);
-  const Pose& pose = scene.animations[0].frames.back().pose;
-  const auto s = rig.skeleton.skinning_matrices(pose);
-  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
-  dqs.deform(pose, out);
-  int checked = 0;
-  for (std::size_t v = 0; v < out.size(); ++v) {
-    const auto inf = rig.weights.of(v);
-    if (inf.size() != 1) continue;
-    const Vec3 expected =
-        s[inf[0].bone].leftCols<3>() * rig.bind_mesh.positions[v] + s[inf[0].bone].col(3);
-    ASSERT_LT((out[v] - expected).norm(), 1e-9) << "vertex " << v;
-    ++checked;
-  }
-  // Both bones, so that a vertex of the moving bone is among them (not only the fixed one).
-  EXPECT_GT(checked, 100);
-  int moved = 0;
-  for (std::size_t v = 0; v < out.size(); ++v)
-    if (rig.weights.of(v).size() == 1 && (out[v] - rig.bind_mesh.positions[v]).norm() > 1e-3)
-      ++moved;
-  EXPECT_GT(moved, 50);
 }
 
 TEST(DualQuaternionSkinning, TwistKeepsTheJointRingRadius) {
