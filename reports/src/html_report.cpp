@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <ccm/reports/html_report.hpp>
+#include <ccm/reports/markup_escape.hpp>
 #include <cmath>
 #include <map>
 #include <set>
@@ -10,27 +11,7 @@ namespace ccm::reports {
 namespace {
 
 std::string escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return markup_escape(text);
 }
 
 // Relative paths go into src/href attributes: escape the characters URLs reserve.

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <ccm/reports/junit_report.hpp>
+#include <ccm/reports/markup_escape.hpp>
 #include <map>
 #include <vector>
 
@@ -8,29 +9,7 @@ namespace ccm::reports {
 namespace {
 
 std::string xml_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return markup_escape(text);
 }
 
 }  // namespace
