@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #if CCM_HAVE_VALIDATORS
 #include <ccm/validators/arap_reference.hpp>
@@ -283,6 +284,36 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           detail::ContactSheetBuilder sheet(
               fmt::format("{} / {} / {}", scene.name, animation_name, view_name), methods,
               column_labels, kThumbnailSize);
+          // The paper's figures, on the side view of a bend: Fig. 2 compares LBS, PSD and CCM
+          // across the bend; Fig. 3 is CCM alone (its biceps bulge). Every 30 degrees, as far
+          // as the sweep has such frames.
+          const bool paper_figures = animation_name == "bend" && view_name == "side";
+          std::vector<std::size_t> figure_frames;
+          std::vector<std::string> figure_labels;
+          for (std::size_t f = 0; f < frame_count; ++f) {
+            const double a = animation.frames[f].angle_deg;
+            if (std::abs(a / 30.0 - std::round(a / 30.0)) < 1e-9) {
+              figure_frames.push_back(f);
+              figure_labels.push_back(column_labels[f]);
+            }
+          }
+          const auto figure_row = [&](const std::vector<std::string>& rows,
+                                      const std::string& method) {
+            const auto it = std::find(rows.begin(), rows.end(), method);
+            return it == rows.end() ? -1 : static_cast<int>(it - rows.begin());
+          };
+          std::vector<std::string> fig2_rows, fig3_rows;
+          for (const char* wanted : {"lbs", "psd", "ccm"})
+            if (std::find(methods.begin(), methods.end(), wanted) != methods.end())
+              fig2_rows.push_back(wanted);
+          if (std::find(methods.begin(), methods.end(), "ccm") != methods.end())
+            fig3_rows.push_back("ccm");
+          detail::ContactSheetBuilder fig2(
+              fmt::format("{}: the paper's Fig. 2 (LBS | PSD | CCM, side view)", scene.name),
+              fig2_rows, figure_labels, kThumbnailSize);
+          detail::ContactSheetBuilder fig3(
+              fmt::format("{}: the paper's Fig. 3 (CCM with the biceps bulge)", scene.name),
+              fig3_rows, figure_labels, kThumbnailSize);
           for (std::size_t m = 0; m < runs.size(); ++m) {
             MethodFrames& run = runs[m];
             for (std::size_t f = 0; f < frame_count; ++f) {
@@ -296,6 +327,14 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
                 renderer.update(run.positions[f]);
                 image = renderer.render(camera, render_options, overlay);
                 sheet.add(m, f, image, run.record.frames[f]);
+                const auto column = std::find(figure_frames.begin(), figure_frames.end(), f);
+                if (paper_figures && column != figure_frames.end()) {
+                  const auto c = static_cast<std::size_t>(column - figure_frames.begin());
+                  if (const int r = figure_row(fig2_rows, run.method); r >= 0)
+                    fig2.add(static_cast<std::size_t>(r), c, image, run.record.frames[f]);
+                  if (const int r = figure_row(fig3_rows, run.method); r >= 0)
+                    fig3.add(static_cast<std::size_t>(r), c, image, run.record.frames[f]);
+                }
               }
               const std::string relative = image_path(scene.name, animation_name, run.method,
                                                       view_name, static_cast<int>(f));
@@ -316,6 +355,21 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
             sheet.write(options.folder / sheet_path);
           }
           report.contact_sheets.push_back({scene.name, animation_name, view_name, sheet_path});
+          if (paper_figures && !figure_frames.empty()) {
+            for (const auto& [builder, rows, name] :
+                 {std::tuple{&fig2, &fig2_rows, "paper_fig2"},
+                  std::tuple{&fig3, &fig3_rows, "paper_fig3"}}) {
+              if (rows->empty()) continue;
+              const std::string path = fmt::format("images/{}/{}/{}_{}.png", scene.name,
+                                                   animation_name, name, view_name);
+              {
+                StageTimer timer(times.render_s);
+                builder->write(options.folder / path);
+              }
+              report.contact_sheets.push_back(
+                  {scene.name, animation_name, fmt::format("{} {}", name, view_name), path});
+            }
+          }
         }
       }
 #endif

@@ -71,9 +71,17 @@ TEST(ReportRun, SmokeReportValidatesAndHoldsEverySceneMethodAndFrame) {
   }
   EXPECT_EQ(seen, expected);
   EXPECT_EQ(report.runs.size(), expected.size());
-  EXPECT_EQ(report.contact_sheets.size(), 3u);  // cylinder bend, arm bend, arm twist
-  for (const ContactSheetRecord& sheet : report.contact_sheets)
+  // Per scene and animation one sheet of every method; for each bend also the paper's Fig. 2
+  // (LBS | PSD | CCM) and Fig. 3 (CCM) at every 30 degrees.
+  std::set<std::string> sheets;
+  for (const ContactSheetRecord& sheet : report.contact_sheets) {
     EXPECT_TRUE(fs::exists(out / sheet.path)) << sheet.path;
+    sheets.insert(sheet.scene + "/" + sheet.animation + "/" + sheet.view);
+  }
+  EXPECT_EQ(sheets, (std::set<std::string>{"cylinder/bend/side", "cylinder/bend/paper_fig2 side",
+                                           "cylinder/bend/paper_fig3 side", "arm/bend/side",
+                                           "arm/bend/paper_fig2 side", "arm/bend/paper_fig3 side",
+                                           "arm/twist/side"}));
   EXPECT_FALSE(report.plots.empty());
   for (const std::string& plot : report.plots) {
     ASSERT_TRUE(fs::exists(out / plot)) << plot;
