@@ -257,14 +257,13 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   };
 
   // Pass 1: cluster vertices, each by its group's deformer.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lbs_vertices_.size(), kGrain),
-                    [&](const auto& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                        const std::uint32_t v = lbs_vertices_[i];
-                        const Mat34 m = lbs_matrix(v);
-                        out[v] = m.leftCols<3>() * bind[v] + m.col(3);
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(0, lbs_vertices_.size(), kGrain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const std::uint32_t v = lbs_vertices_[i];
+          out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
+        }
+      });
   const auto& sampled = sample_cluster_.vertices();
   if (!sampled.empty()) {
     const std::vector<double> blend = sample_cluster_.blend_weights(pose);

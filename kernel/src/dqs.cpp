@@ -45,9 +45,21 @@ void DualQuaternionSkinning::deform(const Pose& pose, std::span<Vec3> out) const
   const auto bones = bone_dual_quaternions(rig_.skeleton.skinning_matrices(pose));
   const Vec3* bind = rig_.bind_mesh.positions.data();
   const SkinWeights& weights = rig_.weights;
+  // A vertex with one influence is moved rigidly by its bone: the bone's dual quaternion as a
+  // matrix, formed once per frame, costs 9 multiply-adds instead of a blend, a normalisation
+  // and a dual-quaternion transform. Away from the joints that is most of the mesh.
+  std::vector<Mat34> rigid(bones.size());
+  for (std::size_t i = 0; i < bones.size(); ++i) rigid[i] = bones[i].to_matrix();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const auto& range) {
-    for (std::size_t v = range.begin(); v != range.end(); ++v)
-      out[v] = blended(weights.of(v), bones).transform(bind[v]);
+    for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      const std::span<const Influence> influences = weights.of(v);
+      if (influences.size() == 1) {
+        const Mat34& m = rigid[influences[0].bone];
+        out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+      } else {
+        out[v] = blended(influences, bones).transform(bind[v]);
+      }
+    }
   });
 }
 

@@ -28,8 +28,7 @@ void LinearBlendSkinning::deform(const Pose& pose, std::span<Vec3> out) const {
   const SkinWeights& weights = rig_.weights;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const auto& range) {
     for (std::size_t v = range.begin(); v != range.end(); ++v) {
-      const Mat34 m = blended_matrix(weights.of(v), skinning);
-      out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+      out[v] = skin_point(weights.of(v), skinning.data(), bind[v]);
     }
   });
 }

@@ -47,9 +47,13 @@ void PoseSpaceDeformation::deform(const Pose& pose, std::span<Vec3> out) const {
   const SkinWeights& weights = rig_.weights;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const auto& range) {
     for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      // Vertices without a sample displacement are plain LBS (eq. 4 with d = 0).
+      if (row_of_vertex_[v] == kNoRow) {
+        out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
+        continue;
+      }
       const Mat34 m = LinearBlendSkinning::blended_matrix(weights.of(v), skinning);
-      Vec3 rest = bind[v];
-      if (row_of_vertex_[v] != kNoRow) rest += samples_.displacement(row_of_vertex_[v], blend);
+      const Vec3 rest = bind[v] + samples_.displacement(row_of_vertex_[v], blend);
       out[v] = m.leftCols<3>() * rest + m.col(3);
     }
   });

@@ -17,6 +17,22 @@ class LinearBlendSkinning final : public Deformer {
   static Mat34 blended_matrix(std::span<const Influence> influences,
                               std::span<const Mat34> skinning);
 
+  // sum_i w_i S_i p by transforming the point with each influence and blending the results:
+  // the same sum as blended_matrix(...) * p, but inline and without forming the 3x4 matrix
+  // (12 instead of 24 multiply-adds for two influences). The hot loop of every LBS pass.
+  static Vec3 skin_point(std::span<const Influence> influences, const Mat34* skinning,
+                         const Vec3& p) {
+    const Influence* it = influences.data();
+    const Influence* const end = it + influences.size();
+    const Mat34& first = skinning[it->bone];
+    Vec3 sum = it->weight * (first.leftCols<3>() * p + first.col(3));
+    for (++it; it != end; ++it) {
+      const Mat34& m = skinning[it->bone];
+      sum += it->weight * (m.leftCols<3>() * p + m.col(3));
+    }
+    return sum;
+  }
+
  private:
   const Rig& rig_;
 };
