@@ -292,7 +292,10 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   }
 
   // Pass 2: the chain segments through the deformed knots, chain by chain (t recomputed).
-  std::vector<HermiteSegment> segments(segment_count_);
+  std::unique_lock<std::mutex> buffer_lock(segment_buffer_mutex_, std::try_to_lock);
+  std::vector<HermiteSegment> own_segments;
+  std::vector<HermiteSegment>& segments = buffer_lock.owns_lock() ? segment_buffer_ : own_segments;
+  segments.resize(segment_count_);  // every element is rewritten below
   const std::span<const Vec3> knots(out.data(), out.size());
   const std::size_t chains = chain_knot_offsets_.size() - 1;
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chains, 4), [&](const auto& r) {

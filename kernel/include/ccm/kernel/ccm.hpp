@@ -18,6 +18,7 @@
 #include <ccm/kernel/procedural_bulge.hpp>
 #include <ccm/kernel/shape_sample.hpp>
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 namespace ccm {
@@ -104,8 +105,13 @@ class ControlClusterMethod final : public Deformer {
   std::vector<std::uint32_t> free_vertices_;
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
   std::vector<FreeBinding> bindings_;
-  std::vector<std::uint8_t> needs_frame_;  // per free vertex: any offset non-zero
-  bool any_frame_ = false;                 // some needs_frame_ entry is set
+  std::vector<std::uint8_t> needs_frame_;
+  // The per-frame chain segments, kept between frames so a frame does not allocate and zero
+  // them again (at 1M vertices that single-threaded fill was a third of the frame). A
+  // concurrent deform() that finds the buffer taken uses its own.
+  mutable std::mutex segment_buffer_mutex_;
+  mutable std::vector<HermiteSegment> segment_buffer_;  // per free vertex: any offset non-zero
+  bool any_frame_ = false;                              // some needs_frame_ entry is set
 };
 
 }  // namespace ccm
