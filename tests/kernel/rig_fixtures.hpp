@@ -1,5 +1,6 @@
 #pragma once
 // Small hand-built rigs shared by the kernel tests.
+#include <ccm/kernel/deformer.hpp>
 #include <ccm/kernel/rig.hpp>
 #include <cmath>
 
@@ -20,6 +21,20 @@ inline Rig joint_ring_rig(double joint_x = 1.0, double r = 0.5) {
   std::vector<std::vector<Influence>> w(3, {{0, 0.5}, {1, 0.5}});
   rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "joint-ring");
   return rig;
+}
+
+// The pose bending `bone` (the elbow by default) about +z by `deg` degrees, others at rest.
+inline Pose bend(const Rig& rig, double deg, int bone = 1) {
+  Pose p = Pose::identity(rig.skeleton.bone_count());
+  p.local[bone] = Affine(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()));
+  return p;
+}
+
+// One frame of `d` into a fresh array.
+inline std::vector<Vec3> run(const Deformer& d, const Rig& rig, const Pose& pose) {
+  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
+  d.deform(pose, out);
+  return out;
 }
 
 }  // namespace ccm::testing

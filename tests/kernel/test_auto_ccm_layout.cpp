@@ -17,8 +17,13 @@
 #include <cmath>
 #include <set>
 
+#include "rig_fixtures.hpp"
+
 namespace ccm {
 namespace {
+
+using testing::bend;
+using testing::run;
 
 // A wide blend zone (several free rings), where automatic chains have work to do; set here
 // so that the tests do not move with the generator's defaults.
@@ -28,18 +33,6 @@ CylinderParams small_cylinder() {
   p.segments = 16;
   p.blend_half_width = 0.5;
   return p;
-}
-
-Pose bend(const Rig& rig, double deg) {
-  Pose p = Pose::identity(rig.skeleton.bone_count());
-  p.local[1] = Affine(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()));
-  return p;
-}
-
-std::vector<Vec3> run(const Deformer& d, const Rig& rig, const Pose& pose) {
-  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
-  d.deform(pose, out);
-  return out;
 }
 
 double max_distance(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {

@@ -17,20 +17,13 @@
 #include <ccm/kernel/vertex_normals.hpp>
 #include <cmath>
 
+#include "rig_fixtures.hpp"
+
 namespace ccm {
 namespace {
 
-Pose bend(const Rig& rig, double deg, int bone = 1) {
-  Pose p = Pose::identity(rig.skeleton.bone_count());
-  p.local[bone] = Affine(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()));
-  return p;
-}
-
-std::vector<Vec3> run(const Deformer& d, const Rig& rig, const Pose& pose) {
-  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
-  d.deform(pose, out);
-  return out;
-}
+using testing::bend;
+using testing::run;
 
 std::vector<ShapeSample> elbow_sample(const Rig& rig) {
   const DualQuaternionSkinning dqs(rig);

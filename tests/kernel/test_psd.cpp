@@ -15,20 +15,13 @@
 #include <ccm/kernel/rbf_interpolator.hpp>
 #include <cmath>
 
+#include "rig_fixtures.hpp"
+
 namespace ccm {
 namespace {
 
-Pose bend(const Rig& rig, double deg) {
-  Pose p = Pose::identity(rig.skeleton.bone_count());
-  p.local[1] = Affine(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()));
-  return p;
-}
-
-std::vector<Vec3> run(const Deformer& d, const Rig& rig, const Pose& pose) {
-  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
-  d.deform(pose, out);
-  return out;
-}
+using testing::bend;
+using testing::run;
 
 ShapeSample dqs_sample(const Rig& rig, double deg) {
   const DualQuaternionSkinning dqs(rig);
