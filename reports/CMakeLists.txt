@@ -7,16 +7,8 @@ target_link_libraries(ccm_reports
           TBB::tbb assimp::assimp)
 
 # The parts the reports call: the validators (metrics, ARAP reference shapes) and the
-# renderers (pictures, contact sheets, image comparison). The CCM_HAVE_* guards in the sources
-# keep the reports buildable on a tree where one of them is being reworked.
-foreach(part validators renderers)
-  if(TARGET ccm_${part})
-    target_link_libraries(ccm_reports PUBLIC ccm_${part})
-    string(TOUPPER ${part} part_upper)
-    target_compile_definitions(ccm_reports PUBLIC CCM_HAVE_${part_upper}=1)
-  endif()
-endforeach()
-target_compile_definitions(ccm_reports PRIVATE CCM_HAVE_CCM_PSD=1)
+# renderers (pictures, contact sheets, image comparison).
+target_link_libraries(ccm_reports PUBLIC ccm_validators ccm_renderers)
 
 # The built-in default scenario is a real file shipped with the suite, and also compiled into
 # the binary so `ccm-suite run --print-default` works from anywhere.

@@ -5,6 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <ccm/kernel/atomic_file.hpp>
 #include <ccm/kernel/mesh_io.hpp>
+#include <ccm/renderers/camera.hpp>
+#include <ccm/renderers/image_io.hpp>
+#include <ccm/renderers/mesh_renderer.hpp>
 #include <ccm/reports/bench_results.hpp>
 #include <ccm/reports/command_line.hpp>
 #include <ccm/reports/machine_info.hpp>
@@ -18,21 +21,13 @@
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/validators/arap_reference.hpp>
+#include <ccm/validators/frame_validator.hpp>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-
-#if CCM_HAVE_VALIDATORS
-#include <ccm/validators/arap_reference.hpp>
-#include <ccm/validators/frame_validator.hpp>
-#endif
-#if CCM_HAVE_RENDERERS
-#include <ccm/renderers/camera.hpp>
-#include <ccm/renderers/image_io.hpp>
-#include <ccm/renderers/mesh_renderer.hpp>
-#endif
 
 namespace ccm::reports {
 namespace {
@@ -253,9 +248,7 @@ struct SingleJob {
   std::size_t frame = 0;
   MethodInstance method;
   std::vector<Vec3> positions;
-#if CCM_HAVE_VALIDATORS
   std::unique_ptr<validators::ArapReference> reference;
-#endif
 };
 
 std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
@@ -300,10 +293,8 @@ std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
     job->frame = frames.size() - 1;
   }
   ReferenceShapeFunction reference;
-#if CCM_HAVE_VALIDATORS
   job->reference = std::make_unique<validators::ArapReference>(job->scene.rig);
   reference = [&job](const Pose& pose) { return job->reference->solve(pose).positions; };
-#endif
   job->method = make_method(args.method, job->scene, job->scenario, reference);
   job->positions.resize(job->scene.rig.bind_mesh.vertex_count());
   job->method.deformer->deform(job->animation->frames[job->frame].pose, job->positions);
@@ -323,7 +314,6 @@ int command_deform(const SingleJobArguments& args, const GlobalOptions& global, 
 }
 
 int command_render(const SingleJobArguments& args, const GlobalOptions& global, std::ostream& out) {
-#if CCM_HAVE_RENDERERS
   const auto job = prepare_single_job(args);
   if (!args.force && fs::exists(args.out))
     throw InputError(fmt::format("{}: already exists; pass --force to replace it", args.out));
@@ -334,27 +324,20 @@ int command_render(const SingleJobArguments& args, const GlobalOptions& global, 
   const render::Camera camera = render::frame_camera(render::parse_view(args.view),
                                                      renderer.bounds(), args.size, args.size, true);
   render::Overlay overlay;
-#if CCM_HAVE_VALIDATORS
   validators::FrameValidator validator(job->scene.rig);
   overlay.highlighted_faces =
       validator.measure(job->animation->frames[job->frame].pose, job->positions)
           .self_intersecting_faces;
-#endif
   render::write_png(renderer.render(camera, options, overlay), args.out);
   if (!global.quiet)
     out << fmt::format("ccm-suite render: {} {} {} frame {} ({} view) written to {}\n",
                        job->scene.name, args.method, job->animation->name, job->frame, args.view,
                        args.out);
   return 0;
-#else
-  (void)args, (void)global, (void)out;
-  throw InputError("ccm-suite render: this build has no renderers");
-#endif
 }
 
 int command_validate(const SingleJobArguments& args, const GlobalOptions& global,
                      std::ostream& out) {
-#if CCM_HAVE_VALIDATORS
   const auto job = prepare_single_job(args);
   const Pose& pose = job->animation->frames[job->frame].pose;
   validators::FrameValidator validator(job->scene.rig);
@@ -391,10 +374,6 @@ int command_validate(const SingleJobArguments& args, const GlobalOptions& global
           it->is_null() ? std::string("n/a") : fmt::format("{:.6g}", it->get<double>()));
   }
   return 0;
-#else
-  (void)args, (void)global, (void)out;
-  throw InputError("ccm-suite validate: this build has no validators");
-#endif
 }
 
 void add_single_job_options(CLI::App& command, SingleJobArguments& args, bool needs_out,

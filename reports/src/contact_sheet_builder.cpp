@@ -1,4 +1,3 @@
-#if CCM_HAVE_RENDERERS
 #include "contact_sheet_builder.hpp"
 
 #include <fmt/format.h>
@@ -60,4 +59,3 @@ render::Image downscale(const render::Image& image, int size) {
 }
 
 }  // namespace ccm::reports::detail
-#endif  // CCM_HAVE_RENDERERS

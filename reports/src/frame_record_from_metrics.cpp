@@ -1,4 +1,3 @@
-#if CCM_HAVE_VALIDATORS
 #include "frame_record_from_metrics.hpp"
 
 namespace ccm::reports::detail {
@@ -30,4 +29,3 @@ void add_frame_metrics(const validators::FrameMetrics& m, FrameRecord& frame) {
 }
 
 }  // namespace ccm::reports::detail
-#endif  // CCM_HAVE_VALIDATORS

@@ -8,27 +8,21 @@
 
 #include <algorithm>
 #include <ccm/kernel/lbs.hpp>
+#include <ccm/renderers/camera.hpp>
+#include <ccm/renderers/image_io.hpp>
+#include <ccm/renderers/mesh_renderer.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/validators/arap_reference.hpp>
+#include <ccm/validators/frame_validator.hpp>
 #include <chrono>
 #include <cmath>
 #include <set>
 #include <tuple>
 
-#if CCM_HAVE_VALIDATORS
-#include <ccm/validators/arap_reference.hpp>
-#include <ccm/validators/frame_validator.hpp>
-
-#include "frame_record_from_metrics.hpp"
-#endif
-#if CCM_HAVE_RENDERERS
-#include <ccm/renderers/camera.hpp>
-#include <ccm/renderers/image_io.hpp>
-#include <ccm/renderers/mesh_renderer.hpp>
-
 #include "contact_sheet_builder.hpp"
-#endif
+#include "frame_record_from_metrics.hpp"
 
 namespace ccm::reports {
 namespace {
@@ -57,10 +51,8 @@ class StageTimer {
 
 struct MethodFrames {
   std::string method;
-  std::vector<std::vector<Vec3>> positions;  // per frame
-#if CCM_HAVE_VALIDATORS
+  std::vector<std::vector<Vec3>> positions;       // per frame
   std::vector<validators::FrameMetrics> metrics;  // per frame
-#endif
   RunRecord record;
 };
 
@@ -131,7 +123,6 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     const SceneSpec& spec = *specs[s];
     const Scene& scene = scenes[s];
     const Rig& rig = scene.rig;
-#if CCM_HAVE_VALIDATORS
     std::unique_ptr<validators::ArapReference> arap;
     std::unique_ptr<validators::FrameValidator> validator;
     {
@@ -148,9 +139,6 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       StageTimer timer(times.reference_s);
       return arap->solve(pose).positions;
     };
-#else
-    const ReferenceShapeFunction reference;
-#endif
 
     // Methods bind once per scene (binding is part of the deform stage).
     std::vector<MethodInstance> instances;
@@ -170,7 +158,6 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       // Reference shapes of every frame (cached inside ArapReference for repeated poses).
       std::vector<std::vector<Vec3>> references(frame_count);
       std::vector<FrameRecord> reference_records(frame_count);
-#if CCM_HAVE_VALIDATORS
       {
         StageTimer timer(times.reference_s);
         tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
@@ -193,10 +180,6 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
             reference_records[f].null_reasons["reference_volume_ratio"] = own.volume_ratio.reason;
         });
       }
-#else
-      for (std::size_t f = 0; f < frame_count; ++f)
-        progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
-#endif
 
       std::vector<MethodFrames> runs(methods.size());
       for (std::size_t m = 0; m < methods.size(); ++m) {
@@ -234,7 +217,6 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         }
         if (non_finite_frames) record.warnings["non_finite_frames"] += non_finite_frames;
 
-#if CCM_HAVE_VALIDATORS
         {
           StageTimer timer(times.validate_s);
           run.metrics.resize(frame_count);
@@ -248,13 +230,11 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
               record.warnings[kind] += count;
           }
         }
-#endif
         for (std::size_t f = 0; f < frame_count; ++f)
           progress.step(
               fmt::format("{}/{} frame {}/{} validate", where, methods[m], f + 1, frame_count));
       }
 
-#if CCM_HAVE_RENDERERS
       if (options.render) {
         // Framed on the reference shapes, not on the methods' output: a change in one method
         // must not move the camera of the others (their pictures would all "regress").
@@ -318,9 +298,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
             MethodFrames& run = runs[m];
             for (std::size_t f = 0; f < frame_count; ++f) {
               render::Overlay overlay;
-#if CCM_HAVE_VALIDATORS
               overlay.highlighted_faces = run.metrics[f].self_intersecting_faces;
-#endif
               render::Image image;
               {
                 StageTimer timer(times.render_s);
@@ -372,7 +350,6 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           }
         }
       }
-#endif
       for (MethodFrames& run : runs) report.runs.push_back(std::move(run.record));
     }
   }

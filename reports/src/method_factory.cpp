@@ -1,19 +1,15 @@
 #include <fmt/format.h>
 
+#include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/lbs.hpp>
+#include <ccm/kernel/psd.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
-
-#if CCM_HAVE_CCM_PSD
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/psd.hpp>
-#endif
 
 namespace ccm::reports {
 namespace {
 
-#if CCM_HAVE_CCM_PSD
 // Sample shapes are the reference shapes at the scene's bend poses: the suite stands in for
 // the artist who would sculpt them.
 std::vector<ShapeSample> reference_samples(const Scene& scene, const std::vector<double>& angles,
@@ -31,7 +27,6 @@ std::vector<ShapeSample> reference_samples(const Scene& scene, const std::vector
   }
   return samples;
 }
-#endif
 
 }  // namespace
 
@@ -44,7 +39,6 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     instance.deformer = std::make_unique<LinearBlendSkinning>(scene.rig);
   } else if (method == "dqs") {
     instance.deformer = std::make_unique<DualQuaternionSkinning>(scene.rig);
-#if CCM_HAVE_CCM_PSD
   } else if (method == "psd") {
     auto psd = std::make_unique<PoseSpaceDeformation>(
         scene.rig, reference_samples(scene, scenario.psd.sample_bends_deg, reference, method));
@@ -60,7 +54,6 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
         reference_samples(scene, {scenario.ccm.sample_bend_deg}, reference, method));
     instance.sample_vertices = ccm->sample_vertices();
     instance.deformer = std::move(ccm);
-#endif
   } else {
     throw InputError(
         fmt::format("scene '{}': method '{}' is not available in this build", scene.name, method));

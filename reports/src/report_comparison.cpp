@@ -2,14 +2,11 @@
 
 #include <algorithm>
 #include <ccm/kernel/errors.hpp>
+#include <ccm/renderers/image_comparison.hpp>
 #include <ccm/reports/report_comparison.hpp>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
-
-#if CCM_HAVE_RENDERERS
-#include <ccm/renderers/image_comparison.hpp>
-#endif
 
 namespace ccm::reports {
 namespace {
@@ -90,13 +87,11 @@ ComparisonResult compare_reports(const Report& baseline,
   for (const RunRecord& run : current.runs)
     if (!baseline_runs.count(run.key())) result.presence.push_back({"run", run.key(), false});
 
-#if CCM_HAVE_RENDERERS
   render::ComparisonThresholds thresholds;
   thresholds.fail = tolerances.images.fail;
   thresholds.fail_percent = tolerances.images.fail_percent;
   thresholds.hard_fail = tolerances.images.hard_fail;
   thresholds.warn = tolerances.images.warn;
-#endif
 
   for (const RunRecord& base_run : baseline.runs) {
     auto found = current_runs.find(base_run.key());
@@ -162,7 +157,6 @@ ComparisonResult compare_reports(const Report& baseline,
           result.presence.push_back({"image", fmt::format("{} {}", frame_name, view), true});
           continue;
         }
-#if CCM_HAVE_RENDERERS
         ++result.images_compared;
         const std::string diff_relative = "compare/diff/" + it->second;
         const render::ImageComparison comparison =
@@ -177,7 +171,6 @@ ComparisonResult compare_reports(const Report& baseline,
             {run.key(), static_cast<int>(f), view, (baseline_folder / base_image).string(),
              it->second, diff_written ? diff_relative : "", comparison.passed, comparison.warned,
              comparison.failing_pixels, comparison.max_error, comparison.summary});
-#endif
       }
     }
   }
