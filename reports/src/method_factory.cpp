@@ -48,6 +48,7 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     CcmParams params;
     params.alpha = scenario.ccm.alpha;
     params.tension = scenario.ccm.tension;
+    params.tangent_rule = *tangent_rule_from_string(scenario.ccm.tangent_rule);
     params.bulge_amplitude = scenario.ccm.bulge_amplitude;
     auto ccm = std::make_unique<ControlClusterMethod>(
         scene.rig, params,

@@ -84,6 +84,21 @@ TEST(Compare, CcmTensionChangeExits1NamingMetricsAndImages) {
   EXPECT_NE(html.find("compare/diff/"), std::string::npos);
 }
 
+// The scenario's tangent_rule reaches the CCM deformer: eq. 1 as printed gives other CCM
+// frames than the default non-uniform rule, and nothing else changes.
+TEST(Compare, CcmTangentRuleChangesOnlyCcm) {
+  const fs::path folder = fresh_folder();
+  const fs::path baseline = run_report(
+      cylinder_scenario(folder, "a.toml", "tangent_rule = \"non_uniform\""), folder / "baseline");
+  const fs::path current = run_report(
+      cylinder_scenario(folder, "b.toml", "tangent_rule = \"paper\""), folder / "current");
+  const auto result = ccm_suite({"compare", baseline.string(), current.string()});
+  EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
+  EXPECT_NE(result.out.find("cylinder/ccm/bend"), std::string::npos) << result.out;
+  for (const char* other : {"cylinder/lbs/", "cylinder/dqs/", "cylinder/psd/"})
+    EXPECT_EQ(result.out.find(other), std::string::npos) << other << "\n" << result.out;
+}
+
 TEST(Compare, TruncatedOrMissingReportExits2) {
   const fs::path folder = fresh_folder();
   const fs::path report = folder / "a";

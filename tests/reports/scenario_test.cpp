@@ -80,6 +80,8 @@ TEST(Scenario, WrongTypeNamesFileLineAndKey) {
 TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
   expect_error(std::string(kScene) + "[ccm]\ntension = 1.5\n", 4, "ccm.tension",
                "must lie in [-1, 1]");
+  expect_error(std::string(kScene) + "[ccm]\ntangent_rule = \"catmull\"\n", 4, "ccm.tangent_rule",
+               "must be \"non_uniform\" or \"paper\"");
   expect_error(
       std::string(kScene) + "bend = { first_deg = 0.0, last_deg = 90.0, step_deg = 0.0 }\n", 3,
       "scene[0].bend.step_deg", "must be > 0");

@@ -44,6 +44,7 @@ struct SceneSpec {
 struct CcmSettings {
   double alpha = 1.0;
   double tension = -0.5;
+  std::string tangent_rule = "non_uniform";  // or "paper": eq. 1 as printed (see ccm.hpp)
   double bulge_amplitude = 0.15;
   double sample_bend_deg = 90.0;
 };
