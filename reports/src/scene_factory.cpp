@@ -2,14 +2,10 @@
 
 #include <ccm/kernel/arm_scene.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/reports/scene_factory.hpp>
-#include <stdexcept>
-
-#if __has_include(<ccm/kernel/rig_import.hpp>)
 #include <ccm/kernel/joint_bend_sweep.hpp>
 #include <ccm/kernel/rig_import.hpp>
-#define CCM_REPORTS_HAVE_RIG_IMPORT 1
-#endif
+#include <ccm/reports/scene_factory.hpp>
+#include <stdexcept>
 
 namespace ccm::reports {
 
@@ -41,7 +37,6 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
         break;
       }
       case SceneKind::kRig: {
-#ifdef CCM_REPORTS_HAVE_RIG_IMPORT
         RigImportOptions options;
         options.mesh_name = spec.rig_mesh;
         options.scale = spec.rig_scale;
@@ -55,10 +50,6 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
         if (spec.rig_animation == "bend" && !scene.find_animation("bend"))
           scene.animations.push_back(joint_bend_sweep(scene.rig, options.sweep));
         break;
-#else
-        throw InputError(
-            fmt::format("{}: rig import is not built into this ccm-suite", spec.rig_path.string()));
-#endif
       }
     }
     scene.name = spec.name;
@@ -72,20 +63,12 @@ Pose bend_pose(const Scene& scene, double angle_deg) {
   const Rig& rig = scene.rig;
   if (rig.joints.empty())
     throw InputError(fmt::format("scene '{}': no joint to bend for a sample pose", scene.name));
-#ifdef CCM_REPORTS_HAVE_RIG_IMPORT
   GeneratedBendSweep sweep;
   sweep.joints = {rig.joints.front().name};
   sweep.first_deg = angle_deg;
   sweep.last_deg = angle_deg;
   sweep.step_deg = 1.0;
   return joint_bend_sweep(rig, sweep).frames.front().pose;
-#else
-  // The generated scenes bend the first joint's child bone about +z.
-  return rotation_sweep("sample", rig.skeleton, rig.joints.front().child_bone, Vec3::UnitZ(),
-                        {angle_deg})
-      .frames.front()
-      .pose;
-#endif
 }
 
 }  // namespace ccm::reports
