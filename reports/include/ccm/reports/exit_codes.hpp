@@ -1,0 +1,24 @@
+#pragma once
+// The exit codes of ccm-suite, one per kind of outcome, so that a nightly job can tell a
+// regression from a bad baseline from a crash-free internal failure without parsing text.
+#include <exception>
+
+namespace ccm::reports {
+
+enum ExitCode : int {
+  kExitSuccess = 0,
+  kExitRegression = 1,     // compare found a regression against the baseline
+  kExitUsage = 2,          // bad command line (unknown option, missing argument, bad value)
+  kExitBadInput = 3,       // a mesh, rig, weight or skeleton input is missing or malformed
+  kExitBadScenario = 4,    // a scenario file is malformed, has a wrong type or an absurd value
+  kExitBadReport = 5,      // a report folder / baseline is missing, malformed or of another schema
+  kExitFramesFailed = 6,   // the run completed, but some frames failed (marked in the report)
+  kExitInternal = 7,       // an unexpected internal error: a bug, reported with its message
+  kExitInterrupted = 128,  // plus the signal number (130 for SIGINT, 143 for SIGTERM)
+};
+
+// The exit code for an exception escaping a command: the most specific InputError subclass
+// decides, anything else is internal.
+int exit_code_for(const std::exception& error);
+
+}  // namespace ccm::reports
