@@ -21,6 +21,12 @@ foreach(area validators renderers reports)
   endif()
 endforeach()
 
+# The interrupt test signals the real program, not the in-process command line.
+if(TARGET ccm-reports-tests)
+  target_compile_definitions(ccm-reports-tests PRIVATE CCM_SUITE_BINARY="$<TARGET_FILE:ccm-suite>")
+  add_dependencies(ccm-reports-tests ccm-suite)
+endif()
+
 # The layering rule of DESIGN.md: kernel/ never includes CGAL, Embree or OpenImageIO.
 add_test(NAME kernel_has_no_forbidden_includes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/kernel

@@ -10,6 +10,8 @@
 #include <ccm/renderers/mesh_renderer.hpp>
 #include <ccm/reports/bench_results.hpp>
 #include <ccm/reports/command_line.hpp>
+#include <ccm/reports/exit_codes.hpp>
+#include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/machine_info.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
@@ -97,12 +99,25 @@ json timing_json(const StageTimes& t) {
           {"render", t.render_s}, {"write", t.write_s},         {"total", t.total_s}};
 }
 
+// The message and exit code (128 + signal) of a run stopped by SIGINT/SIGTERM; its staging
+// folder is removed, so no report of it exists anywhere.
+int interrupted_run(int signal_number, ReportFolder& folder, Progress& progress,
+                    std::ostream& err) {
+  progress.finish();
+  folder.discard();
+  err << fmt::format("ccm-suite run: {}; the partial output was removed and {} was not touched\n",
+                     Interrupted(signal_number).what(), folder.target().string());
+  return kExitInterrupted + signal_number;
+}
+
 int command_run(const RunArguments& args, const GlobalOptions& global, std::ostream& out,
-                std::ostream& err, bool err_is_terminal) {
+                std::ostream& err, bool err_is_terminal, const CommandLineHooks& hooks) {
   if (args.print_default) {
     out << default_scenario_text();
     return 0;
   }
+  // From here on SIGINT/SIGTERM only set a flag; the run checks it between frames and stages.
+  const InterruptHandlers interrupt_handlers;
   const auto start = std::chrono::steady_clock::now();
   const Scenario scenario = scenario_for(args.scenario_file, args.rig_file);
   std::vector<BenchPoint> bench;
@@ -122,6 +137,7 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     options.methods = args.methods;
     options.scenes = args.scenes;
     options.render = !args.no_images;
+    options.before_frame_stage = hooks.before_frame_stage;
     Report run = run_matrix(scenario, options, progress);
     run.suite_version = report.suite_version;
     run.git_revision = report.git_revision;
@@ -134,15 +150,24 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     if (args.no_images && report.bench.empty()) {
       // Plots are still wanted without images; they need gnuplot either way.
     }
+    throw_if_interrupted();
     write_report_plots(report, folder.staging());
+    throw_if_interrupted();
     const double plots_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
     report.times.write_s += plots_s;
     report.times.total_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_report_files(report, folder.staging());
+    // The last check: once committed, the new report is complete and in place.
+    throw_if_interrupted();
     folder.commit();
+  } catch (const Interrupted& interrupted) {
+    return interrupted_run(interrupted.signal, folder, progress, err);
   } catch (const std::exception& error) {
+    // A signal also reaches child processes (gnuplot): what failed then is the interrupt.
+    if (const int signal_number = pending_interrupt())
+      return interrupted_run(signal_number, folder, progress, err);
     progress.finish();
     report.status = "failed";
     report.error = error.what();
@@ -164,24 +189,30 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
   std::size_t failed_checks = 0, frames = 0;
   for (const CheckRecord& check : report.checks) failed_checks += !check.passed;
   for (const RunRecord& run : report.runs) frames += run.frames.size();
+  const std::size_t failed_frames = report.failed_frame_count();
+  // Failed frames go to stderr whatever the output mode: they decide the exit code.
+  for (const RunRecord& run : report.runs)
+    for (const FrameRecord& frame : run.frames)
+      if (frame.failed())
+        err << fmt::format(
+            "ccm-suite run: FAILED frame {} frame {} ({:g} deg) at the {} stage: {}\n", run.key(),
+            frame.index, frame.angle_deg, frame.failed_stage, frame.error);
   if (global.json_output) {
-    out << json{{"status", "complete"},
-                {"report", folder.target().string()},
-                {"runs", report.runs.size()},
-                {"frames", frames},
-                {"checks", report.checks.size()},
-                {"checks_failed", failed_checks},
-                {"timing_s", timing_json(report.times)}}
+    out << json{{"status", "complete"},           {"report", folder.target().string()},
+                {"runs", report.runs.size()},     {"frames", frames},
+                {"frames_failed", failed_frames}, {"checks", report.checks.size()},
+                {"checks_failed", failed_checks}, {"timing_s", timing_json(report.times)}}
                .dump(1)
         << "\n";
   } else if (!global.quiet) {
     out << fmt::format(
-        "ccm-suite run: report written to {} ({} runs, {} frames, {} of {} checks "
+        "ccm-suite run: report written to {} ({} runs, {} frames, {} failed; {} of {} checks "
         "failed)\n",
-        folder.target().string(), report.runs.size(), frames, failed_checks, report.checks.size());
+        folder.target().string(), report.runs.size(), frames, failed_frames, failed_checks,
+        report.checks.size());
     out << "ccm-suite run: " << timing_text(report.times) << "\n";
   }
-  return 0;
+  return failed_frames ? kExitFramesFailed : kExitSuccess;
 }
 
 int command_compare(const std::string& baseline_dir, const std::string& current_dir,
@@ -219,6 +250,12 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
   } else if (!global.quiet) {
     for (const PresenceChange& p : result.presence)
       out << fmt::format("{} {}: {}\n", p.missing ? "MISSING" : "new", p.what, p.item);
+    for (const FailedFrameChange& f : result.failed_frames)
+      out << fmt::format("{} {} frame {} ({:g} deg) at the {} stage: {}\n",
+                         f.regression()        ? "REGRESSION failed frame"
+                         : f.failed_in_current ? "still failing (failed in the baseline too):"
+                                               : "recovered (failed in the baseline):",
+                         f.run, f.frame, f.angle_deg, f.stage, f.error);
     for (const MetricChange& m : result.metric_changes) {
       auto text = [](const std::optional<double>& v) {
         return v ? fmt::format("{:.6g}", *v) : std::string("null");
@@ -397,6 +434,11 @@ void add_single_job_options(CLI::App& command, SingleJobArguments& args, bool ne
 
 int run_command_line(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                      bool err_is_terminal) {
+  return run_command_line(args, out, err, err_is_terminal, CommandLineHooks{});
+}
+
+int run_command_line(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                     bool err_is_terminal, const CommandLineHooks& hooks) {
   CLI::App app{
       "ccm-suite: validation and benchmarking of the Control Cluster Method and the "
       "skinning methods it is compared with (LBS, DQS, PSD)",
@@ -484,7 +526,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
         tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(global.threads));
   const std::string command = app.get_subcommands().front()->get_name();
   try {
-    if (command == "run") return command_run(run_args, global, out, err, err_is_terminal);
+    if (command == "run") return command_run(run_args, global, out, err, err_is_terminal, hooks);
     if (command == "compare")
       return command_compare(baseline_dir, current_dir, tolerances_file, global, out);
     if (command == "baseline") {

@@ -21,6 +21,7 @@ void ContactSheetBuilder::add(std::size_t row, std::size_t column, const render:
   render::SheetCell& cell = sheet_.rows.at(row).at(column);
   cell.image = downscale(frame, thumbnail_size_);
   cell.label = contact_sheet_caption(record);
+  ++cells_;
 }
 
 void ContactSheetBuilder::write(const std::filesystem::path& path) const {

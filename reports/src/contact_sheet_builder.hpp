@@ -17,10 +17,13 @@ class ContactSheetBuilder {
   void add(std::size_t row, std::size_t column, const render::Image& frame,
            const FrameRecord& record);
   void write(const std::filesystem::path& path) const;
+  // No cell holds a picture yet (every frame failed): there is no sheet to write.
+  bool empty() const { return cells_ == 0; }
 
  private:
   render::ContactSheet sheet_;
   int thumbnail_size_;
+  std::size_t cells_ = 0;
 };
 
 // The caption of a cell: the key metrics of the frame.

@@ -55,6 +55,10 @@ th { background: #f0f0f0; } td.l, th.l { text-align: left; }
 #viewer img { max-width: 92vw; max-height: 86vh; background: white; }
 #viewer p { color: white; }
 .diffs img { width: 200px; border: 1px solid #ddd; }
+.failed-frames td, .failed-frame { color: #b00020; }
+.failed-frame { display: inline-block; vertical-align: top; width: 160px; min-height: 72px;
+                margin: 1px; padding: 2px; border: 2px solid #b00020; background: #fde8ea;
+                font-size: 0.75em; overflow-wrap: anywhere; }
 )css";
 
 // Click on a frame thumbnail: show it large; click anywhere to close. No external script.
@@ -87,6 +91,7 @@ struct Summary {
   double total_ms = 0.0;
   std::size_t frames = 0;
   std::optional<std::size_t> sample_vertices;
+  std::size_t failed_frames = 0;
 };
 
 void summary_section(std::string& html, const Report& report) {
@@ -101,6 +106,7 @@ void summary_section(std::string& html, const Report& report) {
     s.sample_vertices = run.sample_vertices;
     for (const FrameRecord& frame : run.frames) {
       ++s.frames;
+      s.failed_frames += frame.failed();
       s.total_ms += frame.frame_ms;
       auto get = [&](const char* name) -> std::optional<double> {
         auto it = frame.metrics.find(name);
@@ -136,13 +142,17 @@ void summary_section(std::string& html, const Report& report) {
       const auto [failed, total] = verdicts[{scene, method}];
       html += fmt::format(
           "<td><span class=\"{}\">{}</span><br>worst volume ratio {}<br>self-intersecting "
-          "frames {}<br>worst rms to reference {}<br>{:.3f} ms / frame<br>sample vertices {}</td>",
+          "frames {}<br>worst rms to reference {}<br>{:.3f} ms / frame<br>sample vertices "
+          "{}{}</td>",
           failed ? "fail" : "pass",
           failed ? fmt::format("FAIL ({} of {} checks)", failed, total)
                  : fmt::format("PASS ({} checks)", total),
           number(s.worst_volume_ratio), s.si_frames, number(s.worst_rms),
           s.frames ? s.total_ms / static_cast<double>(s.frames) : 0.0,
-          s.sample_vertices ? std::to_string(*s.sample_vertices) : std::string("-"));
+          s.sample_vertices ? std::to_string(*s.sample_vertices) : std::string("-"),
+          s.failed_frames ? fmt::format("<br><span class=\"fail\">{} of {} frames FAILED</span>",
+                                        s.failed_frames, s.frames)
+                          : std::string());
     }
     html += "</tr>\n";
   }
@@ -156,6 +166,30 @@ void summary_section(std::string& html, const Report& report) {
         escape(check.scene), escape(check.method), escape(check.check),
         check.skipped ? "skip" : (check.passed ? "pass" : "fail"),
         check.skipped ? "skipped" : (check.passed ? "pass" : "FAIL"), escape(check.message));
+  html += "</table>\n";
+}
+
+// Failed frames first, in red: their metrics are null and they have no picture, so every
+// other section would only show a gap.
+void failed_frames_section(std::string& html, const Report& report) {
+  const std::size_t failed = report.failed_frame_count();
+  if (failed == 0) return;
+  std::size_t frames = 0;
+  for (const RunRecord& run : report.runs) frames += run.frames.size();
+  html += fmt::format(
+      "<h2 id=\"failed-frames\" class=\"fail\">{} of {} frames FAILED</h2>\n<p>A stage of these "
+      "frames threw; their metrics are null and they have no picture. Every other frame was "
+      "measured.</p>\n<table class=\"failed-frames\"><tr><th class=\"l\">run</th><th>frame</th>"
+      "<th>angle</th><th class=\"l\">stage</th><th class=\"l\">reason</th></tr>\n",
+      failed, frames);
+  for (const RunRecord& run : report.runs)
+    for (const FrameRecord& frame : run.frames)
+      if (frame.failed())
+        html += fmt::format(
+            "<tr><td class=\"l\">{}</td><td>{}</td><td>{:g}</td><td class=\"l\">{}</td>"
+            "<td class=\"l\">{}</td></tr>\n",
+            escape(run.key()), frame.index, frame.angle_deg, escape(frame.failed_stage),
+            escape(frame.error));
   html += "</table>\n";
 }
 
@@ -177,6 +211,21 @@ void comparison_section(std::string& html, const ComparisonResult& c) {
           "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td></tr>\n",
           escape(p.what), escape(p.item), p.missing ? "regression" : "",
           p.missing ? "missing (regression)" : "new");
+    html += "</table>\n";
+  }
+  if (!c.failed_frames.empty()) {
+    html +=
+        "<table><tr><th class=\"l\">failed frame</th><th>angle</th><th class=\"l\">stage</th>"
+        "<th class=\"l\">reason</th><th class=\"l\">verdict</th></tr>\n";
+    for (const FailedFrameChange& f : c.failed_frames)
+      html += fmt::format(
+          "<tr><td class=\"l\">{} frame {}</td><td>{:g}</td><td class=\"l\">{}</td>"
+          "<td class=\"l\">{}</td><td class=\"l {}\">{}</td></tr>\n",
+          escape(f.run), f.frame, f.angle_deg, escape(f.stage), escape(f.error),
+          f.regression() ? "regression" : (f.failed_in_current ? "fail" : "improvement"),
+          f.regression() ? "failed (REGRESSION)"
+                         : (f.failed_in_current ? "still failing (failed in the baseline too)"
+                                                : "recovered (failed in the baseline)"));
     html += "</table>\n";
   }
   if (!c.metric_changes.empty()) {
@@ -241,9 +290,11 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
       "<p><a href=\"#summary\">summary</a> | <a href=\"#plots\">plots</a> | <a "
       "href=\"#sheets\">contact sheets</a> | <a href=\"#frames\">frames</a>";
   if (comparison) html += " | <a href=\"#comparison\">comparison</a>";
+  if (report.failed_frame_count()) html += " | <a href=\"#failed-frames\">failed frames</a>";
   if (!report.bench.empty()) html += " | <a href=\"#bench\">benchmarks</a>";
   html += " | <a href=\"report.json\">report.json</a> | <a href=\"junit.xml\">junit.xml</a></p>\n";
 
+  failed_frames_section(html, report);
   if (comparison) comparison_section(html, *comparison);
   summary_section(html, report);
 
@@ -267,7 +318,11 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
   for (const RunRecord& run : report.runs) {
     html += fmt::format("<h3>{} / {} / {}</h3>\n<p>", escape(run.scene), escape(run.method),
                         escape(run.animation));
-    for (const FrameRecord& frame : run.frames)
+    for (const FrameRecord& frame : run.frames) {
+      if (frame.failed())
+        html += fmt::format(
+            "<span class=\"failed-frame\" title=\"{0}\">{1:g} deg FAILED ({2}): {0}</span>",
+            escape(frame.error), frame.angle_deg, escape(frame.failed_stage));
       for (const auto& [view, path] : frame.images) {
         auto metric = [&](const char* name) {
           auto it = frame.metrics.find(name);
@@ -282,6 +337,7 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
             "alt=\"{1}\"></a>",
             url(path), escape(title));
       }
+    }
     html += "</p>\n";
   }
   html += "</div>\n";

@@ -48,8 +48,11 @@ std::string render_junit_xml(const Report& report) {
       if (check->skipped) {
         xml += fmt::format("><skipped message=\"{}\"/></testcase>\n", xml_escape(check->message));
       } else if (!check->passed) {
-        xml += fmt::format("><failure message=\"{}\" type=\"threshold\">{}</failure></testcase>\n",
-                           xml_escape(check->message), xml_escape(check->message));
+        // A failed frame is not a threshold missed: CI tools show the type.
+        xml += fmt::format("><failure message=\"{}\" type=\"{}\">{}</failure></testcase>\n",
+                           xml_escape(check->message),
+                           check->check == "frames" ? "frame_failed" : "threshold",
+                           xml_escape(check->message));
       } else {
         xml += fmt::format("><system-out>{}</system-out></testcase>\n", xml_escape(check->message));
       }

@@ -2,7 +2,8 @@
 // distances and the PSD/CCM samples use them), then per method deform every frame, measure
 // every frame (in parallel across frames: each frame writes only its own slot, so results
 // do not depend on the thread count), then render with one camera shared by every method
-// and frame of the animation, so pictures differ only where the meshes differ.
+// and frame of the animation, so pictures differ only where the meshes differ. A frame whose
+// stage throws is recorded as failed and skipped by its later stages; the matrix goes on.
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
@@ -11,6 +12,7 @@
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
+#include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
@@ -84,6 +86,59 @@ std::vector<std::string> animation_names(const SceneSpec& spec, const Scene& sce
   return {spec.rig_animation};
 }
 
+// Checked at the start of every stage of every frame: a pending SIGINT/SIGTERM ends the run
+// (Interrupted propagates out of the parallel loops), then the test seam may inject a fault.
+void enter_stage(const RunOptions& options, const FrameStageEvent& event) {
+  throw_if_interrupted();
+  if (options.before_frame_stage) options.before_frame_stage(event);
+}
+
+// Runs `body` as `stage` of `frame`, unless the frame failed already. Anything it throws
+// except an interrupt fails the frame with the exception's message. Returns whether the
+// stage completed. Each frame has its own record, so the parallel stages may call it.
+template <class Body>
+bool guard_stage(FrameRecord& frame, FrameStage stage, Body&& body) {
+  if (frame.failed()) return false;
+  try {
+    body();
+    return true;
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception& error) {
+    frame.error = error.what();
+  } catch (...) {
+    frame.error = "an exception that is not a std::exception";
+  }
+  frame.failed_stage = to_string(stage);
+  if (frame.error.empty()) frame.error = "an exception without a message";
+  return false;
+}
+
+// A failed frame's metrics are all null, with the failure as their reason (no number from a
+// stage that did not finish), under every name the run's other frames and the validators
+// define, so that tables, checks and compare all see the gap. It keeps no images.
+void null_failed_frames(RunRecord& record) {
+  FrameRecord standard;
+  detail::add_frame_metrics(validators::FrameMetrics{}, standard);
+  std::set<std::string> names = {"non_finite_vertices", "reference_volume_ratio"};
+  for (const auto& [name, value] : standard.metrics) names.insert(name);
+  for (const FrameRecord& frame : record.frames)
+    if (!frame.failed())
+      for (const auto& [name, value] : frame.metrics) names.insert(name);
+  for (FrameRecord& frame : record.frames) {
+    if (!frame.failed()) continue;
+    frame.metrics.clear();
+    frame.null_reasons.clear();
+    frame.images.clear();
+    const std::string reason =
+        fmt::format("the frame failed at the {} stage: {}", frame.failed_stage, frame.error);
+    for (const std::string& name : names) {
+      frame.metrics[name] = std::nullopt;
+      frame.null_reasons[name] = reason;
+    }
+  }
+}
+
 std::string image_path(const std::string& scene, const std::string& animation,
                        const std::string& method, const std::string& view, int frame) {
   return fmt::format("images/{}/{}/{}/{}_{:03d}.png", scene, animation, method, view, frame);
@@ -125,6 +180,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     const Rig& rig = scene.rig;
     std::unique_ptr<validators::ArapReference> arap;
     std::unique_ptr<validators::FrameValidator> validator;
+    throw_if_interrupted();
     {
       StageTimer timer(times.reference_s);
       arap = std::make_unique<validators::ArapReference>(rig);
@@ -143,6 +199,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     // Methods bind once per scene (binding is part of the deform stage).
     std::vector<MethodInstance> instances;
     for (const std::string& method : methods) {
+      throw_if_interrupted();
       // Binding solves the sample shapes; that time belongs to the reference stage only.
       const double reference_before = times.reference_s;
       const Clock::time_point start = Clock::now();
@@ -161,23 +218,31 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       {
         StageTimer timer(times.reference_s);
         tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
-          // A fresh solver per frame: a reused CGAL deformation object carries state from
-          // its previous solve (differences of 1e-13 at the 180 degree twist), which would
-          // make the shapes depend on how frames were spread over threads.
-          const validators::ArapReference solver(rig);
-          references[f] = solver.solve(animation.frames[f].pose).positions;
+          guard_stage(reference_records[f], FrameStage::kReference, [&] {
+            enter_stage(options, {scene.name, animation_name, "", f, FrameStage::kReference});
+            // A fresh solver per frame: a reused CGAL deformation object carries state from
+            // its previous solve (differences of 1e-13 at the 180 degree twist), which would
+            // make the shapes depend on how frames were spread over threads.
+            const validators::ArapReference solver(rig);
+            references[f] = solver.solve(animation.frames[f].pose).positions;
+          });
           progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
         });
       }
       {
         // The reference's own volume ratio is reported beside the methods'.
         StageTimer timer(times.validate_s);
+        // Measuring the reference belongs to its stage: a frame whose reference cannot be
+        // measured fails for every method, as one whose reference cannot be solved.
         tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
-          const validators::FrameMetrics own =
-              validator->measure(animation.frames[f].pose, references[f]);
-          reference_records[f].metrics["reference_volume_ratio"] = own.volume_ratio.value;
-          if (!own.volume_ratio.reason.empty())
-            reference_records[f].null_reasons["reference_volume_ratio"] = own.volume_ratio.reason;
+          FrameRecord& record = reference_records[f];
+          guard_stage(record, FrameStage::kReference, [&] {
+            const validators::FrameMetrics own =
+                validator->measure(animation.frames[f].pose, references[f]);
+            record.metrics["reference_volume_ratio"] = own.volume_ratio.value;
+            if (!own.volume_ratio.reason.empty())
+              record.null_reasons["reference_volume_ratio"] = own.volume_ratio.reason;
+          });
         });
       }
 
@@ -203,15 +268,18 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           frame.index = static_cast<int>(f);
           frame.angle_deg = animation.frames[f].angle_deg;
           frame.time_s = animation.frames[f].time_s;
-          const Clock::time_point start = Clock::now();
-          instances[m].deformer->deform(animation.frames[f].pose, run.positions[f]);
-          const double elapsed = seconds_since(start);
-          frame.frame_ms = 1000.0 * elapsed;
-          times.deform_s += elapsed;
-          bool finite = true;
-          for (const Vec3& p : run.positions[f]) finite = finite && p.allFinite();
-          frame.metrics["non_finite_vertices"] = finite ? 0.0 : 1.0;
-          if (!finite) ++non_finite_frames;
+          guard_stage(frame, FrameStage::kDeform, [&] {
+            enter_stage(options, {scene.name, animation_name, methods[m], f, FrameStage::kDeform});
+            const Clock::time_point start = Clock::now();
+            instances[m].deformer->deform(animation.frames[f].pose, run.positions[f]);
+            const double elapsed = seconds_since(start);
+            frame.frame_ms = 1000.0 * elapsed;
+            times.deform_s += elapsed;
+            bool finite = true;
+            for (const Vec3& p : run.positions[f]) finite = finite && p.allFinite();
+            frame.metrics["non_finite_vertices"] = finite ? 0.0 : 1.0;
+            if (!finite) ++non_finite_frames;
+          });
           progress.step(
               fmt::format("{}/{} frame {}/{} deform", where, methods[m], f + 1, frame_count));
         }
@@ -221,10 +289,15 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           StageTimer timer(times.validate_s);
           run.metrics.resize(frame_count);
           tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
-            run.metrics[f] =
-                validator->measure(animation.frames[f].pose, run.positions[f], references[f]);
+            guard_stage(record.frames[f], FrameStage::kValidate, [&] {
+              enter_stage(options,
+                          {scene.name, animation_name, methods[m], f, FrameStage::kValidate});
+              run.metrics[f] =
+                  validator->measure(animation.frames[f].pose, run.positions[f], references[f]);
+            });
           });
           for (std::size_t f = 0; f < frame_count; ++f) {
+            if (record.frames[f].failed()) continue;
             detail::add_frame_metrics(run.metrics[f], record.frames[f]);
             for (const auto& [kind, count] : run.metrics[f].warnings.counts())
               record.warnings[kind] += count;
@@ -297,30 +370,37 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           for (std::size_t m = 0; m < runs.size(); ++m) {
             MethodFrames& run = runs[m];
             for (std::size_t f = 0; f < frame_count; ++f) {
-              render::Overlay overlay;
-              overlay.highlighted_faces = run.metrics[f].self_intersecting_faces;
-              render::Image image;
-              {
+              FrameRecord& record = run.record.frames[f];
+              // A failed frame leaves its contact sheet cells blank.
+              guard_stage(record, FrameStage::kRender, [&] {
+                enter_stage(options,
+                            {scene.name, animation_name, run.method, f, FrameStage::kRender});
+                render::Overlay overlay;
+                overlay.highlighted_faces = run.metrics[f].self_intersecting_faces;
+                render::Image image;
+                {
+                  StageTimer timer(times.render_s);
+                  renderer.update(run.positions[f]);
+                  image = renderer.render(camera, render_options, overlay);
+                }
+                const std::string relative = image_path(scene.name, animation_name, run.method,
+                                                        view_name, static_cast<int>(f));
+                {
+                  StageTimer timer(times.write_s);
+                  render::write_png(image, options.folder / relative);
+                }
                 StageTimer timer(times.render_s);
-                renderer.update(run.positions[f]);
-                image = renderer.render(camera, render_options, overlay);
-                sheet.add(m, f, image, run.record.frames[f]);
+                record.images[view_name] = relative;
+                sheet.add(m, f, image, record);
                 const auto column = std::find(figure_frames.begin(), figure_frames.end(), f);
                 if (paper_figures && column != figure_frames.end()) {
                   const auto c = static_cast<std::size_t>(column - figure_frames.begin());
                   if (const int r = figure_row(fig2_rows, run.method); r >= 0)
-                    fig2.add(static_cast<std::size_t>(r), c, image, run.record.frames[f]);
+                    fig2.add(static_cast<std::size_t>(r), c, image, record);
                   if (const int r = figure_row(fig3_rows, run.method); r >= 0)
-                    fig3.add(static_cast<std::size_t>(r), c, image, run.record.frames[f]);
+                    fig3.add(static_cast<std::size_t>(r), c, image, record);
                 }
-              }
-              const std::string relative = image_path(scene.name, animation_name, run.method,
-                                                      view_name, static_cast<int>(f));
-              {
-                StageTimer timer(times.write_s);
-                render::write_png(image, options.folder / relative);
-              }
-              run.record.frames[f].images[view_name] = relative;
+              });
               if (view_name == scenario.images.views.front())
                 progress.step(
                     fmt::format("{}/{} frame {}/{} render", where, run.method, f + 1, frame_count));
@@ -328,16 +408,18 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           }
           const std::string sheet_path = fmt::format("images/{}/{}/contact_sheet_{}.png",
                                                      scene.name, animation_name, view_name);
-          {
+          throw_if_interrupted();
+          // A sheet whose every frame failed has nothing to show (and none is listed).
+          if (!sheet.empty()) {
             StageTimer timer(times.render_s);
             sheet.write(options.folder / sheet_path);
+            report.contact_sheets.push_back({scene.name, animation_name, view_name, sheet_path});
           }
-          report.contact_sheets.push_back({scene.name, animation_name, view_name, sheet_path});
           if (paper_figures && !figure_frames.empty()) {
             for (const auto& [builder, rows, name] :
                  {std::tuple{&fig2, &fig2_rows, "paper_fig2"},
                   std::tuple{&fig3, &fig3_rows, "paper_fig3"}}) {
-              if (rows->empty()) continue;
+              if (rows->empty() || builder->empty()) continue;
               const std::string path = fmt::format("images/{}/{}/{}_{}.png", scene.name,
                                                    animation_name, name, view_name);
               {
@@ -350,7 +432,10 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           }
         }
       }
-      for (MethodFrames& run : runs) report.runs.push_back(std::move(run.record));
+      for (MethodFrames& run : runs) {
+        null_failed_frames(run.record);
+        report.runs.push_back(std::move(run.record));
+      }
     }
   }
   progress.finish();

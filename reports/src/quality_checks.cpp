@@ -30,9 +30,14 @@ std::vector<CheckRecord> evaluate_checks(const Report& report, const CheckSettin
   std::vector<CheckRecord> checks;
   for (const auto& key : order) {
     Worst finite, volume, si, rms;
+    std::size_t frame_count = 0;
+    std::vector<std::string> failures;  // "bend @ 60 deg (validate: message)"
     for (const RunRecord* run : groups[key]) {
       for (const FrameRecord& frame : run->frames) {
         const std::string where = fmt::format("{} @ {:g} deg", run->animation, frame.angle_deg);
+        ++frame_count;
+        if (frame.failed())
+          failures.push_back(fmt::format("{} ({}: {})", where, frame.failed_stage, frame.error));
         auto visit = [&](const std::string& name, Worst& worst, auto&& score) {
           ++worst.frames;
           auto it = frame.metrics.find(name);
@@ -68,6 +73,13 @@ std::vector<CheckRecord> evaluate_checks(const Report& report, const CheckSettin
       }
       checks.push_back(record);
     };
+    std::string failed_list;
+    for (const std::string& failure : failures)
+      failed_list += (failed_list.empty() ? "" : "; ") + failure;
+    checks.push_back({key.first, key.second, "frames", failures.empty(), false,
+                      failures.empty() ? fmt::format("all {} frames completed", frame_count)
+                                       : fmt::format("{} of {} frames failed: {}", failures.size(),
+                                                     frame_count, failed_list)});
     add("finite", finite, finite.value == 0.0,
         finite.value == 0.0 ? "every vertex of every frame is finite"
                             : fmt::format("non-finite vertices at {}", finite.where));

@@ -50,6 +50,7 @@ std::size_t ComparisonResult::regression_count() const {
   for (const MetricChange& change : metric_changes) count += change.verdict == Verdict::kRegression;
   for (const ImageChange& image : images) count += !image.passed;
   for (const PresenceChange& change : presence) count += change.missing;
+  for (const FailedFrameChange& change : failed_frames) count += change.regression();
   return count;
 }
 
@@ -84,8 +85,16 @@ ComparisonResult compare_reports(const Report& baseline,
   for (const RunRecord& run : current.runs) current_runs[run.key()] = &run;
   std::map<std::string, const RunRecord*> baseline_runs;
   for (const RunRecord& run : baseline.runs) baseline_runs[run.key()] = &run;
+  const auto failed_only_now = [&](const RunRecord& run, const FrameRecord& frame) {
+    if (frame.failed())
+      result.failed_frames.push_back(
+          {run.key(), frame.index, frame.angle_deg, frame.failed_stage, frame.error, false, true});
+  };
   for (const RunRecord& run : current.runs)
-    if (!baseline_runs.count(run.key())) result.presence.push_back({"run", run.key(), false});
+    if (!baseline_runs.count(run.key())) {
+      result.presence.push_back({"run", run.key(), false});
+      for (const FrameRecord& frame : run.frames) failed_only_now(run, frame);
+    }
 
   render::ComparisonThresholds thresholds;
   thresholds.fail = tolerances.images.fail;
@@ -103,8 +112,10 @@ ComparisonResult compare_reports(const Report& baseline,
     const std::size_t frames = std::min(base_run.frames.size(), run.frames.size());
     for (std::size_t f = frames; f < base_run.frames.size(); ++f)
       result.presence.push_back({"frame", fmt::format("{} frame {}", run.key(), f), true});
-    for (std::size_t f = frames; f < run.frames.size(); ++f)
+    for (std::size_t f = frames; f < run.frames.size(); ++f) {
       result.presence.push_back({"frame", fmt::format("{} frame {}", run.key(), f), false});
+      failed_only_now(run, run.frames[f]);
+    }
     for (std::size_t f = 0; f < frames; ++f) {
       const FrameRecord& before = base_run.frames[f];
       const FrameRecord& after = run.frames[f];
@@ -114,6 +125,14 @@ ComparisonResult compare_reports(const Report& baseline,
         result.presence.push_back(
             {"frame", fmt::format("{} ({:g} deg in the baseline)", frame_name, before.angle_deg),
              true});
+        continue;
+      }
+      if (before.failed() || after.failed()) {
+        // Null metrics and absent images against numbers would only repeat the failure.
+        const FrameRecord& failure = after.failed() ? after : before;
+        result.failed_frames.push_back({run.key(), static_cast<int>(f), after.angle_deg,
+                                        failure.failed_stage, failure.error, before.failed(),
+                                        after.failed()});
         continue;
       }
       for (const auto& [metric, base_value] : before.metrics) {
@@ -206,6 +225,16 @@ std::string comparison_to_json_text(const ComparisonResult& result) {
   for (const PresenceChange& p : result.presence)
     presence.push_back(
         {{"what", p.what}, {"item", p.item}, {"status", p.missing ? "missing" : "new"}});
+  json failed_frames = json::array();
+  for (const FailedFrameChange& c : result.failed_frames)
+    failed_frames.push_back({{"run", c.run},
+                             {"frame", c.frame},
+                             {"angle_deg", c.angle_deg},
+                             {"stage", c.stage},
+                             {"error", c.error},
+                             {"failed_in_baseline", c.failed_in_baseline},
+                             {"failed_in_current", c.failed_in_current},
+                             {"verdict", c.verdict()}});
   json root = {{"baseline", result.baseline_folder},
                {"current", result.current_folder},
                {"regressed", result.regressed()},
@@ -214,7 +243,8 @@ std::string comparison_to_json_text(const ComparisonResult& result) {
                {"images_compared", result.images_compared},
                {"metrics", metrics},
                {"images", images},
-               {"presence", presence}};
+               {"presence", presence},
+               {"failed_frames", failed_frames}};
   return root.dump(1) + "\n";
 }
 

@@ -20,7 +20,13 @@ void write_report_files(const Report& report, const fs::path& folder,
 }
 
 void update_baseline(const fs::path& current, const fs::path& baseline) {
-  read_report_folder(current);  // only a complete, schema-valid report becomes a baseline
+  // Only a complete, schema-valid report becomes a baseline, and not one with failed frames:
+  // those would then compare as "still failing" instead of as regressions.
+  if (const std::size_t failed = read_report_folder(current).failed_frame_count())
+    throw ReportError(fmt::format(
+        "{}: {} frames failed (see its index.html); a report with failed frames cannot become "
+        "the baseline",
+        current.string(), failed));
   ReportFolder target(baseline, /*replace=*/true);
   std::error_code ec;
   for (const fs::directory_entry& entry : fs::directory_iterator(current, ec)) {

@@ -66,6 +66,13 @@ void ReportFolder::commit() {
   fs::remove_all(sibling(target_, ".failed"), ec);
 }
 
+void ReportFolder::discard() noexcept {
+  if (done_) return;
+  std::error_code ec;
+  fs::remove_all(staging_, ec);
+  done_ = !ec;
+}
+
 fs::path ReportFolder::fail(const std::string& reason) noexcept {
   const fs::path failed = sibling(target_, ".failed");
   try {

@@ -25,6 +25,7 @@ std::string report_to_json_text(const Report& report) {
   root["schema_version"] = report.schema_version;
   root["status"] = report.status;
   if (!report.error.empty()) root["error"] = report.error;
+  root["failed_frames"] = report.failed_frame_count();
   root["suite"] = {{"name", "ccm-suite"},
                    {"version", report.suite_version},
                    {"git_revision", report.git_revision}};
@@ -52,13 +53,17 @@ std::string report_to_json_text(const Report& report) {
         if (value && !std::isfinite(*value) && !reasons.contains(name))
           reasons[name] = "not a finite number";
       }
-      frames.push_back({{"index", frame.index},
-                        {"angle_deg", frame.angle_deg},
-                        {"time_s", frame.time_s},
-                        {"frame_ms", frame.frame_ms},
-                        {"metrics", metrics},
-                        {"null_reasons", reasons.is_null() ? json::object() : reasons},
-                        {"images", frame.images}});
+      json frame_json = {{"index", frame.index},
+                         {"angle_deg", frame.angle_deg},
+                         {"time_s", frame.time_s},
+                         {"frame_ms", frame.frame_ms},
+                         {"status", frame.failed() ? "failed" : "ok"},
+                         {"metrics", metrics},
+                         {"null_reasons", reasons.is_null() ? json::object() : reasons},
+                         {"images", frame.images}};
+      if (frame.failed())
+        frame_json["error"] = {{"stage", frame.failed_stage}, {"message", frame.error}};
+      frames.push_back(std::move(frame_json));
     }
     runs.push_back({{"scene", run.scene},
                     {"method", run.method},
@@ -158,6 +163,14 @@ Report report_from_json_text(std::string_view text, const std::string& source) {
             it->is_null() ? std::nullopt : std::optional<double>(it->get<double>());
       frame.null_reasons = frame_json["null_reasons"].get<std::map<std::string, std::string>>();
       frame.images = frame_json["images"].get<std::map<std::string, std::string>>();
+      // Reports written before failed frames were recorded have no status: every frame ok.
+      if (frame_json.value("status", "ok") == "failed") {
+        if (!frame_json.contains("error"))
+          throw ReportError(fmt::format("{}: run {} frame {} failed but names no error", source,
+                                        run.key(), frame.index));
+        frame.failed_stage = frame_json["error"]["stage"];
+        frame.error = frame_json["error"]["message"];
+      }
       run.frames.push_back(std::move(frame));
     }
     report.runs.push_back(std::move(run));
@@ -175,6 +188,9 @@ Report report_from_json_text(std::string_view text, const std::string& source) {
       report.bench.push_back({point["method"], point["vertices"], point["vertices_per_second"]});
   }
   report.warnings = root["warnings"].get<std::map<std::string, std::size_t>>();
+  if (root.contains("failed_frames") && root["failed_frames"] != report.failed_frame_count())
+    throw ReportError(fmt::format("{}: failed_frames is {} but {} frames are marked failed", source,
+                                  root["failed_frames"].dump(), report.failed_frame_count()));
   return report;
 }
 

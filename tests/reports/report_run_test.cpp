@@ -4,6 +4,7 @@
 
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/scenario.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -94,7 +95,7 @@ TEST(ReportRun, SmokeReportValidatesAndHoldsEverySceneMethodAndFrame) {
   for (auto at = junit.find("<testcase"); at != std::string::npos;
        at = junit.find("<testcase", at + 1))
     ++testcases;
-  EXPECT_EQ(testcases, scenario.scenes.size() * scenario.methods.size() * 4);
+  EXPECT_EQ(testcases, scenario.scenes.size() * scenario.methods.size() * 5);
   EXPECT_EQ(report.checks.size(), testcases);
   EXPECT_NE(read_text(out / "index.html").find("Summary"), std::string::npos);
   // Nothing left beside the report: no temporary or failed folder.
@@ -186,24 +187,69 @@ TEST(ReportSchema, CheckerRejectsViolations) {
 namespace ccm::reports {
 namespace {
 
-TEST(ReportRun, SameNumbersAndImagesWithOneOrTwoThreads) {
+// report.json without what may differ between runs: the timings (frame_ms, timing_s), when
+// and where it ran (created_utc, machine: cores, threads, ...).
+std::string without_timing(const fs::path& report_json) {
+  nlohmann::json json = nlohmann::json::parse(read_text(report_json));
+  for (const char* key : {"created_utc", "machine", "timing_s"}) {
+    EXPECT_TRUE(json.contains(key)) << key;
+    json.erase(key);
+  }
+  for (auto& run : json["runs"])
+    for (auto& frame : run["frames"]) frame.erase("frame_ms");
+  return json.dump(1);
+}
+
+// Every file of a report folder but those holding timings (index.html, junit.xml, the
+// frame_ms plots; report.json is compared without them): images, contact sheets, plots.
+std::map<std::string, std::string> report_files(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    const std::string name = fs::relative(entry.path(), folder).string();
+    if (entry.is_regular_file() && name != "report.json" && name != "index.html" &&
+        name != "junit.xml" && !name.ends_with("_ms.svg"))
+      files[name] = read_text(entry.path());
+  }
+  return files;
+}
+
+// Determinism: the smoke scenario with 1 thread, with 2 threads and with 2 threads again
+// gives the same report.json (every metric, null reason, check and warning; timing and
+// machine fields aside) and the same bytes in every picture and plot.
+TEST(ReportRun, SameReportAndImagesWithOneOrTwoThreadsAndAcrossRuns) {
   const fs::path folder = fresh_folder();
-  for (const char* threads : {"1", "2"})
+  const std::vector<std::pair<std::string, std::string>> runs = {
+      {"1", "threads1"}, {"2", "threads2"}, {"2", "threads2-again"}};
+  for (const auto& [threads, name] : runs)
     ASSERT_EQ(ccm_suite({"--quiet", "--threads", threads, "run", "--scenario",
-                         testing::smoke_scenario().string(), "--out", (folder / threads).string(),
-                         "--scenes", "arm"})
+                         testing::smoke_scenario().string(), "--out", (folder / name).string()})
                   .exit_code,
               0);
-  const Report one = read_report_folder(folder / "1");
-  const Report two = read_report_folder(folder / "2");
-  ASSERT_EQ(one.runs.size(), two.runs.size());
-  for (std::size_t r = 0; r < one.runs.size(); ++r) {
-    ASSERT_EQ(one.runs[r].frames.size(), two.runs[r].frames.size());
-    for (std::size_t f = 0; f < one.runs[r].frames.size(); ++f) {
-      EXPECT_EQ(one.runs[r].frames[f].metrics, two.runs[r].frames[f].metrics)
-          << one.runs[r].key() << " frame " << f;
-      for (const auto& [view, path] : one.runs[r].frames[f].images)
-        EXPECT_EQ(read_text(folder / "1" / path), read_text(folder / "2" / path)) << path;
+  const std::string first_json = without_timing(folder / runs[0].second / "report.json");
+  const auto first_files = report_files(folder / runs[0].second);
+  std::size_t pictures = 0;
+  for (const auto& [name, bytes] : first_files) pictures += name.ends_with(".png");
+  EXPECT_GT(pictures, 40u);  // every frame and contact sheet
+  EXPECT_EQ(read_report_folder(folder / runs[0].second).machine.threads, 1);
+  EXPECT_EQ(read_report_folder(folder / runs[1].second).machine.threads, 2);
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    const fs::path other = folder / runs[r].second;
+    const std::string json = without_timing(other / "report.json");
+    if (json != first_json) {
+      std::size_t at = 0;
+      while (at < json.size() && at < first_json.size() && json[at] == first_json[at]) ++at;
+      const std::size_t from = at < 200 ? 0 : at - 200;
+      ADD_FAILURE() << runs[r].second << "/report.json differs from " << runs[0].second
+                    << " at byte " << at << ":\n"
+                    << first_json.substr(from, 300) << "\n---\n"
+                    << json.substr(from, 300);
+    }
+    const auto files = report_files(other);
+    ASSERT_EQ(files.size(), first_files.size()) << runs[r].second;
+    for (const auto& [name, bytes] : first_files) {
+      const auto it = files.find(name);
+      ASSERT_NE(it, files.end()) << runs[r].second << " has no " << name;
+      EXPECT_TRUE(it->second == bytes) << runs[r].second << "/" << name << " differs";
     }
   }
 }

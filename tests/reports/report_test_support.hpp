@@ -32,11 +32,12 @@ struct CommandResult {
   std::string err;
 };
 
-inline CommandResult ccm_suite(std::vector<std::string> args) {
+// `hooks` are the command line's test seams (fault injection), never set by the program.
+inline CommandResult ccm_suite(std::vector<std::string> args, const CommandLineHooks& hooks = {}) {
   args.insert(args.begin(), "ccm-suite");
   std::ostringstream out, err;
   CommandResult result;
-  result.exit_code = run_command_line(args, out, err, false);
+  result.exit_code = run_command_line(args, out, err, false, hooks);
   result.out = out.str();
   result.err = err.str();
   return result;

@@ -1,6 +1,7 @@
 #pragma once
 // Runs a scenario's matrix: every scene x animation x method x frame is deformed, measured
 // against the reference shape and rendered; the result is the Report that report.json holds.
+#include <ccm/reports/frame_stage.hpp>
 #include <ccm/reports/progress.hpp>
 #include <ccm/reports/report.hpp>
 #include <ccm/reports/scenario.hpp>
@@ -15,9 +16,14 @@ struct RunOptions {
   std::vector<std::string> methods;  // restrict to these (empty: the scenario's)
   std::vector<std::string> scenes;   // restrict to these scene names (empty: all)
   bool render = true;
+  FrameStageHook before_frame_stage;  // test seam for fault injection (empty: none)
 };
 
-// Throws InputError on a bad scene, method or restriction; other failures propagate.
+// Throws InputError on a bad scene, method or restriction, before any frame is computed.
+// A frame whose reference, deformation, validation or rendering throws becomes a failed
+// frame of the report (its stage and message kept, its metrics null) and the matrix goes
+// on; failures outside frames (building a scene, binding a method) propagate. Between
+// frames and stages it checks for SIGINT/SIGTERM and throws Interrupted (interrupt.hpp).
 // Timings of the deform, reference, validate, render and (image) write stages are filled in.
 Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress& progress);
 

@@ -19,6 +19,13 @@ struct FrameRecord {
   std::map<std::string, std::optional<double>> metrics;
   std::map<std::string, std::string> null_reasons;
   std::map<std::string, std::string> images;  // view -> path relative to the report folder
+  // A frame whose reference, deformation, validation or rendering threw is a failed frame:
+  // the stage and the exception's message are kept, every metric is null (its reason names
+  // the failure: no number is made up) and it has no images. Empty: the frame completed.
+  std::string failed_stage;  // "reference", "deform", "validate" or "render"
+  std::string error;
+
+  bool failed() const { return !failed_stage.empty(); }
 };
 
 struct RunRecord {
@@ -92,6 +99,15 @@ struct Report {
   std::vector<BenchPoint> bench;
   std::string bench_plot;  // SVG of vertices/s vs mesh size, when --bench was given
   std::map<std::string, std::size_t> warnings;  // run-wide counted warnings
+
+  // Frames of every run that failed (see FrameRecord::failed_stage). The run is still
+  // "complete" (every other frame was measured), but `ccm-suite run` exits non-zero.
+  std::size_t failed_frame_count() const {
+    std::size_t count = 0;
+    for (const RunRecord& run : runs)
+      for (const FrameRecord& frame : run.frames) count += frame.failed();
+    return count;
+  }
 };
 
 }  // namespace ccm::reports

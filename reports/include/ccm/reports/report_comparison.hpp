@@ -46,6 +46,25 @@ struct PresenceChange {
   bool missing = true;
 };
 
+// A frame that failed (a stage threw) in either report; its metrics and images are not
+// compared. A regression when it failed in CURRENT but not in the baseline (or is new there);
+// one that failed in both is reported as still failing, one that failed only in the baseline
+// as recovered.
+struct FailedFrameChange {
+  std::string run;
+  int frame = 0;
+  double angle_deg = 0.0;
+  std::string stage;  // of the current failure (of the baseline's when only that one failed)
+  std::string error;
+  bool failed_in_baseline = false;
+  bool failed_in_current = false;
+
+  bool regression() const { return failed_in_current && !failed_in_baseline; }
+  const char* verdict() const {
+    return regression() ? "regression" : failed_in_current ? "still_failing" : "recovered";
+  }
+};
+
 struct ComparisonResult {
   std::string baseline_folder;
   std::string current_folder;
@@ -54,6 +73,7 @@ struct ComparisonResult {
   std::vector<MetricChange> metric_changes;  // regressions, improvements, changes
   std::vector<ImageChange> images;           // only images that differ at all
   std::vector<PresenceChange> presence;
+  std::vector<FailedFrameChange> failed_frames;
 
   std::size_t regression_count() const;
   bool regressed() const { return regression_count() > 0; }

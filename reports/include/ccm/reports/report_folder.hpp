@@ -27,6 +27,9 @@ class ReportFolder {
   // Writes FAILED.txt (and keeps any failed report.json already written), then renames the
   // staging folder to "<target>.failed". Returns that path. Never throws.
   std::filesystem::path fail(const std::string& reason) noexcept;
+  // Removes the staging folder now (an interrupted run: nothing of it is kept; the target
+  // is untouched). Never throws.
+  void discard() noexcept;
 
  private:
   std::filesystem::path target_;

@@ -1,0 +1,148 @@
+// SIGTERM / SIGINT during `ccm-suite run`: the real program (CCM_SUITE_BINARY, from CMake) is
+// started on a scenario that takes several seconds, over a previous complete report with
+// --force, and signalled once its staging folder exists. It must exit with 128 + signal,
+// leave the previous report byte for byte as it was, and leave no other folder holding a
+// report.json that looks complete.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <ccm/reports/exit_codes.hpp>
+#include <chrono>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "report_test_support.hpp"
+
+namespace ccm::reports {
+namespace {
+
+using testing::fresh_folder;
+using testing::read_text;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Every file below `folder` (relative path -> bytes).
+std::map<std::string, std::string> snapshot(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder))
+    if (entry.is_regular_file())
+      files[fs::relative(entry.path(), folder).string()] = read_text(entry.path());
+  return files;
+}
+
+// Starts the program with `args`; its stdout and stderr go to `log`. Everything is prepared
+// before fork(): the child of a multi-threaded process may only make async-signal-safe calls.
+pid_t start(const std::vector<std::string>& args, const fs::path& log) {
+  static const std::string program = CCM_SUITE_BINARY;
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv{const_cast<char*>(program.c_str())};
+  for (std::string& arg : copy) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  const std::string log_path = log.string();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+    }
+    // A test started in the background may have SIGINT ignored or signals blocked, and the
+    // child would inherit that; the program is meant to see them as from a terminal.
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::execv(program.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// The raw wait status of `pid`; kills it (and fails) after `timeout`.
+int wait_for(pid_t pid, std::chrono::seconds timeout) {
+  const Clock::time_point until = Clock::now() + timeout;
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (Clock::now() > until) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ADD_FAILURE() << "ccm-suite did not finish within " << timeout.count() << " s";
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return status;
+}
+
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, KeepsThePreviousReportAndLeavesNoCompleteLookingOne) {
+  const int signal_number = GetParam();
+  const fs::path folder = fresh_folder();
+  const fs::path out = folder / "report";
+  const std::string smoke = testing::smoke_scenario().string();
+
+  // A previous complete report.
+  const pid_t first = start({"--quiet", "run", "--scenario", smoke, "--out", out.string(),
+                             "--scenes", "cylinder", "--methods", "lbs,dqs"},
+                            folder / "first.log");
+  const int first_status = wait_for(first, std::chrono::seconds(120));
+  ASSERT_TRUE(WIFEXITED(first_status) && WEXITSTATUS(first_status) == 0)
+      << read_text(folder / "first.log");
+  const auto before = snapshot(out);
+  ASSERT_TRUE(before.count("report.json"));
+
+  // A run of several seconds: the paper's cylinder at full resolution, a fine bend sweep.
+  testing::write_text(folder / "long.toml",
+                      "name = \"long\"\nmethods = [\"lbs\", \"dqs\", \"psd\", \"ccm\"]\n"
+                      "[[scene]]\nname = \"cylinder\"\nkind = \"cylinder\"\n"
+                      "animations = [\"bend\"]\n"
+                      "bend = { first_deg = 0.0, last_deg = 150.0, step_deg = 5.0 }\n");
+  const Clock::time_point started = Clock::now();
+  const pid_t run = start({"--threads", "2", "run", "--scenario", (folder / "long.toml").string(),
+                           "--out", out.string(), "--force"},
+                          folder / "run.log");
+  const fs::path staging = folder / ("report.partial-" + std::to_string(run));
+  while (!fs::exists(staging) && Clock::now() - started < std::chrono::seconds(60) &&
+         ::waitpid(run, nullptr, WNOHANG) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(staging)) << read_text(folder / "run.log");
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(::kill(run, signal_number), 0);
+  const Clock::time_point signalled = Clock::now();
+  const int status = wait_for(run, std::chrono::seconds(120));
+  const std::string log = read_text(folder / "run.log");
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal instead of exiting\n" << log;
+  EXPECT_EQ(WEXITSTATUS(status), kExitInterrupted + signal_number) << log;
+  EXPECT_NE(log.find(signal_number == SIGTERM ? "interrupted by SIGTERM" : "interrupted by SIGINT"),
+            std::string::npos)
+      << log;
+  // It stops at the next frame, not at the end of the run.
+  EXPECT_LT(Clock::now() - signalled, std::chrono::seconds(10));
+
+  // The previous report, byte for byte; the staging folder is gone; nothing else anywhere
+  // looks like a complete report.
+  EXPECT_EQ(snapshot(out), before);
+  EXPECT_FALSE(fs::exists(staging));
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    if (entry.path().filename() != "report.json" || entry.path() == out / "report.json") continue;
+    const nlohmann::json json =
+        nlohmann::json::parse(read_text(entry.path()), nullptr, /*allow_exceptions=*/false);
+    EXPECT_FALSE(json.is_object() && json.value("status", "") == "complete") << entry.path();
+  }
+  for (const auto& entry : fs::directory_iterator(folder))
+    EXPECT_TRUE(entry.is_regular_file() || entry.path() == out) << entry.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGTERM, SIGINT),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGTERM ? "SIGTERM" : "SIGINT");
+                         });
+
+}  // namespace
+}  // namespace ccm::reports
