@@ -530,6 +530,8 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
     if (command == "compare")
       return command_compare(baseline_dir, current_dir, tolerances_file, global, out);
     if (command == "baseline") {
+      // Interrupted, the staging copy is removed and the old baseline stays (see run).
+      const InterruptHandlers interrupt_handlers;
       update_baseline(update_current, update_baseline_dir);
       if (!global.quiet)
         out << fmt::format("ccm-suite baseline update: {} is now the baseline in {}\n",
@@ -539,6 +541,9 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
     if (command == "deform") return command_deform(deform_args, global, out);
     if (command == "render") return command_render(render_args, global, out);
     if (command == "validate") return command_validate(validate_args, global, out);
+  } catch (const Interrupted& interrupted) {
+    err << fmt::format("ccm-suite {}: {}; nothing was changed\n", command, interrupted.what());
+    return kExitInterrupted + interrupted.signal;
   } catch (const InputError& error) {
     err << fmt::format("ccm-suite {}: {}\n", command, error.what());
     return 2;

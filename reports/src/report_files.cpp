@@ -2,6 +2,7 @@
 
 #include <ccm/kernel/atomic_file.hpp>
 #include <ccm/reports/html_report.hpp>
+#include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/junit_report.hpp>
 #include <ccm/reports/report_files.hpp>
 #include <ccm/reports/report_folder.hpp>
@@ -30,6 +31,7 @@ void update_baseline(const fs::path& current, const fs::path& baseline) {
   ReportFolder target(baseline, /*replace=*/true);
   std::error_code ec;
   for (const fs::directory_entry& entry : fs::directory_iterator(current, ec)) {
+    throw_if_interrupted();
     const std::string name = entry.path().filename().string();
     if (name == "compare" || name == "compare.json") continue;
     fs::copy(entry.path(), target.staging() / name,
@@ -44,6 +46,7 @@ void update_baseline(const fs::path& current, const fs::path& baseline) {
   // The HTML of a baseline must not show a comparison that belongs to another run.
   const Report report = read_report_folder(target.staging());
   write_report_files(report, target.staging());
+  throw_if_interrupted();
   target.commit();
 }
 

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <ccm/reports/exit_codes.hpp>
 #include <chrono>
 #include <map>
@@ -143,6 +144,50 @@ INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGTERM, SIGINT),
                          [](const ::testing::TestParamInfo<int>& info) {
                            return std::string(info.param == SIGTERM ? "SIGTERM" : "SIGINT");
                          });
+
+}  // namespace
+}  // namespace ccm::reports
+
+namespace ccm::reports {
+namespace {
+
+// The same in-process, deterministically inside a parallel stage: the fault hook raises
+// SIGTERM while frame 1 of the cylinder's LBS is being validated (on a worker thread), so
+// Interrupted must unwind out of the parallel loop (not become a failed frame).
+TEST(InterruptInProcess, SignalDuringParallelValidationStopsTheRun) {
+  const fs::path folder = fresh_folder();
+  const fs::path out = folder / "report";
+  const std::string smoke = testing::smoke_scenario().string();
+  ASSERT_EQ(testing::ccm_suite({"--quiet", "run", "--scenario", smoke, "--out", out.string(),
+                                "--scenes", "cylinder", "--methods", "lbs", "--no-images"})
+                .exit_code,
+            0);
+  const auto before = snapshot(out);
+  std::atomic<int> validated_after_signal{0};
+  std::atomic<bool> raised{false};
+  CommandLineHooks hooks;
+  hooks.before_frame_stage = [&](const FrameStageEvent& event) {
+    if (raised) ++validated_after_signal;  // never: the check precedes the hook
+    if (event.stage == FrameStage::kValidate && event.frame == 1) {
+      raised = true;
+      ::raise(SIGTERM);
+    }
+  };
+  const auto result = testing::ccm_suite({"--threads", "2", "run", "--scenario", smoke, "--out",
+                                          out.string(), "--force", "--methods", "lbs,ccm"},
+                                         hooks);
+  EXPECT_EQ(result.exit_code, kExitInterrupted + SIGTERM) << result.err;
+  EXPECT_NE(result.err.find("interrupted by SIGTERM"), std::string::npos) << result.err;
+  EXPECT_TRUE(raised);
+  EXPECT_EQ(validated_after_signal, 0);
+  // The run stopped there: no later stage (CCM's frames come after LBS's validation) began.
+  EXPECT_NE(result.err.find("cylinder/bend/lbs frame 1/3 deform"), std::string::npos)
+      << result.err;
+  EXPECT_EQ(result.err.find("cylinder/bend/ccm"), std::string::npos) << result.err;
+  EXPECT_EQ(snapshot(out), before);
+  for (const auto& entry : fs::directory_iterator(folder))
+    EXPECT_EQ(entry.path(), out) << "left behind: " << entry.path();
+}
 
 }  // namespace
 }  // namespace ccm::reports

@@ -11,7 +11,8 @@ void write_report_files(const Report& report, const std::filesystem::path& folde
 
 // Copies a complete report folder to `baseline` (replacing it atomically), leaving out the
 // comparison artefacts of `compare`. Throws ReportError when `current` is not a complete
-// report, InputError when the copy fails.
+// report or has failed frames, InputError when the copy fails, Interrupted (before the old
+// baseline is touched) after SIGINT/SIGTERM while InterruptHandlers are installed.
 void update_baseline(const std::filesystem::path& current, const std::filesystem::path& baseline);
 
 }  // namespace ccm::reports
