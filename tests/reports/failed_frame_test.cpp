@@ -16,6 +16,12 @@
 #include "report_test_support.hpp"
 
 namespace ccm::reports {
+
+// Test names and ctest listings show the stage, not its bytes.
+void PrintTo(FrameStage stage, std::ostream* out) {
+  *out << to_string(stage);
+}
+
 namespace {
 
 using testing::ccm_suite;
