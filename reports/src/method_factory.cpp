@@ -10,19 +10,27 @@
 namespace ccm::reports {
 namespace {
 
-// Sample shapes are the reference shapes at the scene's bend poses: the suite stands in for
-// the artist who would sculpt them.
-std::vector<ShapeSample> reference_samples(const Scene& scene, const std::vector<double>& angles,
-                                           const ReferenceShapeFunction& reference,
-                                           const std::string& method) {
-  if (!reference)
+// The suite stands in for the artist who would sculpt the sample shapes (scenario key
+// [samples] source): the DQS pose, or the reference shape at the scene's bend poses.
+std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<double>& angles,
+                                       const Scenario& scenario,
+                                       const ReferenceShapeFunction& reference,
+                                       const std::string& method) {
+  const bool from_reference = scenario.samples.source == "reference";
+  if (from_reference && !reference)
     throw InputError(fmt::format("scene '{}': method '{}' needs reference shapes (validators)",
                                  scene.name, method));
+  const DualQuaternionSkinning dqs(scene.rig);
   std::vector<ShapeSample> samples;
   for (double angle : angles) {
     ShapeSample sample;
     sample.pose = bend_pose(scene, angle);
-    sample.positions = reference(sample.pose);
+    if (from_reference) {
+      sample.positions = reference(sample.pose);
+    } else {
+      sample.positions.resize(scene.rig.bind_mesh.vertex_count());
+      dqs.deform(sample.pose, sample.positions);
+    }
     samples.push_back(std::move(sample));
   }
   return samples;
@@ -41,7 +49,8 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     instance.deformer = std::make_unique<DualQuaternionSkinning>(scene.rig);
   } else if (method == "psd") {
     auto psd = std::make_unique<PoseSpaceDeformation>(
-        scene.rig, reference_samples(scene, scenario.psd.sample_bends_deg, reference, method));
+        scene.rig,
+        sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method));
     instance.sample_vertices = psd->sample_vertices();
     instance.deformer = std::move(psd);
   } else if (method == "ccm") {
@@ -52,7 +61,7 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     params.bulge_amplitude = scenario.ccm.bulge_amplitude;
     auto ccm = std::make_unique<ControlClusterMethod>(
         scene.rig, params,
-        reference_samples(scene, {scenario.ccm.sample_bend_deg}, reference, method));
+        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method));
     instance.sample_vertices = ccm->sample_vertices();
     instance.deformer = std::move(ccm);
   } else {

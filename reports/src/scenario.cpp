@@ -408,6 +408,13 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
             "must lie in (0, 180]");
     r.reject_unknown_keys();
   }
+  if (const toml::table* samples = reader.get_table("samples")) {
+    TableReader r(*samples, "samples", source);
+    r.get_string("source", scenario.samples.source);
+    require(r, "source", scenario.samples.source == "dqs" || scenario.samples.source == "reference",
+            "must be \"dqs\" or \"reference\"");
+    r.reject_unknown_keys();
+  }
   if (const toml::table* psd = reader.get_table("psd")) {
     TableReader r(*psd, "psd", source);
     r.get_doubles("sample_bends_deg", scenario.psd.sample_bends_deg);

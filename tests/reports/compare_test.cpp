@@ -99,6 +99,22 @@ TEST(Compare, CcmTangentRuleChangesOnlyCcm) {
     EXPECT_EQ(result.out.find(other), std::string::npos) << other << "\n" << result.out;
 }
 
+// The scenario's [samples] source reaches PSD and CCM (the sculpts they learn from) and
+// nothing else: the ARAP reference as sample gives other PSD and CCM frames than DQS.
+TEST(Compare, SampleSourceChangesOnlyPsdAndCcm) {
+  const fs::path folder = fresh_folder();
+  const fs::path baseline = run_report(
+      cylinder_scenario(folder, "a.toml", "[samples]\nsource = \"dqs\""), folder / "baseline");
+  const fs::path current = run_report(
+      cylinder_scenario(folder, "b.toml", "[samples]\nsource = \"reference\""), folder / "current");
+  const auto result = ccm_suite({"compare", baseline.string(), current.string()});
+  EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
+  for (const char* changed : {"cylinder/ccm/bend", "cylinder/psd/bend"})
+    EXPECT_NE(result.out.find(changed), std::string::npos) << changed << "\n" << result.out;
+  for (const char* other : {"cylinder/lbs/", "cylinder/dqs/"})
+    EXPECT_EQ(result.out.find(other), std::string::npos) << other << "\n" << result.out;
+}
+
 TEST(Compare, TruncatedOrMissingReportExits2) {
   const fs::path folder = fresh_folder();
   const fs::path report = folder / "a";

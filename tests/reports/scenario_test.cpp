@@ -38,6 +38,7 @@ TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   EXPECT_EQ(scenario.images.width, 512);
   EXPECT_EQ(scenario.images.height, 512);
   EXPECT_DOUBLE_EQ(scenario.ccm.tension, -0.5);
+  EXPECT_EQ(scenario.samples.source, "dqs");
   EXPECT_DOUBLE_EQ(scenario.ccm.alpha, 1.0);
   EXPECT_EQ(scenario.tolerances.metrics.at("volume_ratio").better, Better::kCloserToOne);
   EXPECT_EQ(scenario.tolerances.metrics.at("self_intersections").better, Better::kLower);
@@ -82,6 +83,8 @@ TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
                "must lie in [-1, 1]");
   expect_error(std::string(kScene) + "[ccm]\ntangent_rule = \"catmull\"\n", 4, "ccm.tangent_rule",
                "must be \"non_uniform\" or \"paper\"");
+  expect_error(std::string(kScene) + "[samples]\nsource = \"artist\"\n", 4, "samples.source",
+               "must be \"dqs\" or \"reference\"");
   expect_error(
       std::string(kScene) + "bend = { first_deg = 0.0, last_deg = 90.0, step_deg = 0.0 }\n", 3,
       "scene[0].bend.step_deg", "must be > 0");

@@ -49,6 +49,14 @@ struct CcmSettings {
   double sample_bend_deg = 90.0;
 };
 
+// Where the sample shapes of PSD and of CCM's sample cluster come from (the shapes an artist
+// would sculpt). "dqs": the dual-quaternion pose, which keeps the elbow's thickness (the
+// corrective shape a sculpt aims at); "reference": the ARAP reference itself, whose rigid
+// limbs fold the inner elbow inwards (README: where this departs).
+struct SampleSettings {
+  std::string source = "dqs";
+};
+
 struct PsdSettings {
   std::vector<double> sample_bends_deg{45.0, 90.0, 135.0};
 };
@@ -96,6 +104,7 @@ struct Scenario {
   std::vector<SceneSpec> scenes;
   CcmSettings ccm;
   PsdSettings psd;
+  SampleSettings samples;
   ImageSettings images;
   CheckSettings checks;
   Tolerances tolerances;
