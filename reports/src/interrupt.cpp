@@ -55,6 +55,8 @@ InterruptHandlers::InterruptHandlers() {
 InterruptHandlers::~InterruptHandlers() {
   sigaction(SIGINT, &g_previous_int, nullptr);
   sigaction(SIGTERM, &g_previous_term, nullptr);
+  // Handled: a later library call in this process (tests run many) must not see it.
+  g_pending.store(0);
 }
 
 int pending_interrupt() noexcept {

@@ -16,7 +16,7 @@ struct Interrupted : std::runtime_error {
 };
 
 // Installs the handlers for SIGINT and SIGTERM for its lifetime (the previous dispositions
-// come back afterwards) and clears any pending interrupt.
+// come back afterwards) and clears any pending interrupt, on entry and on exit.
 class InterruptHandlers {
  public:
   InterruptHandlers();
