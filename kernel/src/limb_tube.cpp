@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <ccm/kernel/errors.hpp>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace ccm::detail {
@@ -54,6 +55,11 @@ Rig build_limb_rig(const LimbSpec& spec) {
 
   const int R = spec.rings, S = spec.segments;
   const std::size_t n = static_cast<std::size_t>(R) * S + 2;
+  // Triangles index vertices with 32 bits.
+  if (n > std::numeric_limits<std::uint32_t>::max())
+    throw std::invalid_argument(
+        fmt::format("{}: {} rings x {} segments = {} vertices, more than 32-bit indices address",
+                    spec.name, R, S, n));
   Rig rig;
   rig.name = spec.name;
   rig.limb_radius = spec.limb_radius;

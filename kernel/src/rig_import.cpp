@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "assimp_conversion.hpp"
+#include "mesh_file_check.hpp"
 
 namespace ccm {
 namespace fs = std::filesystem;
@@ -152,6 +153,9 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     throw InputError(fmt::format("{}: frame rate must be positive", source));
   if (!(options.scale > 0.0) || !std::isfinite(options.scale))
     throw InputError(fmt::format("{}: scale must be positive", source));
+  // OBJ, OFF, PLY and STL headers are checked against the file's size before Assimp
+  // allocates for the counts they declare.
+  detail::check_mesh_file(file);
 
   Assimp::Importer importer;
   // Triangulate, and split point/line primitives off so that they can be skipped. Vertex
@@ -346,6 +350,21 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
       rig.bind_mesh.triangles.push_back(t);
     }
   }
+  // Triangles of zero area (collinear corners) have no normal and no angles: dropped with the
+  // collapsed ones rather than measured.
+  {
+    Eigen::AlignedBox3d box;
+    for (const Vec3& p : rig.bind_mesh.positions) box.extend(p);
+    const double size2 = box.diagonal().squaredNorm();
+    const auto& positions = rig.bind_mesh.positions;
+    auto& triangles = rig.bind_mesh.triangles;
+    const auto kept = std::remove_if(triangles.begin(), triangles.end(), [&](const Triangle& t) {
+      const Vec3& a = positions[t[0]];
+      return !((positions[t[1]] - a).cross(positions[t[2]] - a).norm() > 1e-14 * size2);
+    });
+    degenerate += static_cast<std::size_t>(triangles.end() - kept);
+    triangles.erase(kept, triangles.end());
+  }
   if (warnings) {
     if (unweighted)
       warnings->add("unweighted_vertices", fmt::format("{}: {} skinned vertices had no weight and "
@@ -353,13 +372,17 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
                                                        source, unweighted));
     if (degenerate)
       warnings->add("degenerate_triangles_dropped",
-                    fmt::format("{}: {} triangles collapsed when welding", source, degenerate));
+                    fmt::format("{}: {} triangles collapsed when welding or had zero area", source,
+                                degenerate));
     if (non_triangles)
       warnings->add("non_triangles_skipped",
                     fmt::format("{}: {} point or line primitives skipped", source, non_triangles));
   }
   if (rig.bind_mesh.triangles.empty())
-    throw InputError(fmt::format("{}: no triangle is left in the chosen meshes", source));
+    throw InputError(fmt::format(
+        "{}: no triangle is left in the chosen meshes ({} degenerate or zero-area dropped, {} "
+        "point or line primitives skipped)",
+        source, degenerate, non_triangles));
   for (Vec3& p : rig.bind_mesh.positions) p *= options.scale;
   validate_mesh(rig.bind_mesh, source);
 
@@ -394,6 +417,14 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     const aiAnimation* clip = ai->mAnimations[a];
     const double ticks_per_second = clip->mTicksPerSecond > 0.0 ? clip->mTicksPerSecond : 25.0;
     const double duration_s = std::max(0.0, clip->mDuration / ticks_per_second);
+    // A corrupt or absurd duration would otherwise mean billions of frames (or, infinite, a
+    // loop that never ends): the same bound as a scenario's sweeps.
+    constexpr double kMaxClipFrames = 10000.0;
+    if (!(duration_s * options.frame_rate <= kMaxClipFrames))
+      throw InputError(fmt::format(
+          "{}: animation '{}' lasts {:g} s, {:.0f} frames at {:g} frames/s: more than {:.0f}",
+          source, clip->mName.C_Str(), duration_s, duration_s * options.frame_rate,
+          options.frame_rate, kMaxClipFrames));
     std::vector<const aiNodeAnim*> channel(bone_count, nullptr);
     for (unsigned c = 0; c < clip->mNumChannels; ++c) {
       const aiNodeAnim* ch = clip->mChannels[c];

@@ -184,7 +184,7 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
         "ccm-suite run: FAILED: {}\nccm-suite run: the incomplete output is in {} "
         "(marked FAILED); {} was not touched\n",
         error.what(), failed.string(), folder.target().string());
-    return dynamic_cast<const InputError*>(&error) ? 2 : 1;
+    return exit_code_for(error);
   }
   std::size_t failed_checks = 0, frames = 0;
   for (const CheckRecord& check : report.checks) failed_checks += !check.passed;
@@ -297,7 +297,7 @@ std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
     for (const SceneSpec& s : job->scenario.scenes)
       if (s.name == args.scene) spec = &s;
     if (!spec)
-      throw InputError(
+      throw UsageError(
           fmt::format("--scene: no scene named '{}' in {}", args.scene, job->scenario.source));
   }
   job->scene = build_scene(*spec);
@@ -307,12 +307,12 @@ std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
                                     : spec->animations.front();
   job->animation = job->scene.find_animation(animation);
   if (!job->animation)
-    throw InputError(
+    throw UsageError(
         fmt::format("--animation: scene '{}' has no animation '{}'", job->scene.name, animation));
   const auto& frames = job->animation->frames;
   if (args.frame) {
     if (*args.frame < 0 || static_cast<std::size_t>(*args.frame) >= frames.size())
-      throw InputError(fmt::format("--frame: {} is outside 0..{} of {}/{}", *args.frame,
+      throw UsageError(fmt::format("--frame: {} is outside 0..{} of {}/{}", *args.frame,
                                    frames.size() - 1, job->scene.name, animation));
     job->frame = static_cast<std::size_t>(*args.frame);
   } else if (args.angle) {
@@ -323,7 +323,7 @@ std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
         found = true;
       }
     if (!found)
-      throw InputError(fmt::format("--angle: {:g} is not a frame of {}/{} ({:g}..{:g})",
+      throw UsageError(fmt::format("--angle: {:g} is not a frame of {}/{} ({:g}..{:g})",
                                    *args.angle, job->scene.name, animation,
                                    frames.front().angle_deg, frames.back().angle_deg));
   } else {
@@ -479,8 +479,8 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   std::string baseline_dir, current_dir, tolerances_file;
   CLI::App* compare = app.add_subcommand(
       "compare",
-      "Compare a report with a baseline: exit 0 no regression, 1 regression, 2 bad "
-      "input; writes CURRENT/compare.json and a section of CURRENT/index.html");
+      "Compare a report with a baseline: exit 0 no regression, 1 regression, 5 bad "
+      "report folder; writes CURRENT/compare.json and a section of CURRENT/index.html");
   compare->add_option("BASELINE", baseline_dir, "Baseline report folder")->required();
   compare->add_option("CURRENT", current_dir, "Current report folder")->required();
   compare
@@ -516,8 +516,8 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   try {
     app.parse(static_cast<int>(argv.size()), argv.data());
   } catch (const CLI::ParseError& error) {
-    const int code = app.exit(error, out, err);
-    return code == 0 ? 0 : 2;
+    // --help and --version are "errors" that exit 0; every real parse error is a usage error.
+    return app.exit(error, out, err) == 0 ? kExitSuccess : kExitUsage;
   }
 
   std::unique_ptr<tbb::global_control> thread_limit;
@@ -544,14 +544,16 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   } catch (const Interrupted& interrupted) {
     err << fmt::format("ccm-suite {}: {}; nothing was changed\n", command, interrupted.what());
     return kExitInterrupted + interrupted.signal;
-  } catch (const InputError& error) {
-    err << fmt::format("ccm-suite {}: {}\n", command, error.what());
-    return 2;
   } catch (const std::exception& error) {
-    err << fmt::format("ccm-suite {}: internal error: {}\n", command, error.what());
-    return 1;
+    const int code = exit_code_for(error);
+    err << fmt::format("ccm-suite {}: {}{}\n", command,
+                       code == kExitInternal ? "internal error: " : "", error.what());
+    return code;
+  } catch (...) {
+    err << fmt::format("ccm-suite {}: internal error: an unknown exception\n", command);
+    return kExitInternal;
   }
-  return 2;
+  return kExitUsage;  // unreachable: CLI11 requires one of the subcommands above
 }
 
 }  // namespace ccm::reports

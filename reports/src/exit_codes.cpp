@@ -12,6 +12,7 @@ int exit_code_for(const std::exception& error) {
   // Most specific first: ScenarioError and ReportError are InputErrors too.
   if (dynamic_cast<const ScenarioError*>(&error)) return kExitBadScenario;
   if (dynamic_cast<const ReportError*>(&error)) return kExitBadReport;
+  if (dynamic_cast<const UsageError*>(&error)) return kExitUsage;
   if (dynamic_cast<const InputError*>(&error)) return kExitBadInput;
   return kExitInternal;
 }

@@ -12,6 +12,7 @@
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
+#include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
@@ -63,7 +64,7 @@ std::vector<std::string> selected_methods(const Scenario& scenario, const RunOpt
   const auto& known = known_methods();
   for (const std::string& method : options.methods)
     if (std::find(known.begin(), known.end(), method) == known.end())
-      throw InputError(fmt::format("--methods: '{}' is not a method (lbs, dqs, psd, ccm)", method));
+      throw UsageError(fmt::format("--methods: '{}' is not a method (lbs, dqs, psd, ccm)", method));
   return options.methods;
 }
 
@@ -73,7 +74,7 @@ std::vector<const SceneSpec*> selected_scenes(const Scenario& scenario, const Ru
   for (const SceneSpec& spec : scenario.scenes)
     if (options.scenes.empty() || not_found.erase(spec.name)) scenes.push_back(&spec);
   if (!not_found.empty())
-    throw InputError(fmt::format("--scenes: no scene named '{}' in scenario {}", *not_found.begin(),
+    throw UsageError(fmt::format("--scenes: no scene named '{}' in scenario {}", *not_found.begin(),
                                  scenario.source));
   return scenes;
 }

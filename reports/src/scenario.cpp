@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <ccm/kernel/cardinal_spline.hpp>
+#include <ccm/reports/run_memory_estimate.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm_reports_embedded_texts.hpp>
 #include <cmath>
@@ -257,7 +258,7 @@ SceneSpec read_scene(const toml::table& table, std::size_t index, const std::str
     reader.get_int("segments", scene.segments);
     require(reader, "rings", scene.rings >= 4 && scene.rings % 2 == 0,
             "must be an even number >= 4");
-    require(reader, "segments", scene.segments >= 3, "must be >= 3");
+    require(reader, "segments", scene.segments >= 4, "must be >= 4");
     reader.get_strings("animations", scene.animations);
     const std::set<std::string> allowed = scene.kind == SceneKind::kArm
                                               ? std::set<std::string>{"bend", "twist", "bend+twist"}
@@ -271,6 +272,34 @@ SceneSpec read_scene(const toml::table& table, std::size_t index, const std::str
   }
   reader.reject_unknown_keys();
   return scene;
+}
+
+std::string bytes_text(double bytes) {
+  const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  int u = 0;
+  while (bytes >= 1024.0 && u < 6) bytes /= 1024.0, ++u;
+  return fmt::format("{:.3g} {}", bytes, units[u]);
+}
+
+// Refuses a generated scene whose run would need more memory than kMaxRunBytes, at the
+// resolution key that makes it so, before anything is allocated.
+void check_run_size(const toml::table& table, const SceneSpec& scene, std::size_t index,
+                    std::size_t methods, const std::string& source) {
+  if (scene.kind == SceneKind::kRig) return;  // bounded by the rig file's size instead
+  const double bytes = estimated_run_bytes(scene, methods);
+  if (bytes <= kMaxRunBytes) return;
+  TableReader reader(table, fmt::format("scene[{}]", index), source);
+  const std::string key =
+      table.contains("segments") && (!table.contains("rings") || scene.segments > scene.rings)
+          ? "segments"
+          : "rings";
+  const std::string problem = fmt::format(
+      "{} rings x {} segments = {:.0f} vertices; a run of {:.0f} frames x {} methods needs about "
+      "{} ({:.0f} bytes), above the {} limit",
+      scene.rings, scene.segments, generated_vertex_count(scene), longest_animation_frames(scene),
+      methods, bytes_text(bytes), bytes, bytes_text(kMaxRunBytes));
+  if (const toml::node* node = table.get(key)) reader.fail(*node, reader.key_path(key), problem);
+  reader.fail_here(problem);
 }
 
 Better parse_better(TableReader& reader, const std::string& text) {
@@ -381,6 +410,7 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
     std::set<std::string> names;
     for (std::size_t i = 0; i < scenes->size(); ++i) {
       SceneSpec scene = read_scene(*(*scenes)[i].as_table(), i, source);
+      check_run_size(*(*scenes)[i].as_table(), scene, i, scenario.methods.size(), source);
       if (!names.insert(scene.name).second)
         throw ScenarioError(fmt::format("{}: key 'scene[{}].name': scene '{}' is defined twice",
                                         where(source, (*scenes)[i].source()), i, scene.name));

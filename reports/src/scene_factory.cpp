@@ -5,9 +5,36 @@
 #include <ccm/kernel/joint_bend_sweep.hpp>
 #include <ccm/kernel/rig_import.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 namespace ccm::reports {
+namespace {
+
+// An edge that more than two triangles share, or two share in the same direction, has no
+// half-edge structure: CGAL's ARAP deformation (which every run measures against) refuses it.
+void reject_non_manifold_edges(const Mesh& mesh, const std::string& source) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  for (const Triangle& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+  for (const auto& [edge, n] : directed) {
+    const auto reverse = directed.find({edge.second, edge.first});
+    const int faces = n + (reverse == directed.end() ? 0 : reverse->second);
+    if (faces > 2)
+      throw InputError(fmt::format(
+          "{}: non-manifold edge between vertices {} and {}: {} triangles share it (at most two "
+          "can); the ARAP reference cannot deform such a mesh",
+          source, edge.first, edge.second, faces));
+    if (n > 1)
+      throw InputError(fmt::format(
+          "{}: the triangles on the edge between vertices {} and {} disagree on orientation; "
+          "the ARAP reference cannot deform such a mesh",
+          source, edge.first, edge.second));
+  }
+}
+
+}  // namespace
 
 Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
   try {
@@ -46,6 +73,9 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
         options.sweep.last_deg = spec.bend.last_deg;
         options.sweep.step_deg = spec.bend.step_deg;
         scene = import_rig_scene(spec.rig_path, options, warnings);
+        // The ARAP reference every run measures against cannot deform a non-manifold mesh:
+        // say so here, naming the file, rather than from deep inside the run.
+        reject_non_manifold_edges(scene.rig.bind_mesh, spec.rig_path.string());
         // A generated sweep asked for by name, even though the file has clips of its own.
         if (spec.rig_animation == "bend" && !scene.find_animation("bend"))
           scene.animations.push_back(joint_bend_sweep(scene.rig, options.sweep));

@@ -84,6 +84,99 @@ TEST(MeshIo, NaNCoordinatesAreRejectedNamingTheVertex) {
   }
 }
 
+// Bad files: each is refused with a MeshError that names the file and the problem.
+std::string read_error(const std::string& name, const std::string& contents) {
+  const fs::path path = scratch(name);
+  std::ofstream(path, std::ios::binary) << contents;
+  try {
+    read_mesh(path);
+  } catch (const MeshError& e) {
+    const std::string message = e.what();
+    EXPECT_THAT(message, HasSubstr(path.string() + ": ")) << name;
+    return message;
+  }
+  ADD_FAILURE() << name << " was read without an error";
+  return {};
+}
+
+const char* const kPlyHeader =
+    "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty "
+    "float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+
+TEST(MeshIoBadInput, NonFiniteCoordinates) {
+  EXPECT_THAT(read_error("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"),
+              HasSubstr("line 4: 'nan' is not a finite number (vertex 1)"));
+  EXPECT_THAT(read_error("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 1e999 0\nf 1 2 3\n"),
+              HasSubstr("line 3: vertex 3 has a non-finite coordinate '1e999'"));
+  EXPECT_THAT(read_error("nan.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 -inf 0\n3 0 1 2\n"),
+              HasSubstr("line 12: '-inf' is not a finite number"));
+  EXPECT_THAT(read_error("nan.stl",
+                         "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                         "vertex 1 0 0\nvertex 0 NaN 0\nendloop\nendfacet\nendsolid x\n"),
+              HasSubstr("line 6: 'NaN' is not a finite number"));
+}
+
+TEST(MeshIoBadInput, FaceIndicesOutOfRange) {
+  EXPECT_THAT(read_error("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
+              HasSubstr("line 6: face 0 refers to vertex 3 but the file has 3 vertices"));
+  EXPECT_THAT(read_error("index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n"),
+              HasSubstr("line 4: face refers to vertex -4 but only 3 vertices are defined"));
+  // PLY indices are left to OpenMesh, whose complaint becomes the message.
+  EXPECT_THAT(read_error("index.ply", std::string(kPlyHeader) + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"),
+              HasSubstr("faces that cannot be added"));
+}
+
+TEST(MeshIoBadInput, DegenerateAndZeroAreaFaces) {
+  EXPECT_THAT(read_error("repeat.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 0 2\n"),
+              HasSubstr("a degenerate face (it repeats a vertex)"));
+  EXPECT_THAT(read_error("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 4\nf 2 1 3\n"),
+              HasSubstr("triangle 1 (vertices 1, 0, 2) has zero area: a degenerate face"));
+}
+
+TEST(MeshIoBadInput, NonManifoldEdge) {
+  // Three triangles on the edge 0-1: OpenMesh would split vertices to read it, silently.
+  const std::string fin =
+      "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
+  EXPECT_THAT(read_error("fin.off", fin), HasSubstr("a non-manifold edge"));
+}
+
+TEST(MeshIoBadInput, EmptyMeshes) {
+  EXPECT_THAT(read_error("empty.off", "OFF\n0 0 0\n"), HasSubstr("empty mesh"));
+  EXPECT_THAT(read_error("points.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), HasSubstr("empty mesh"));
+}
+
+TEST(MeshIoBadInput, HugeDeclaredCountsAreRefusedBeforeReading) {
+  // Each would make OpenMesh allocate for 2^31 or more elements (std::bad_alloc).
+  EXPECT_THAT(
+      read_error("huge.off", "OFF\n2147483648 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+      HasSubstr("the header declares 2147483648 vertices and 1 faces but the file has only"));
+  std::string ply(kPlyHeader);
+  ply.replace(ply.find("vertex 3"), 8, "vertex 3000000000");
+  EXPECT_THAT(read_error("huge.ply", ply + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+              HasSubstr("the header declares 3000000000 vertex, 1 face elements"));
+  std::string stl(80, ' ');
+  const std::uint32_t triangles = 0x80000000u;
+  stl.append(reinterpret_cast<const char*>(&triangles), 4);
+  stl.append(50, '\0');
+  EXPECT_THAT(read_error("huge.stl", stl), HasSubstr("the header declares 2147483648 triangles"));
+  EXPECT_THAT(read_error("count.off", "OFF\n-3 1 0\n"),
+              HasSubstr("the counts '-3 1' are not non-negative integers"));
+}
+
+TEST(MeshIoBadInput, TruncatedFiles) {
+  EXPECT_THAT(
+      read_error("cut.off",
+                 "OFF\n4 2 0\n0.0 0.0 0.0\n1.0 0.0 0.0\n0.0 1.0 0.0\n0.0 0.0 1.0\n3 0 1 2\n"),
+      HasSubstr("the file ends after 1 of its 2 faces: truncated"));
+  // A binary PLY cut inside its vertices.
+  std::string ply(kPlyHeader);
+  ply.replace(ply.find("ascii"), 5, "binary_little_endian");
+  EXPECT_THAT(read_error("cut.ply", ply + std::string(20, '\0')),
+              HasSubstr("truncated or corrupt"));
+  EXPECT_THAT(read_error("noheader.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"),
+              HasSubstr("no end_header"));
+}
+
 TEST(MeshTopology, DetectsNonManifoldAndOpenMeshes) {
   Mesh fin;  // three triangles sharing one edge: non-manifold
   fin.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}};

@@ -115,7 +115,7 @@ TEST(Compare, SampleSourceChangesOnlyPsdAndCcm) {
     EXPECT_EQ(result.out.find(other), std::string::npos) << other << "\n" << result.out;
 }
 
-TEST(Compare, TruncatedOrMissingReportExits2) {
+TEST(Compare, TruncatedOrMissingReportExitsBadReport) {
   const fs::path folder = fresh_folder();
   const fs::path report = folder / "a";
   ASSERT_EQ(ccm_suite({"--quiet", "run", "--scenario", testing::smoke_scenario().string(), "--out",
@@ -126,19 +126,19 @@ TEST(Compare, TruncatedOrMissingReportExits2) {
   const std::string text = read_text(folder / "b/report.json");
   write_text(folder / "b/report.json", text.substr(0, text.size() / 2));
   const auto truncated = ccm_suite({"compare", report.string(), (folder / "b").string()});
-  EXPECT_EQ(truncated.exit_code, 2);
+  EXPECT_EQ(truncated.exit_code, kExitBadReport);
   EXPECT_NE(truncated.err.find("b/report.json"), std::string::npos) << truncated.err;
   EXPECT_NE(truncated.err.find("truncated"), std::string::npos) << truncated.err;
 
   const auto missing = ccm_suite({"compare", report.string(), (folder / "nowhere").string()});
-  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.exit_code, kExitBadReport);
   EXPECT_NE(missing.err.find("nowhere"), std::string::npos) << missing.err;
 
   nlohmann::json wrong = nlohmann::json::parse(text);
   wrong["schema_version"] = 99;
   write_text(folder / "b/report.json", wrong.dump());
   const auto schema = ccm_suite({"compare", report.string(), (folder / "b").string()});
-  EXPECT_EQ(schema.exit_code, 2);
+  EXPECT_EQ(schema.exit_code, kExitBadReport);
   EXPECT_NE(schema.err.find("schema_version"), std::string::npos) << schema.err;
 }
 

@@ -109,7 +109,7 @@ TEST(ReportRun, RefusesAnExistingFolderWithoutForce) {
   testing::write_text(out / "keep.txt", "old");
   const auto refused = ccm_suite({"run", "--scenario", testing::smoke_scenario().string(), "--out",
                                   out.string(), "--methods", "lbs", "--no-images"});
-  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.exit_code, kExitBadInput);
   EXPECT_NE(refused.err.find("--force"), std::string::npos) << refused.err;
   EXPECT_TRUE(fs::exists(out / "keep.txt"));
   const auto forced =
@@ -137,7 +137,7 @@ TEST(ReportRun, FailedRunLeavesAnExplicitFailedFolderAndNoReport) {
   const nlohmann::json json = nlohmann::json::parse(read_text(failed / "report.json"));
   EXPECT_EQ(json["status"], "failed");
   // A failed report is never accepted as a report to compare with.
-  EXPECT_EQ(ccm_suite({"compare", failed.string(), failed.string()}).exit_code, 2);
+  EXPECT_EQ(ccm_suite({"compare", failed.string(), failed.string()}).exit_code, kExitBadReport);
 }
 
 TEST(ReportRun, JsonOutputAndTimingSplit) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <ccm/reports/command_line.hpp>
+#include <ccm/reports/exit_codes.hpp>
 #include <filesystem>
 #include <fstream>
 #include <sstream>

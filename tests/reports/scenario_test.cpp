@@ -88,7 +88,7 @@ TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
   expect_error(
       std::string(kScene) + "bend = { first_deg = 0.0, last_deg = 90.0, step_deg = 0.0 }\n", 3,
       "scene[0].bend.step_deg", "must be > 0");
-  expect_error(std::string(kScene) + "segments = 2\n", 3, "scene[0].segments", "must be >= 3");
+  expect_error(std::string(kScene) + "segments = 2\n", 3, "scene[0].segments", "must be >= 4");
   expect_error(std::string("methods = [\"lbs\", \"xyz\"]\n") + kScene, 1, "methods",
                "'xyz' is not a method");
   expect_error(std::string(kScene) + "[tolerances.volume_ratio]\nbetter = \"sideways\"\n", 4,
@@ -107,12 +107,12 @@ TEST(Scenario, SyntaxErrorNamesFileAndLine) {
   }
 }
 
-TEST(Scenario, CommandLineReportsScenarioErrorsWithExitCode2) {
+TEST(Scenario, CommandLineReportsScenarioErrorsWithTheirExitCode) {
   const std::filesystem::path folder = fresh_folder();
   write_text(folder / "bad.toml", std::string(kScene) + "rings = 7\n");
   const auto result = testing::ccm_suite(
       {"run", "--scenario", (folder / "bad.toml").string(), "--out", (folder / "out").string()});
-  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.exit_code, kExitBadScenario);
   EXPECT_NE(result.err.find("bad.toml:3:"), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("scene[0].rings"), std::string::npos) << result.err;
   EXPECT_FALSE(std::filesystem::exists(folder / "out"));

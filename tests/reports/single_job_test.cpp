@@ -31,7 +31,7 @@ TEST(SingleJob, DeformWritesTheFrameAndRefusesToOverwrite) {
   double max_y = 0.0;
   for (const Vec3& p : mesh.positions) max_y = std::max(max_y, std::abs(p.y()));
   EXPECT_GT(max_y, 1.0);
-  EXPECT_EQ(ccm_suite(args).exit_code, 2);  // exists, no --force
+  EXPECT_EQ(ccm_suite(args).exit_code, kExitBadInput);  // exists, no --force
 }
 
 TEST(SingleJob, ValidatePrintsMetricsAsJson) {
@@ -58,14 +58,14 @@ TEST(SingleJob, RenderWritesAPicture) {
 TEST(SingleJob, BadFrameOrSceneIsAClearError) {
   const auto angle =
       ccm_suite({"validate", "--scenario", testing::smoke_scenario().string(), "--angle", "45"});
-  EXPECT_EQ(angle.exit_code, 2);
+  EXPECT_EQ(angle.exit_code, kExitUsage);
   EXPECT_NE(angle.err.find("--angle: 45 is not a frame of cylinder/bend"), std::string::npos)
       << angle.err;
   const auto scene =
       ccm_suite({"validate", "--scenario", testing::smoke_scenario().string(), "--scene", "leg"});
-  EXPECT_EQ(scene.exit_code, 2);
+  EXPECT_EQ(scene.exit_code, kExitUsage);
   EXPECT_NE(scene.err.find("'leg'"), std::string::npos) << scene.err;
-  EXPECT_EQ(ccm_suite({"deform", "--method", "xyz", "--out", "x.ply"}).exit_code, 2);
+  EXPECT_EQ(ccm_suite({"deform", "--method", "xyz", "--out", "x.ply"}).exit_code, kExitUsage);
 }
 
 TEST(RigShortcut, RunsAllFourMethodsOnAnExportedRig) {
@@ -122,7 +122,7 @@ TEST(RigScenario, PathIsRelativeToTheScenarioAndOptionsAreChecked) {
                       "[[scene]]\nkind = \"rig\"\npath = \"rigs/tube.gltf\"\nscale = -2.0\n");
   const auto bad = ccm_suite(
       {"run", "--scenario", (folder / "bad.toml").string(), "--out", (folder / "bad").string()});
-  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.exit_code, kExitBadScenario);
   EXPECT_NE(bad.err.find("bad.toml:4:"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("scene[0].scale"), std::string::npos) << bad.err;
 }

@@ -9,8 +9,9 @@
 
 namespace ccm::reports {
 
-// Exit codes: 0 success; 1 a regression (compare) or a failed run; 2 bad input (command
-// line, scenario, report folder) with a message on `err` naming the file and the problem.
+// Returns one of the exit codes of exit_codes.hpp (0 success, 1 regression, 2 usage, 3 bad
+// input file, 4 bad scenario, 5 bad report folder, 6 failed frames, 7 internal error), with a
+// message on `err` naming the file and the problem.
 // `err_is_terminal` selects the progress bar (else plain progress lines).
 int run_command_line(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                      bool err_is_terminal = false);

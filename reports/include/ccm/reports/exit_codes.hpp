@@ -1,6 +1,7 @@
 #pragma once
 // The exit codes of ccm-suite, one per kind of outcome, so that a nightly job can tell a
 // regression from a bad baseline from a crash-free internal failure without parsing text.
+#include <ccm/kernel/errors.hpp>
 #include <exception>
 
 namespace ccm::reports {
@@ -15,6 +16,12 @@ enum ExitCode : int {
   kExitFramesFailed = 6,   // the run completed, but some frames failed (marked in the report)
   kExitInternal = 7,       // an unexpected internal error: a bug, reported with its message
   kExitInterrupted = 128,  // plus the signal number (130 for SIGINT, 143 for SIGTERM)
+};
+
+// A command-line value that parses but names nothing that exists (no such scene, animation or
+// frame): the user's line is wrong, not a file, so it exits kExitUsage.
+struct UsageError : InputError {
+  using InputError::InputError;
 };
 
 // The exit code for an exception escaping a command: the most specific InputError subclass
