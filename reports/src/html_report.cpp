@@ -250,13 +250,17 @@ void comparison_section(std::string& html, const ComparisonResult& c) {
         "<table class=\"diffs\"><tr><th class=\"l\">frame</th><th>reference</th><th>new</th>"
         "<th>diff</th><th class=\"l\">result</th></tr>\n";
     for (const ImageChange& i : c.images) {
-      // The baseline may live anywhere: link it with a file:// URL so the page still opens.
+      // The comparison copies the baseline image into the report (relative link); only when
+      // that failed is the baseline's own file linked by a file:// URL.
+      const std::string baseline_src = i.baseline_copy_path.empty()
+                                           ? "file://" + url(i.baseline_path)
+                                           : url(i.baseline_copy_path);
       html += fmt::format(
-          "<tr><td class=\"l\">{} frame {} ({})</td><td><img src=\"file://{}\" "
+          "<tr><td class=\"l\">{} frame {} ({})</td><td><img src=\"{}\" "
           "alt=\"baseline\"></td>"
           "<td><img src=\"{}\" alt=\"current\"></td><td>{}</td><td class=\"l "
           "{}\">{}<br>{}</td></tr>\n",
-          escape(i.run), i.frame, escape(i.view), url(i.baseline_path), url(i.current_path),
+          escape(i.run), i.frame, escape(i.view), baseline_src, url(i.current_path),
           i.diff_path.empty() ? std::string("-")
                               : fmt::format("<img src=\"{}\" alt=\"diff\">", url(i.diff_path)),
           i.passed ? "" : "regression",

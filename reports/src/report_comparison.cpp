@@ -186,10 +186,25 @@ ComparisonResult compare_reports(const Report& baseline,
           continue;
         std::error_code ec;
         const bool diff_written = std::filesystem::exists(current_folder / diff_relative, ec);
-        result.images.push_back(
-            {run.key(), static_cast<int>(f), view, (baseline_folder / base_image).string(),
-             it->second, diff_written ? diff_relative : "", comparison.passed, comparison.warned,
-             comparison.failing_pixels, comparison.max_error, comparison.summary});
+        const std::string copy_relative = "compare/baseline/" + base_image;
+        std::filesystem::create_directories((current_folder / copy_relative).parent_path(), ec);
+        const bool copied = !ec && std::filesystem::copy_file(
+                                       baseline_folder / base_image, current_folder / copy_relative,
+                                       std::filesystem::copy_options::overwrite_existing, ec);
+        ImageChange change;
+        change.run = run.key();
+        change.frame = static_cast<int>(f);
+        change.view = view;
+        change.baseline_path = (baseline_folder / base_image).string();
+        change.current_path = it->second;
+        change.diff_path = diff_written ? diff_relative : "";
+        change.passed = comparison.passed;
+        change.warned = comparison.warned;
+        change.failing_pixels = comparison.failing_pixels;
+        change.max_error = comparison.max_error;
+        change.summary = comparison.summary;
+        change.baseline_copy_path = copied && !ec ? copy_relative : "";
+        result.images.push_back(std::move(change));
       }
     }
   }

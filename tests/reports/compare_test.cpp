@@ -82,6 +82,12 @@ TEST(Compare, CcmTensionChangeExits1NamingMetricsAndImages) {
   const std::string html = read_text(current / "index.html");
   EXPECT_NE(html.find("REGRESSIONS"), std::string::npos);
   EXPECT_NE(html.find("compare/diff/"), std::string::npos);
+  // The baseline's images are copied into the report, so the page survives moving the baseline.
+  EXPECT_EQ(html.find("file://"), std::string::npos);
+  const std::size_t copy = html.find("compare/baseline/");
+  ASSERT_NE(copy, std::string::npos);
+  const std::string copied = html.substr(copy, html.find('"', copy) - copy);
+  EXPECT_TRUE(fs::exists(current / copied)) << copied;
 }
 
 // The scenario's tangent_rule reaches the CCM deformer: eq. 1 as printed gives other CCM

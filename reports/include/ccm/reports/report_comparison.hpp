@@ -32,6 +32,9 @@ struct ImageChange {
   std::string current_path;   // relative to the current report folder
   std::string diff_path;      // relative to the current report folder; empty when identical
   bool passed = true;
+  // A copy of the baseline image inside the current report (compare/baseline/...), so the
+  // comparison page keeps working when the baseline moves; empty if it could not be copied.
+  std::string baseline_copy_path;
   bool warned = false;
   std::size_t failing_pixels = 0;
   double max_error = 0.0;
