@@ -386,7 +386,12 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
   for (Vec3& p : rig.bind_mesh.positions) p *= options.scale;
   validate_mesh(rig.bind_mesh, source);
 
-  rig.skeleton = Skeleton(bones);
+  try {
+    rig.skeleton = Skeleton(bones);
+  } catch (const SkeletonError& error) {
+    // A NaN in a node or offset matrix: the skeleton names the bone, this names the file.
+    throw SkeletonError(fmt::format("{}: {}", source, error.what()));
+  }
   rig.weights = SkinWeights::from_lists(influences, bone_count, options.weights, source, warnings);
   rig.joints = estimate_joints(rig.bind_mesh, rig.skeleton, rig.weights);
   std::vector<double> radii;
@@ -455,6 +460,12 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
         const Affine local =
             channel[i] ? sample_channel(*channel[i], t * ticks_per_second, rest) : rest;
         frame.pose.local[i] = scaled(inverse_local[i] * local, options.scale);
+        // A NaN key would otherwise surface only when a deformer meets this frame.
+        if (!frame.pose.local[i].matrix().allFinite())
+          throw InputError(fmt::format(
+              "{}: animation '{}' frame {} ({:g} s): bone '{}' has a non-finite transform (a NaN "
+              "or infinite key)",
+              source, anim.name, anim.frames.size(), t, bones[i].name));
       }
       anim.frames.push_back(std::move(frame));
     }

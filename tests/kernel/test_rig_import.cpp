@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include <assimp/Exporter.hpp>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -204,6 +205,11 @@ struct StripDefects {
   // 1/10 s), and a second, unskinned triangle hanging on the tip bone's node.
   bool clip = false;
   bool static_part = false;
+  // Numeric faults: a NaN rotation key in the clip, a NaN in the tip bone's offset matrix,
+  // and a tip bone of zero length (its node and bind at the root's origin).
+  bool nan_key = false;
+  bool nan_offset = false;
+  bool zero_length_tip = false;
 };
 
 fs::path write_strip(const fs::path& file, const StripDefects& d) {
@@ -233,7 +239,9 @@ fs::path write_strip(const fs::path& file, const StripDefects& d) {
       auto* bone = new aiBone;
       bone->mName = aiString(b == 0 ? "root_bone" : (d.ghost_bone ? "ghost" : "tip_bone"));
       bone->mOffsetMatrix = aiMatrix4x4();
-      if (b == 1) bone->mOffsetMatrix.a4 = -1.0f;  // the tip bone's bind origin is x = 1
+      if (b == 1 && !d.zero_length_tip)
+        bone->mOffsetMatrix.a4 = -1.0f;  // the tip bone's bind origin is x = 1
+      if (b == 1 && d.nan_offset) bone->mOffsetMatrix.b4 = std::nanf("");
       // Vertices 0,1 belong to the root, 4,5 to the tip, 2,3 are blended half and half.
       bone->mNumWeights = 4;
       bone->mWeights = new aiVertexWeight[4];
@@ -254,7 +262,7 @@ fs::path write_strip(const fs::path& file, const StripDefects& d) {
   mesh_node->mMeshes = new unsigned[1]{0};
   auto* root_bone = new aiNode("root_bone");
   auto* tip_bone = new aiNode("tip_bone");
-  tip_bone->mTransformation.a4 = 1.0f;
+  tip_bone->mTransformation.a4 = d.zero_length_tip ? 0.0f : 1.0f;
   root_bone->mNumChildren = 1;
   root_bone->mChildren = new aiNode* [1] { tip_bone };
   tip_bone->mParent = root_bone;
@@ -292,6 +300,7 @@ fs::path write_strip(const fs::path& file, const StripDefects& d) {
     ch->mNumRotationKeys = 2;
     const aiQuaternion quarter(aiVector3D(0, 0, 1), static_cast<float>(M_PI / 2));
     ch->mRotationKeys = new aiQuatKey[2]{{0.0, aiQuaternion()}, {10.0, quarter}};
+    if (d.nan_key) ch->mRotationKeys[1].mValue.x = std::nanf("");
     clip->mChannels[0] = ch;
     scene.mNumAnimations = 1;
     scene.mAnimations = new aiAnimation* [1] { clip };
@@ -412,6 +421,42 @@ TEST(RigImport, EmptyMeshIsAClearError) {
   const std::string message = error_of(file);
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("empty"), std::string::npos) << message;
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, NanKeyInAClipIsAClearError) {
+  // Without the check the clip imports and every frame after the key is NaN.
+  const fs::path dir = scratch_folder("nankey");
+  const fs::path file = write_strip(dir / "nan.assbin", {.clip = true, .nan_key = true});
+  const std::string message = error_of(file);
+  EXPECT_NE(message.find(file.string() + ": animation 'wave' frame "), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("bone 'tip_bone' has a non-finite transform"), std::string::npos)
+      << message;
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, NanInABoneOffsetMatrixNamesTheFile) {
+  const fs::path dir = scratch_folder("nanoffset");
+  const fs::path file = write_strip(dir / "nan.assbin", {.nan_offset = true});
+  const std::string message = error_of(file);
+  EXPECT_NE(message.find(file.string() + ": "), std::string::npos) << message;
+  EXPECT_NE(message.find("'tip_bone'"), std::string::npos) << message;
+  EXPECT_NE(message.find("non-finite"), std::string::npos) << message;
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, ZeroLengthBoneGivesFiniteFrames) {
+  // Both bones start at the origin: the joint centre is a vertex of the strip, its limb axis
+  // comes from the tip's vertices. Every generated frame must stay finite.
+  const fs::path dir = scratch_folder("zerobone");
+  const Scene s = import_rig_scene(write_strip(dir / "zero.assbin", {.zero_length_tip = true}));
+  ASSERT_EQ(s.rig.joints.size(), 1u);
+  EXPECT_TRUE(s.rig.joints[0].limb_axis.allFinite());
+  EXPECT_NEAR(s.rig.joints[0].limb_axis.norm(), 1.0, 1e-12);
+  ASSERT_FALSE(s.animations.empty());
+  for (const Frame& frame : s.animations.front().frames)
+    for (const Vec3& p : lbs_positions(s.rig, frame.pose)) ASSERT_TRUE(p.allFinite());
   fs::remove_all(dir);
 }
 
