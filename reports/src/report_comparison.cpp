@@ -4,6 +4,7 @@
 #include <ccm/kernel/errors.hpp>
 #include <ccm/renderers/image_comparison.hpp>
 #include <ccm/reports/report_comparison.hpp>
+#include <ccm/reports/report_json.hpp>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -178,9 +179,17 @@ ComparisonResult compare_reports(const Report& baseline,
         }
         ++result.images_compared;
         const std::string diff_relative = "compare/diff/" + it->second;
-        const render::ImageComparison comparison =
-            render::compare_image_files(current_folder / it->second, baseline_folder / base_image,
-                                        thresholds, current_folder / diff_relative);
+        render::ImageComparison comparison;
+        try {
+          comparison =
+              render::compare_image_files(current_folder / it->second, baseline_folder / base_image,
+                                          thresholds, current_folder / diff_relative);
+        } catch (const InputError& error) {
+          // An image report.json lists but that is missing or cut short: the folder is broken.
+          throw ReportError(
+              fmt::format("{} (an image of a report folder: the folder is incomplete or corrupt)",
+                          error.what()));
+        }
         if (comparison.passed && comparison.failing_pixels == 0 && comparison.warning_pixels == 0 &&
             comparison.max_error == 0.0)
           continue;

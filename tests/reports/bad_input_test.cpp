@@ -234,11 +234,13 @@ TEST(BadScenario, MalformedToml) {
   EXPECT_THAT(result.err, HasSubstr("syntax.toml:1:"));
 }
 
-TEST(BadScenario, TolerancesFileForCompare) {
-  const fs::path file = write_file("tol.toml", "[tolerances.volume_ratio]\nabs = \"big\"\n");
-  const auto result = ccm_suite({"compare", "a", "b", "--tolerances", file.string()});
-  // The report folders are read first; both are missing, so the report error wins.
-  EXPECT_EQ(result.exit_code, kExitBadReport);
+TEST(BadBenchFile, MalformedJson) {
+  const fs::path file = write_file("bench.json", "{ \"benchmarks\": [ ");
+  const auto result =
+      ccm_suite({"--quiet", "run", "--scenario", testing::smoke_scenario().string(), "--bench",
+                 file.string(), "--out", (file.parent_path() / "out").string(), "--no-images"});
+  EXPECT_EQ(result.exit_code, kExitBadInput);
+  EXPECT_THAT(result.err, HasSubstr(file.string() + ": not valid JSON"));
 }
 
 // --- report folders given to compare and baseline update ----------------------------------
@@ -251,7 +253,7 @@ class BadReport : public ::testing::Test {
     fs::remove_all(good_);
     const auto result =
         ccm_suite({"--quiet", "run", "--scenario", testing::smoke_scenario().string(), "--out",
-                   good_.string(), "--scenes", "cylinder", "--methods", "lbs", "--no-images"});
+                   good_.string(), "--scenes", "cylinder", "--methods", "lbs"});
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
 
@@ -315,6 +317,31 @@ TEST_F(BadReport, FailedRun) {
   json["error"] = "the test says so";
   const fs::path current = with_report_json(json.dump());
   expect_refused(current, "the run failed (the test says so)");
+}
+
+TEST_F(BadReport, CorruptOrMissingImage) {
+  const fs::path current = with_report_json(read_text(good_ / "report.json"));
+  const fs::path image = current / "images/cylinder/bend/lbs/side_001.png";
+  ASSERT_TRUE(fs::exists(image));
+  write_text(image, read_text(image).substr(0, 100));
+  auto result = ccm_suite({"compare", good_.string(), current.string()});
+  EXPECT_EQ(result.exit_code, kExitBadReport);
+  EXPECT_THAT(result.err, AllOf(HasSubstr(image.string() + ": cannot read image"),
+                                HasSubstr("the folder is incomplete or corrupt")));
+  fs::remove(image);
+  result = ccm_suite({"compare", good_.string(), current.string()});
+  EXPECT_EQ(result.exit_code, kExitBadReport);
+  EXPECT_THAT(result.err, HasSubstr("side_001.png"));
+}
+
+TEST_F(BadReport, BadTolerancesFileIsAScenarioError) {
+  const fs::path file = fresh_folder() / "tol.toml";
+  write_text(file, "[tolerances.volume_ratio]\nabs = \"big\"\n");
+  const auto result =
+      ccm_suite({"compare", good_.string(), good_.string(), "--tolerances", file.string()});
+  EXPECT_EQ(result.exit_code, kExitBadScenario);
+  EXPECT_THAT(result.err, HasSubstr(file.string() + ":2:7: key 'tolerances.volume_ratio.abs': "
+                                                    "expected a number, got a string"));
 }
 
 TEST_F(BadReport, MissingReportJson) {
