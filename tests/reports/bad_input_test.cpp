@@ -162,6 +162,23 @@ TEST(BadRig, TruncatedGltf) {
   EXPECT_THAT(result.err, HasSubstr(cut.string() + ": Assimp cannot read it"));
 }
 
+TEST(BadRig, HugeAccessorCountInAGltf) {
+  // The first accessor (positions) claims 2^31 - 1 elements of a 6 KB buffer.
+  const fs::path folder = fresh_folder();
+  CylinderParams params;
+  params.rings = 8;
+  params.segments = 8;
+  const fs::path file = folder / "tube.gltf";
+  export_rig_scene(file, make_cylinder_scene(params));
+  nlohmann::json gltf = nlohmann::json::parse(read_text(file));
+  gltf["accessors"][0]["count"] = 2147483647;
+  write_text(file, gltf.dump());
+  const auto result = run_on_rig(file);
+  EXPECT_EQ(result.exit_code, kExitBadInput);
+  EXPECT_THAT(result.err, AllOf(HasSubstr(file.string() + ": Assimp cannot read it"),
+                                HasSubstr("out of range")));
+}
+
 TEST(BadRig, MissingFileInAScenario) {
   const fs::path scenario = write_file(
       "ghost.toml", "[[scene]]\nkind = \"rig\"\nname = \"ghost\"\npath = \"no_such_rig.glb\"\n");
