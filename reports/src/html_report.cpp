@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/html_report.hpp>
 #include <ccm/reports/markup_escape.hpp>
 #include <cmath>
@@ -322,20 +323,21 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
   for (const RunRecord& run : report.runs) {
     html += fmt::format("<h3>{} / {} / {}</h3>\n<p>", escape(run.scene), escape(run.method),
                         escape(run.animation));
+    const bool clip = is_clip(run);
     for (const FrameRecord& frame : run.frames) {
       if (frame.failed())
-        html += fmt::format(
-            "<span class=\"failed-frame\" title=\"{0}\">{1:g} deg FAILED ({2}): {0}</span>",
-            escape(frame.error), frame.angle_deg, escape(frame.failed_stage));
+        html +=
+            fmt::format("<span class=\"failed-frame\" title=\"{0}\">{1} FAILED ({2}): {0}</span>",
+                        escape(frame.error), frame_label(frame, clip), escape(frame.failed_stage));
       for (const auto& [view, path] : frame.images) {
         auto metric = [&](const char* name) {
           auto it = frame.metrics.find(name);
           return number(it == frame.metrics.end() ? std::nullopt : it->second);
         };
         const std::string title = fmt::format(
-            "{} {} {} {:g} deg ({}): volume ratio {}, self-intersections {}, rms to reference {}",
-            run.scene, run.method, run.animation, frame.angle_deg, view, metric("volume_ratio"),
-            metric("self_intersections"), metric("rms_to_reference"));
+            "{} {} {} {} ({}): volume ratio {}, self-intersections {}, rms to reference {}",
+            run.scene, run.method, run.animation, frame_label(frame, clip), view,
+            metric("volume_ratio"), metric("self_intersections"), metric("rms_to_reference"));
         html += fmt::format(
             "<a href=\"{0}\" title=\"{1}\" onclick=\"return showFrame(this)\"><img src=\"{0}\" "
             "alt=\"{1}\"></a>",

@@ -13,6 +13,7 @@
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
 #include <ccm/reports/exit_codes.hpp>
+#include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
@@ -333,8 +334,9 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
               render::frame_camera(render::parse_view(view_name), bounds, scenario.images.width,
                                    scenario.images.height, /*orthographic=*/true, kFramingMargin);
           std::vector<std::string> column_labels;
+          const bool clip = is_clip(animation);
           for (const Frame& frame : animation.frames)
-            column_labels.push_back(fmt::format("{:g} deg", frame.angle_deg));
+            column_labels.push_back(frame_label(frame.angle_deg, frame.time_s, clip));
           detail::ContactSheetBuilder sheet(
               fmt::format("{} / {} / {}", scene.name, animation_name, view_name), methods,
               column_labels, kThumbnailSize);

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/gnuplot_svg.hpp>
 #include <ccm/reports/metric_plots.hpp>
 #include <map>
@@ -28,7 +29,11 @@ void write_report_plots(Report& report, const std::filesystem::path& folder) {
     for (const std::string& metric : plotted_metrics()) {
       PlotSpec plot;
       plot.title = fmt::format("{} / {}: {}", scene, animation, metric);
-      plot.x_label = fmt::format("{} angle (deg)", animation);
+      // An imported clip is plotted against time: its frames all have angle 0.
+      bool clip = false;
+      for (const RunRecord& run : report.runs)
+        if (run.scene == scene && run.animation == animation) clip = clip || is_clip(run);
+      plot.x_label = clip ? std::string("time (s)") : fmt::format("{} angle (deg)", animation);
       plot.y_label = metric;
       bool any_value = false;
       for (const RunRecord& run : report.runs) {
@@ -43,7 +48,7 @@ void write_report_plots(Report& report, const std::filesystem::path& folder) {
             value = it->second;
           }
           any_value = any_value || value.has_value();
-          series.points.emplace_back(frame.angle_deg, value);
+          series.points.emplace_back(clip ? frame.time_s : frame.angle_deg, value);
         }
         plot.series.push_back(std::move(series));
       }

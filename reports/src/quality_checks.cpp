@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/quality_checks.hpp>
 #include <cmath>
 #include <map>
@@ -33,8 +34,9 @@ std::vector<CheckRecord> evaluate_checks(const Report& report, const CheckSettin
     std::size_t frame_count = 0;
     std::vector<std::string> failures;  // "bend @ 60 deg (validate: message)"
     for (const RunRecord* run : groups[key]) {
+      const bool clip = is_clip(*run);
       for (const FrameRecord& frame : run->frames) {
-        const std::string where = fmt::format("{} @ {:g} deg", run->animation, frame.angle_deg);
+        const std::string where = fmt::format("{} @ {}", run->animation, frame_label(frame, clip));
         ++frame_count;
         if (frame.failed())
           failures.push_back(fmt::format("{} ({}: {})", where, frame.failed_stage, frame.error));

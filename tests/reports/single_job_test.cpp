@@ -5,6 +5,7 @@
 #include <ccm/kernel/mesh_io.hpp>
 #include <ccm/kernel/rig_export.hpp>
 #include <ccm/renderers/image_io.hpp>
+#include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/report_json.hpp>
 #include <nlohmann/json.hpp>
 
@@ -89,6 +90,27 @@ TEST(RigShortcut, RunsAllFourMethodsOnAnExportedRig) {
     EXPECT_TRUE(run.frames.back().metrics.count("volume_ratio"));
     EXPECT_EQ(run.frames.back().images.count("side"), 1u);
   }
+  // An imported clip's frames are named by their time (their angle is 0 for every frame).
+  const RunRecord& run = report.runs.front();
+  ASSERT_TRUE(is_clip(run));
+  EXPECT_GT(run.frames.back().time_s, run.frames.front().time_s);
+  const std::string html = testing::read_text(out / "index.html");
+  EXPECT_NE(html.find(frame_label(run.frames.back(), true) + " (side)"), std::string::npos);
+  EXPECT_EQ(html.find(" deg (side)"), std::string::npos);
+  EXPECT_NE(testing::read_text(out / ("plots/tube_" + run.animation + "_volume_ratio.svg"))
+                .find("time (s)"),
+            std::string::npos);
+}
+
+TEST(FrameLabel, SweepsByAngleClipsByTime) {
+  EXPECT_EQ(frame_label(30.0, 0.0, false), "30 deg");
+  EXPECT_EQ(frame_label(0.0, 0.5333, true), "0.533 s");
+  RunRecord sweep;
+  sweep.frames.resize(2);
+  sweep.frames[1].angle_deg = 45.0;
+  EXPECT_FALSE(is_clip(sweep));
+  sweep.frames[1].time_s = 1.0 / 30.0;
+  EXPECT_TRUE(is_clip(sweep));
 }
 
 }  // namespace
