@@ -28,6 +28,10 @@ Animation rotation_sweep(const std::string& name, const Skeleton& skeleton, int 
   if (!(axis.norm() > 0.0) || !axis.allFinite())
     throw std::invalid_argument(
         fmt::format("rotation sweep '{}': the axis must be finite and non-zero", name));
+  for (std::size_t k = 0; k < angles_deg.size(); ++k)
+    if (!std::isfinite(angles_deg[k]))
+      throw std::invalid_argument(fmt::format(
+          "rotation sweep '{}': frame {}: angle {} is not finite", name, k, angles_deg[k]));
   Animation anim{name, {}};
   for (const double a : angles_deg) {
     Frame f;

@@ -30,6 +30,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 
 namespace ccm::reports {
 namespace {
@@ -351,6 +352,12 @@ int command_deform(const SingleJobArguments& args, const GlobalOptions& global, 
 }
 
 int command_render(const SingleJobArguments& args, const GlobalOptions& global, std::ostream& out) {
+  render::View view{};
+  try {
+    view = render::parse_view(args.view);  // before the scene is built: a typo costs nothing
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(fmt::format("--view: {}", error.what()));
+  }
   const auto job = prepare_single_job(args);
   if (!args.force && fs::exists(args.out))
     throw InputError(fmt::format("{}: already exists; pass --force to replace it", args.out));
@@ -358,8 +365,8 @@ int command_render(const SingleJobArguments& args, const GlobalOptions& global, 
   renderer.update(job->positions);
   render::RenderOptions options;
   options.width = options.height = args.size;
-  const render::Camera camera = render::frame_camera(render::parse_view(args.view),
-                                                     renderer.bounds(), args.size, args.size, true);
+  const render::Camera camera =
+      render::frame_camera(view, renderer.bounds(), args.size, args.size, true);
   render::Overlay overlay;
   validators::FrameValidator validator(job->scene.rig);
   overlay.highlighted_faces =

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <ccm/kernel/animation.hpp>
+#include <cmath>
+#include <stdexcept>
 
 namespace ccm {
 namespace {
@@ -35,6 +37,19 @@ TEST(RotationSweep, RejectsAMissingBoneAndAZeroAxis) {
   EXPECT_THROW(rotation_sweep("bend", sk, 2, Vec3::UnitZ(), {0, 90}), std::invalid_argument);
   EXPECT_THROW(rotation_sweep("bend", sk, -1, Vec3::UnitZ(), {0, 90}), std::invalid_argument);
   EXPECT_THROW(rotation_sweep("bend", sk, 1, Vec3::Zero(), {0, 90}), std::invalid_argument);
+}
+
+TEST(RotationSweep, RejectsANanAngleNamingTheFrame) {
+  // A NaN angle made a NaN pose that only the first deformer to meet it would notice.
+  const Skeleton sk({Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine::Identity()}});
+  try {
+    rotation_sweep("bend", sk, 1, Vec3::UnitZ(), {0, std::nan(""), 90});
+    FAIL() << "no error for a NaN angle";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "rotation sweep 'bend': frame 1: angle nan is not finite");
+  }
+  EXPECT_THROW(rotation_sweep("bend", sk, 1, Vec3::UnitZ(), {HUGE_VAL}), std::invalid_argument);
+  EXPECT_THROW(angle_sweep(0, std::nan(""), 10), std::invalid_argument);
 }
 
 }  // namespace

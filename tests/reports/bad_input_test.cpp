@@ -395,6 +395,8 @@ TEST(BadCommandLine, ValuesThatNameNothing) {
       {{"validate", "--scenario", smoke, "--scene", "arm", "--animation", "wave"},
        "--animation: scene 'arm' has no animation 'wave'"},
       {{"validate", "--scenario", smoke, "--scene", "leg"}, "--scene: no scene named 'leg'"},
+      {{"render", "--scenario", smoke, "--view", "bottom", "--out", "x.png"},
+       "--view: view \"bottom\": unknown (expected side, front, top or three-quarter)"},
   };
   for (const auto& [line, message] : cases) {
     const auto result = ccm_suite(line);
