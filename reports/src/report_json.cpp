@@ -104,11 +104,13 @@ std::string report_to_json_text(const Report& report) {
   return root.dump(1) + "\n";
 }
 
-Report report_from_json_text(std::string_view text, const std::string& source) {
+namespace {
+
+Report parse_report(std::string_view text, const std::string& source) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& error) {
+  } catch (const json::exception& error) {  // parse errors, and numbers that overflow a double
     throw ReportError(fmt::format("{}: malformed JSON ({}); the file is truncated or corrupt",
                                   source, error.what()));
   }
@@ -192,6 +194,19 @@ Report report_from_json_text(std::string_view text, const std::string& source) {
     throw ReportError(fmt::format("{}: failed_frames is {} but {} frames are marked failed", source,
                                   root["failed_frames"].dump(), report.failed_frame_count()));
   return report;
+}
+
+}  // namespace
+
+Report report_from_json_text(std::string_view text, const std::string& source) {
+  try {
+    return parse_report(text, source);
+  } catch (const json::exception& error) {
+    // What the schema check lets through but the reader cannot take (a value of the wrong
+    // kind): the file is still bad, not the suite.
+    throw ReportError(
+        fmt::format("{}: not a usable report ({}); the file is corrupt", source, error.what()));
+  }
 }
 
 Report read_report_folder(const std::filesystem::path& folder) {

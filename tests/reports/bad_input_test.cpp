@@ -321,6 +321,17 @@ TEST_F(BadReport, MalformedReportJson) {
   expect_refused(current, (current / "report.json").string() + ":");
 }
 
+TEST_F(BadReport, NumberThatOverflowsADouble) {
+  // Valid JSON syntax, but no double holds it: this was an internal error (exit 7).
+  std::string text = read_text(good_ / "report.json");
+  const std::string key = "\"volume_ratio\": ";
+  const std::size_t at = text.find(key) + key.size();
+  ASSERT_NE(at, std::string::npos + key.size());
+  text.replace(at, text.find_first_of(",\n}", at) - at, "1e999");
+  const fs::path current = with_report_json(text);
+  expect_refused(current, (current / "report.json").string() + ": malformed JSON");
+}
+
 TEST_F(BadReport, AnotherSchemaVersion) {
   nlohmann::json json = nlohmann::json::parse(read_text(good_ / "report.json"));
   json["schema_version"] = json["schema_version"].get<int>() + 1;
