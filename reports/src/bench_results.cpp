@@ -4,6 +4,7 @@
 #include <ccm/kernel/errors.hpp>
 #include <ccm/reports/bench_results.hpp>
 #include <ccm/reports/scenario.hpp>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -42,7 +43,7 @@ std::vector<BenchPoint> read_deformer_throughput(const std::filesystem::path& pa
   nlohmann::json root;
   try {
     root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
+  } catch (const nlohmann::json::exception& error) {  // also numbers that overflow a double
     throw InputError(fmt::format("{}: not valid JSON ({})", path.string(), error.what()));
   }
   if (!root.is_object() || !root.contains("benchmarks") || !root["benchmarks"].is_array())
@@ -50,42 +51,49 @@ std::vector<BenchPoint> read_deformer_throughput(const std::filesystem::path& pa
         fmt::format("{}: not Google Benchmark JSON (no \"benchmarks\" array)", path.string()));
   std::vector<BenchPoint> points;
   std::map<std::pair<std::string, double>, std::vector<double>> repetitions;
-  for (const nlohmann::json& entry : root["benchmarks"]) {
-    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string()) continue;
-    if (entry.value("run_type", "iteration") != "iteration") continue;
-    if (entry.value("error_occurred", false)) continue;
-    const std::vector<std::string> parts = split(entry["name"].get<std::string>(), '/');
-    std::string method, threads;
-    double vertices = 0.0;
-    for (const std::string& part : parts) {
-      const auto& known = known_methods();
-      if (method.empty() && std::find(known.begin(), known.end(), part) != known.end())
-        method = part;
-      if (part.rfind("tbb_threads:", 0) == 0) threads = part.substr(12);
-      if (part.rfind("vertices:", 0) == 0) vertices = std::atof(part.c_str() + 9);
+  try {
+    for (const nlohmann::json& entry : root["benchmarks"]) {
+      if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string()) continue;
+      if (entry.value("run_type", "iteration") != "iteration") continue;
+      if (entry.value("error_occurred", false)) continue;
+      const std::vector<std::string> parts = split(entry["name"].get<std::string>(), '/');
+      std::string method, threads;
+      double vertices = 0.0;
+      for (const std::string& part : parts) {
+        const auto& known = known_methods();
+        if (method.empty() && std::find(known.begin(), known.end(), part) != known.end())
+          method = part;
+        if (part.rfind("tbb_threads:", 0) == 0) threads = part.substr(12);
+        if (part.rfind("vertices:", 0) == 0) vertices = std::atof(part.c_str() + 9);
+      }
+      if (method.empty()) continue;
+      if (entry.contains("vertices") && entry["vertices"].is_number())
+        vertices = entry["vertices"].get<double>();
+      if (vertices <= 0.0 && !parts.empty()) {
+        const std::string& last = parts.back() == "real_time" && parts.size() > 1
+                                      ? parts[parts.size() - 2]
+                                      : parts.back();
+        if (!last.empty() && std::all_of(last.begin(), last.end(), ::isdigit))
+          vertices = std::atof(last.c_str());
+      }
+      if (!(vertices > 0.0) || !std::isfinite(vertices)) continue;
+      double throughput = 0.0;
+      if (entry.contains("items_per_second") && entry["items_per_second"].is_number()) {
+        throughput = entry["items_per_second"].get<double>();
+      } else if (entry.contains("real_time") && entry["real_time"].is_number()) {
+        const double seconds =
+            entry["real_time"].get<double>() * seconds_per_unit(entry.value("time_unit", "ns"));
+        if (seconds > 0.0) throughput = vertices / seconds;
+      }
+      if (!(throughput > 0.0) || !std::isfinite(throughput)) continue;
+      const std::string label =
+          threads.empty() ? method : fmt::format("{} ({} threads)", method, threads);
+      repetitions[{label, vertices}].push_back(throughput);
     }
-    if (method.empty()) continue;
-    if (entry.contains("vertices") && entry["vertices"].is_number())
-      vertices = entry["vertices"].get<double>();
-    if (vertices <= 0.0 && !parts.empty()) {
-      const std::string& last =
-          parts.back() == "real_time" && parts.size() > 1 ? parts[parts.size() - 2] : parts.back();
-      if (!last.empty() && std::all_of(last.begin(), last.end(), ::isdigit))
-        vertices = std::atof(last.c_str());
-    }
-    if (vertices <= 0.0) continue;
-    double throughput = 0.0;
-    if (entry.contains("items_per_second") && entry["items_per_second"].is_number()) {
-      throughput = entry["items_per_second"].get<double>();
-    } else if (entry.contains("real_time") && entry["real_time"].is_number()) {
-      const double seconds =
-          entry["real_time"].get<double>() * seconds_per_unit(entry.value("time_unit", "ns"));
-      if (seconds > 0.0) throughput = vertices / seconds;
-    }
-    if (!(throughput > 0.0)) continue;
-    const std::string label =
-        threads.empty() ? method : fmt::format("{} ({} threads)", method, threads);
-    repetitions[{label, vertices}].push_back(throughput);
+  } catch (const nlohmann::json::exception& error) {
+    // A field of the wrong kind ("run_type": 3): the file is bad, not the suite.
+    throw InputError(
+        fmt::format("{}: not Google Benchmark JSON ({})", path.string(), error.what()));
   }
   // Repeated runs of one benchmark (--benchmark_repetitions) become one point: the median.
   for (auto& [key, values] : repetitions) {

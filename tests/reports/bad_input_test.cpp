@@ -251,6 +251,17 @@ TEST(BadScenario, MalformedToml) {
   EXPECT_THAT(result.err, HasSubstr("syntax.toml:1:"));
 }
 
+TEST(BadBenchFile, FieldOfTheWrongKind) {
+  // Valid JSON, but "run_type" is a number: this was an internal error (exit 7).
+  const fs::path file = write_file(
+      "bench.json", "{\"benchmarks\": [{\"name\": \"lbs/vertices:1000\", \"run_type\": 3}]}");
+  const auto result =
+      ccm_suite({"--quiet", "run", "--scenario", testing::smoke_scenario().string(), "--bench",
+                 file.string(), "--out", (file.parent_path() / "out").string(), "--no-images"});
+  EXPECT_EQ(result.exit_code, kExitBadInput);
+  EXPECT_THAT(result.err, HasSubstr(file.string() + ": not Google Benchmark JSON"));
+}
+
 TEST(BadBenchFile, MalformedJson) {
   const fs::path file = write_file("bench.json", "{ \"benchmarks\": [ ");
   const auto result =
