@@ -20,6 +20,16 @@ endif()
 include(cmake/CcmTargetDefaults.cmake)
 include(cmake/CcmDependencies.cmake)
 
+# libFuzzer targets (fuzz/, `make fuzz`): a separate clang build of the kernel and the
+# scenario parser only, instrumented for coverage, ASan and UBSan; no tests, no reports.
+option(CCM_BUILD_FUZZERS "Build only the kernel and the libFuzzer targets of fuzz/ (clang)" OFF)
+if(CCM_BUILD_FUZZERS)
+  include(cmake/CcmFuzzing.cmake)
+  add_subdirectory(kernel)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 enable_testing()
 
 add_subdirectory(kernel)

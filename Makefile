@@ -5,7 +5,7 @@ JOBS ?= 2
 REPORT_DIR ?= out/report
 CMAKE_FLAGS ?=
 
-.PHONY: all deps deps-test deps-bench configure build report test bench format clean
+.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test bench fuzz format clean
 
 all: build
 
@@ -17,6 +17,9 @@ deps-test:
 
 deps-bench:
 	scripts/install-deps.sh bench
+
+deps-fuzz:
+	scripts/install-deps.sh fuzz
 
 $(BUILD_DIR)/build.ninja:
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
@@ -39,6 +42,11 @@ test: deps-test
 bench: deps-bench
 	$(MAKE) build
 	scripts/run-bench.sh $(BUILD_DIR)
+
+# libFuzzer targets (clang, ASan + UBSan) in build-fuzz/, FUZZ_SECONDS each (default 200,
+# 10 minutes for the three); corpora and findings in out/fuzz/. Not part of `make test`.
+fuzz: deps-fuzz
+	scripts/run-fuzz.sh
 
 format:
 	find kernel validators renderers reports bench tests -name '*.[ch]pp' | xargs clang-format -i

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages ccm-suite needs, and only those that are missing.
-# Usage: scripts/install-deps.sh [build|test|bench|all]   (default: build)
+# Usage: scripts/install-deps.sh [build|test|bench|fuzz|all]   (default: build)
 # Safe to run twice; runs non-interactively; uses sudo only when not root.
 set -euo pipefail
 
@@ -18,13 +18,16 @@ build_pkgs=(
 # assimp-testmodels: real skinned files (X, Collada, glTF 2.0, MD5, ...) for trying `--rig`.
 test_pkgs=(chromium assimp-testmodels)
 bench_pkgs=(libbenchmark-tools python3-scipy)
+# make fuzz: clang with libFuzzer and the sanitizer runtimes, llvm-symbolizer for the traces.
+fuzz_pkgs=(clang libclang-rt-14-dev llvm)
 
 case "$profile" in
   build) wanted=("${build_pkgs[@]}") ;;
   test) wanted=("${build_pkgs[@]}" "${test_pkgs[@]}") ;;
   bench) wanted=("${build_pkgs[@]}" "${bench_pkgs[@]}") ;;
-  all) wanted=("${build_pkgs[@]}" "${test_pkgs[@]}" "${bench_pkgs[@]}") ;;
-  *) echo "install-deps.sh: unknown profile '$profile' (expected build, test, bench or all)" >&2; exit 2 ;;
+  fuzz) wanted=("${build_pkgs[@]}" "${fuzz_pkgs[@]}") ;;
+  all) wanted=("${build_pkgs[@]}" "${test_pkgs[@]}" "${bench_pkgs[@]}" "${fuzz_pkgs[@]}") ;;
+  *) echo "install-deps.sh: unknown profile '$profile' (expected build, test, bench, fuzz or all)" >&2; exit 2 ;;
 esac
 
 missing=()
