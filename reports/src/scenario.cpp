@@ -16,6 +16,8 @@
 #include <set>
 #include <sstream>
 
+#include "toml_text_check.hpp"
+
 namespace ccm::reports {
 namespace {
 
@@ -347,6 +349,7 @@ Tolerances read_tolerances(const toml::table& table, const std::string& path,
 }
 
 toml::table parse_toml(std::string_view text, const std::string& source) {
+  detail::check_toml_characters(text, source);
   try {
     return toml::parse(text, source);
   } catch (const toml::parse_error& error) {
