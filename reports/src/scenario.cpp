@@ -265,9 +265,13 @@ SceneSpec read_scene(const toml::table& table, std::size_t index, const std::str
     const std::set<std::string> allowed = scene.kind == SceneKind::kArm
                                               ? std::set<std::string>{"bend", "twist", "bend+twist"}
                                               : std::set<std::string>{"bend"};
-    for (const std::string& a : scene.animations)
+    std::set<std::string> listed;
+    for (const std::string& a : scene.animations) {
       require(reader, "animations", allowed.count(a) > 0,
               fmt::format("'{}' is not an animation of a {} scene", a, kind));
+      require(reader, "animations", listed.insert(a).second,
+              fmt::format("'{}' is listed twice", a));
+    }
     require(reader, "animations", !scene.animations.empty(), "must not be empty");
     read_sweep(reader, "bend", scene.bend);
     if (scene.kind == SceneKind::kArm) read_sweep(reader, "twist", scene.twist);
@@ -452,6 +456,11 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
     TableReader r(*psd, "psd", source);
     r.get_doubles("sample_bends_deg", scenario.psd.sample_bends_deg);
     require(r, "sample_bends_deg", !scenario.psd.sample_bends_deg.empty(), "must not be empty");
+    // Each sample is an ARAP solve of the scene and a row of PSD's dense RBF system.
+    constexpr std::size_t kMaxSamples = 64;
+    require(
+        r, "sample_bends_deg", scenario.psd.sample_bends_deg.size() <= kMaxSamples,
+        fmt::format("{} samples, more than {}", scenario.psd.sample_bends_deg.size(), kMaxSamples));
     std::set<double> distinct;
     for (double angle : scenario.psd.sample_bends_deg) {
       require(r, "sample_bends_deg", angle > 0.0 && angle <= 180.0,
@@ -472,9 +481,12 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
             "must lie in [8, 8192]");
     require(r, "views", !scenario.images.views.empty(), "must not be empty");
     const std::set<std::string> views{"side", "front", "top", "three-quarter"};
-    for (const std::string& view : scenario.images.views)
+    std::set<std::string> listed;
+    for (const std::string& view : scenario.images.views) {
       require(r, "views", views.count(view) > 0,
               fmt::format("'{}' is not a view (side, front, top, three-quarter)", view));
+      require(r, "views", listed.insert(view).second, fmt::format("'{}' is listed twice", view));
+    }
     r.reject_unknown_keys();
   }
   if (const toml::table* checks = reader.get_table("checks")) {

@@ -2,6 +2,7 @@
 // naming the file (or option) and the problem: mesh and rig files, scenario files, report
 // folders given to compare / baseline update, and the command line itself. Bad files are
 // generated here, in the test's folder.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -243,6 +244,27 @@ TEST(BadScenario, ZeroAndNegativeCounts) {
       "images.toml", "[[scene]]\nkind = \"cylinder\"\n[images]\nwidth = 0\nheight = 64\n");
   EXPECT_EQ(images.exit_code, kExitBadScenario);
   EXPECT_THAT(images.err, HasSubstr("images.toml:4:9: key 'images.width': must lie in [8, 8192]"));
+}
+
+TEST(BadScenario, ListsThatWouldMultiplyTheWork) {
+  // A repeated view or animation renders or runs everything again; a million PSD samples is
+  // a million ARAP solves and a dense 10^6 x 10^6 system.
+  std::string samples = "sample_bends_deg = [";
+  for (int k = 1; k <= 65; ++k) samples += fmt::format("{}{}", k > 1 ? ", " : "", k);
+  samples += "]";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"[[scene]]\nkind = \"cylinder\"\n[images]\nviews = [\"side\", \"side\"]\n",
+       ":4:9: key 'images.views': 'side' is listed twice"},
+      {"[[scene]]\nkind = \"arm\"\nanimations = [\"bend\", \"twist\", \"bend\"]\n",
+       ":3:14: key 'scene[0].animations': 'bend' is listed twice"},
+      {"[[scene]]\nkind = \"cylinder\"\n[psd]\n" + samples + "\n",
+       ":4:20: key 'psd.sample_bends_deg': 65 samples, more than 64"},
+  };
+  for (const auto& [text, message] : cases) {
+    const auto result = run_scenario("lists.toml", text);
+    EXPECT_EQ(result.exit_code, kExitBadScenario) << text;
+    EXPECT_THAT(result.err, HasSubstr("lists.toml" + message)) << text;
+  }
 }
 
 TEST(BadScenario, MalformedToml) {
