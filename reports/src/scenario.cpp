@@ -287,13 +287,13 @@ std::string bytes_text(double bytes) {
   return fmt::format("{:.3g} {}", bytes, units[u]);
 }
 
-// Refuses a generated scene whose run would need more memory than kMaxRunBytes, at the
-// resolution key that makes it so, before anything is allocated.
+// Refuses a generated scene whose run would need more memory than `limit`, at the resolution
+// key that makes it so, before anything is allocated.
 void check_run_size(const toml::table& table, const SceneSpec& scene, std::size_t index,
-                    std::size_t methods, const std::string& source) {
+                    std::size_t methods, double limit, const std::string& source) {
   if (scene.kind == SceneKind::kRig) return;  // bounded by the rig file's size instead
   const double bytes = estimated_run_bytes(scene, methods);
-  if (bytes <= kMaxRunBytes) return;
+  if (bytes <= limit) return;
   TableReader reader(table, fmt::format("scene[{}]", index), source);
   const std::string key =
       table.contains("segments") && (!table.contains("rings") || scene.segments > scene.rings)
@@ -301,9 +301,9 @@ void check_run_size(const toml::table& table, const SceneSpec& scene, std::size_
           : "rings";
   const std::string problem = fmt::format(
       "{} rings x {} segments = {:.0f} vertices; a run of {:.0f} frames x {} methods needs about "
-      "{} ({:.0f} bytes), above the {} limit",
+      "{} ({:.0f} bytes), above the {} limit ([limits] max_run_gib raises it)",
       scene.rings, scene.segments, generated_vertex_count(scene), longest_animation_frames(scene),
-      methods, bytes_text(bytes), bytes, bytes_text(kMaxRunBytes));
+      methods, bytes_text(bytes), bytes, bytes_text(limit));
   if (const toml::node* node = table.get(key)) reader.fail(*node, reader.key_path(key), problem);
   reader.fail_here(problem);
 }
@@ -413,11 +413,23 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
             fmt::format("'{}' is listed twice", method));
   }
 
+  // Read before the scenes, whose size it bounds.
+  double max_run_bytes = kMaxRunBytes;
+  if (const toml::table* limits = reader.get_table("limits")) {
+    TableReader r(*limits, "limits", source);
+    constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+    double gib = kMaxRunBytes / kGiB;
+    r.get_double("max_run_gib", gib);
+    require(r, "max_run_gib", gib > 0.0 && gib <= 1024.0, "must lie in (0, 1024]");
+    r.reject_unknown_keys();
+    max_run_bytes = gib * kGiB;
+  }
   if (const toml::array* scenes = reader.get_array_of_tables("scene")) {
     std::set<std::string> names;
     for (std::size_t i = 0; i < scenes->size(); ++i) {
       SceneSpec scene = read_scene(*(*scenes)[i].as_table(), i, source);
-      check_run_size(*(*scenes)[i].as_table(), scene, i, scenario.methods.size(), source);
+      check_run_size(*(*scenes)[i].as_table(), scene, i, scenario.methods.size(), max_run_bytes,
+                     source);
       if (!names.insert(scene.name).second)
         throw ScenarioError(fmt::format("{}: key 'scene[{}].name': scene '{}' is defined twice",
                                         where(source, (*scenes)[i].source()), i, scene.name));

@@ -8,6 +8,7 @@
 
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/rig_export.hpp>
+#include <ccm/reports/scenario.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 
@@ -221,9 +222,25 @@ TEST(BadScenario, AbsurdResolutionIsRefusedBeforeAllocating) {
   EXPECT_THAT(result.err,
               AllOf(HasSubstr("huge.toml:3:9: key 'scene[0].rings': 1000000000 rings x 48 "
                               "segments = 48000000002 vertices"),
-                    HasSubstr("bytes), above the 8 GiB limit")));
+                    HasSubstr("bytes), above the 8 GiB limit ([limits] max_run_gib raises it)")));
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(file.parent_path() / "out.failed"));
+}
+
+TEST(BadScenario, MemoryLimitIsTheScenariosToRaise) {
+  // 2000 x 1000 is about 2M vertices, some 20 GiB: refused by default, accepted when the
+  // scenario says it means it (parsed only here, not run).
+  const std::string scene = "[[scene]]\nkind = \"cylinder\"\nrings = 2000\nsegments = 1000\n";
+  EXPECT_THROW(parse_scenario(scene, "big.toml"), ScenarioError);
+  const Scenario raised = parse_scenario(scene + "[limits]\nmax_run_gib = 64\n", "big.toml");
+  EXPECT_EQ(raised.scenes.front().rings, 2000);
+  try {
+    parse_scenario(scene + "[limits]\nmax_run_gib = 0\n", "big.toml");
+    ADD_FAILURE() << "max_run_gib = 0 accepted";
+  } catch (const ScenarioError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("big.toml:6:15: key 'limits.max_run_gib': must lie in "
+                                        "(0, 1024]"));
+  }
 }
 
 TEST(BadScenario, ZeroAndNegativeCounts) {

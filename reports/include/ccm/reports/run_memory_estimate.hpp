@@ -8,8 +8,8 @@ namespace ccm::reports {
 struct SceneSpec;
 
 // Runs estimated above this are refused (ScenarioError naming the key, its value and the
-// bytes needed). Fixed, not a fraction of this machine's memory, so that a scenario is valid
-// or not wherever it runs.
+// bytes needed) unless the scenario's [limits] max_run_gib raises it. Fixed, not a fraction of
+// this machine's memory, so that a scenario is valid or not wherever it runs.
 inline constexpr double kMaxRunBytes = 8.0 * 1024 * 1024 * 1024;
 
 // Vertices of a generated (cylinder or arm) scene: rings x segments + 2 cap centres.
