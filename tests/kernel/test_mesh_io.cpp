@@ -116,6 +116,20 @@ TEST(MeshIoBadInput, NonFiniteCoordinates) {
               HasSubstr("line 6: 'NaN' is not a finite number"));
 }
 
+TEST(MeshIoBadInput, NonFiniteCoordinatesInABinaryPly) {
+  // Binary floats pass the text scan; the mesh check after reading names the vertex.
+  std::string ply(kPlyHeader);
+  ply.replace(ply.find("ascii"), 5, "binary_little_endian");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, nan, 0};
+  ply.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  const unsigned char three = 3;
+  const std::int32_t face[3] = {0, 1, 2};
+  ply.append(reinterpret_cast<const char*>(&three), 1);
+  ply.append(reinterpret_cast<const char*>(face), sizeof face);
+  EXPECT_THAT(read_error("nan_binary.ply", ply), HasSubstr("vertex 2 has a non-finite coordinate"));
+}
+
 TEST(MeshIoBadInput, FaceIndicesOutOfRange) {
   EXPECT_THAT(read_error("index.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n"),
               HasSubstr("line 6: face 0 refers to vertex 3 but the file has 3 vertices"));
