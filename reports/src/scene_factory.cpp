@@ -92,7 +92,10 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
 Pose bend_pose(const Scene& scene, double angle_deg) {
   const Rig& rig = scene.rig;
   if (rig.joints.empty())
-    throw InputError(fmt::format("scene '{}': no joint to bend for a sample pose", scene.name));
+    throw InputError(fmt::format(
+        "scene '{}': the rig has no joint (no two weighted bones share a triangle), so PSD and "
+        "CCM have no pose to take a sample at; run it with --methods lbs,dqs",
+        scene.name));
   GeneratedBendSweep sweep;
   sweep.joints = {rig.joints.front().name};
   sweep.first_deg = angle_deg;

@@ -127,6 +127,19 @@ TEST(BadMesh, TruncatedBinaryStl) {
                                 HasSubstr("truncated or corrupt")));
 }
 
+TEST(BadMesh, StaticMeshHasNoJointForPsdAndCcm) {
+  // A valid mesh without a skeleton: LBS and DQS run it (bind pose), PSD and CCM cannot.
+  const fs::path file =
+      write_file("static.obj", std::string(kTriangleObj) + "f 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n");
+  const auto result = run_on_rig(file);
+  EXPECT_EQ(result.exit_code, kExitBadInput);
+  EXPECT_THAT(result.err, HasSubstr("the rig has no joint"));
+  EXPECT_THAT(result.err, HasSubstr("--methods lbs,dqs"));
+  const auto lbs = ccm_suite({"--quiet", "run", "--rig", file.string(), "--methods", "lbs,dqs",
+                              "--out", (file.parent_path() / "lbs").string(), "--no-images"});
+  EXPECT_EQ(lbs.exit_code, kExitSuccess) << lbs.err;
+}
+
 TEST(BadMesh, DeformAndValidateRefuseTheSameFile) {
   const fs::path file = write_file("nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
   for (const char* command : {"deform", "validate"}) {
