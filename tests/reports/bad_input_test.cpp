@@ -83,6 +83,16 @@ TEST(BadMesh, OnlyZeroAreaFacesLeaveNoTriangle) {
   EXPECT_THAT(result.err, HasSubstr(file.string() + ": no triangle is left"));
 }
 
+TEST(BadMesh, NonManifoldEdge) {
+  // Three triangles on the edge 0-1: the ARAP reference every run needs cannot take it.
+  const fs::path file = write_file(
+      "fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n");
+  const auto result = run_on_rig(file);
+  EXPECT_EQ(result.exit_code, kExitBadInput);
+  EXPECT_THAT(result.err, HasSubstr(file.string() + ": non-manifold edge between vertices 0 and "
+                                                    "1: 3 triangles share it"));
+}
+
 TEST(BadMesh, EmptyMesh) {
   const fs::path file = write_file("empty.obj", "# nothing but a comment\n");
   const auto result = run_on_rig(file);
