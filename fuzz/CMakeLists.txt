@@ -12,14 +12,16 @@ endfunction()
 ccm_fuzz_target(fuzz_mesh_io ccm_kernel OpenMeshCore)
 ccm_fuzz_target(fuzz_rig_import ccm_kernel)
 
-# (c) scenario files: scenario.cpp and toml_text_check.cpp alone, not the reports library
+# (c) scenario files: scenario.cpp and the little it uses, not the reports library
 # (which would pull CGAL, Embree and OpenImageIO into this build). toml++ is compiled header-only here, so that its
 # parser is instrumented too and the fuzzer learns TOML's grammar from coverage.
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 include(${PROJECT_SOURCE_DIR}/cmake/CcmEmbeddedTexts.cmake)
 ccm_generate_embedded_texts(${generated_dir})
+# The sources scenario.cpp needs; a link error here means it gained a dependency.
 add_library(ccm_fuzz_scenario_parser STATIC ${PROJECT_SOURCE_DIR}/reports/src/scenario.cpp
-  ${PROJECT_SOURCE_DIR}/reports/src/toml_text_check.cpp)
+  ${PROJECT_SOURCE_DIR}/reports/src/toml_text_check.cpp
+  ${PROJECT_SOURCE_DIR}/reports/src/run_memory_estimate.cpp)
 target_include_directories(ccm_fuzz_scenario_parser
   PUBLIC ${PROJECT_SOURCE_DIR}/reports/include PRIVATE ${generated_dir})
 # toml++'s internal assertions stay off, as in Debian's build of the library that the suite

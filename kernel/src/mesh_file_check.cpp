@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -240,6 +241,123 @@ std::uint64_t ply_type_size(const std::string& type) {
   return 1;  // an unknown type is the reader's to refuse
 }
 
+// OpenMesh 9's PLY reader (_PLYReader_) parses with >> and checks little of the stream
+// state: its header loop runs until a token is "end_header" and stops early only on badbit,
+// so a header whose tokens run out or stop parsing (a "format" without a version, a list
+// property short of its three words, which then eats "end_header") loops for ever, and a
+// property before any element indexes an empty list; its ASCII body loop reads a face's
+// vertex count, then that many indices, pushing one per iteration even after the stream
+// has failed, so a count that overflows (read as 4294967295) exhausts memory. Found by
+// fuzz/fuzz_mesh_io.cpp. These walk the file with the same stream operations and refuse
+// such files before OpenMesh sees them.
+struct PlyProperty {
+  std::string name, type;
+  bool list = false;
+};
+struct PlyElement {
+  std::string name;
+  unsigned count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+bool ply_float_type(const std::string& type) {
+  return type == "float" || type == "float32" || type == "double" || type == "float64";
+}
+
+// The header as OpenMesh reads it; nullopt when OpenMesh refuses the format line itself.
+std::optional<std::vector<PlyElement>> check_ply_header_tokens(std::istream& in,
+                                                               const fs::path& path, bool& ascii) {
+  std::string line, keyword, word;
+  std::getline(in, line);  // "ply", checked by the caller
+  float version = 0.0f;
+  in >> keyword >> word >> version;
+  if (!in) fail(path, "the PLY header does not start with 'format <ascii|binary_...> <version>'");
+  if (word != "ascii" && word != "binary_little_endian" && word != "binary_big_endian")
+    return std::nullopt;
+  ascii = word == "ascii";
+  std::vector<PlyElement> elements;
+  for (in >> keyword; keyword != "end_header"; in >> keyword) {
+    if (!in)
+      fail(path,
+           "the PLY header ends, or stops being readable, before its end_header (a line short "
+           "of its words, or a count that is not a number)");
+    if (keyword == "comment") {
+      std::getline(in, line);
+    } else if (keyword == "element") {
+      PlyElement e;
+      in >> e.name >> e.count;
+      elements.push_back(std::move(e));
+    } else if (keyword == "property") {
+      if (elements.empty()) fail(path, "the PLY header has a property before any element");
+      PlyProperty p;
+      in >> p.type;
+      if (p.type == "list") {
+        p.list = true;
+        in >> word >> p.type;
+      }
+      in >> p.name;
+      elements.back().properties.push_back(std::move(p));
+    }
+    keyword.clear();
+  }
+  return elements;
+}
+
+// The ASCII body up to the faces, read value by value as _PLYReader_::read_ascii does.
+void check_ply_ascii_body(std::istream& in, const fs::path& path,
+                          const std::vector<PlyElement>& elements, std::uint64_t size) {
+  const auto failed = [&](const PlyElement& e, unsigned i, const PlyProperty& p) {
+    fail(path, fmt::format("{} {} of {}, property '{}': not a {} value, or the file ends "
+                           "early",
+                           e.name, i, e.count, p.name, p.list ? "list" : p.type));
+  };
+  static const std::vector<std::string> float_named{"x",  "y", "z", "nx", "ny",
+                                                    "nz", "u", "v", "s",  "t"};
+  static const std::vector<std::string> colour_named{
+      "red", "green", "blue", "alpha", "diffuse_red", "diffuse_green", "diffuse_blue"};
+  const auto named = [](const std::vector<std::string>& names, const std::string& n) {
+    return std::find(names.begin(), names.end(), n) != names.end();
+  };
+  std::string token;
+  for (const PlyElement& e : elements) {
+    const bool vertex = e.name == "vertex", face = e.name == "face";
+    for (unsigned i = 0; i < e.count; ++i) {
+      for (const PlyProperty& p : e.properties) {
+        if (face && p.list && (p.name == "vertex_index" || p.name == "vertex_indices")) {
+          unsigned n = 0, index = 0;
+          in >> n;
+          // Each index takes two characters at least: a larger count is a corrupt number.
+          if (in && n > size / 2)
+            fail(path, fmt::format("face {} of {} lists {} vertices, more than the file holds", i,
+                                   e.count, n));
+          for (unsigned k = 0; in && k < n; ++k) in >> index;
+        } else if (!p.list && (vertex && named(float_named, p.name))) {
+          float value = 0.0f;
+          in >> value;
+        } else if (!p.list && (vertex || face) && named(colour_named, p.name)) {
+          float value = 0.0f;
+          int level = 0;
+          if (ply_float_type(p.type))
+            in >> value;
+          else
+            in >> level;
+        } else {
+          in >> token;  // everything else is skipped one word at a time
+        }
+        if (!in) failed(e, i, p);
+      }
+    }
+    if (face) break;  // OpenMesh stops after the faces
+  }
+}
+
+void check_ply_tokens(const fs::path& path, std::uint64_t size) {
+  std::ifstream in(path, std::ios::binary);
+  bool ascii = true;
+  const auto elements = check_ply_header_tokens(in, path, ascii);
+  if (elements && ascii) check_ply_ascii_body(in, path, *elements, size);
+}
+
 DeclaredMesh check_ply(std::ifstream& in, const fs::path& path, std::uint64_t size) {
   Lines lines(in, '\0');
   std::string line;
@@ -291,6 +409,7 @@ DeclaredMesh check_ply(std::ifstream& in, const fs::path& path, std::uint64_t si
   require_room(path, what.empty() ? "no element" : what + " elements", needed,
                size - std::min(size, offset_of(in, size)));
   if (ascii) reject_non_finite_tokens(path, lines);
+  check_ply_tokens(path, size);  // last: the checks above give the clearer messages
   return declared;
 }
 

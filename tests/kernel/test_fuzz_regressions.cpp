@@ -1,0 +1,128 @@
+// Inputs found by fuzz/fuzz_mesh_io.cpp and fuzz/fuzz_rig_import.cpp (docs/fuzzing.md), kept
+// as regression tests: each must be refused with a MeshError naming the file and the
+// problem. Before the fixes OpenMesh looped for ever, crashed or exhausted memory on them,
+// so each read runs under a watchdog that fails the test (and ends the process: the read
+// cannot be interrupted) instead of hanging the suite.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/mesh_io.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <string>
+
+namespace ccm {
+namespace {
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+fs::path write_input(const std::string& name, const std::string& bytes) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ccm-fuzz-regress-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+// The message read_mesh refused the file with ("accepted" if it did not).
+std::string refusal(const std::string& name, const std::string& bytes) {
+  const fs::path path = write_input(name, bytes);
+  auto reading = std::async(std::launch::async, [path] {
+    try {
+      read_mesh(path);
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  });
+  if (reading.wait_for(std::chrono::seconds(60)) != std::future_status::ready) {
+    std::fprintf(stderr, "read_mesh(%s) did not return within 60 s (the OpenMesh hang)\n",
+                 path.c_str());
+    std::_Exit(1);
+  }
+  return reading.get();
+}
+
+const std::string kTriangleBody = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+
+TEST(FuzzRegression, PlyWithoutEndHeaderIsRefused) {
+  // The fuzzer's input, reduced: OpenMesh read tokens for ever looking for end_header.
+  EXPECT_THAT(refusal("a.ply", "ply\no ascii"), HasSubstr("a.ply: the header has no end_header"));
+}
+
+TEST(FuzzRegression, PlyFormatWithoutVersionIsRefused) {
+  // ">> version" fails on "element", every later read fails and the header loop never ends.
+  EXPECT_THAT(refusal("b.ply",
+                      "ply\nformat ascii\nelement vertex 3\nproperty float x\n"
+                      "property float y\nproperty float z\nend_header\n" +
+                          kTriangleBody),
+              HasSubstr("b.ply: the PLY header does not start with 'format"));
+}
+
+TEST(FuzzRegression, PlyPropertyBeforeAnyElementIsRefused) {
+  // OpenMesh appended the property to elements_.back() of an empty list: a SEGV.
+  EXPECT_THAT(refusal("c.ply",
+                      "ply\nformat ascii 1.0\nproperty float x\nelement vertex 0\n"
+                      "end_header\n"),
+              HasSubstr("c.ply: the PLY header has a property before any element"));
+}
+
+TEST(FuzzRegression, PlyListPropertyShortOfItsWordsIsRefused) {
+  // "property list uchar" eats "end_header" as its name; the loop then reads the body as
+  // keywords and never stops.
+  EXPECT_THAT(refusal("d.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty list uchar\n"
+                      "end_header\n" +
+                          kTriangleBody),
+              HasSubstr("d.ply: the PLY header ends, or stops being readable, before its "
+                        "end_header"));
+  // The same through an unknown word: OpenMesh skips "foo" alone, then takes "property".
+  EXPECT_THAT(refusal("e.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 3\nfoo property\n"
+                      "end_header\n" +
+                          kTriangleBody),
+              HasSubstr("e.ply: the PLY header ends"));
+}
+
+TEST(FuzzRegression, PlyFaceCountThatOverflowsIsRefused) {
+  // A face count past 32 bits reads as 4294967295 with failbit set; OpenMesh pushed that
+  // many indices (16 GiB) whatever the stream said.
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_THAT(refusal("f.ply", header + "135355338454246521 0 1 2\n"),
+              HasSubstr("f.ply: face 0 of 1, property 'vertex_indices': not a list value"));
+  EXPECT_THAT(refusal("g.ply", header + "4000000000 0 1 2\n"),
+              HasSubstr("g.ply: face 0 of 1 lists 4000000000 vertices, more than the file holds"));
+  // A vertex coordinate that is not a number derails every read after it the same way.
+  EXPECT_THAT(refusal("h.ply",
+                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                      "property float y\nproperty float z\nelement face 1\n"
+                      "property list uchar int vertex_indices\nend_header\n"
+                      "0 0 0\n1 x 0\n0 1 0\n3 0 1 2\n"),
+              HasSubstr("h.ply: vertex 1 of 3, property 'y': not a float value"));
+}
+
+// The checks must not refuse a well-formed file: the same triangle reads back.
+TEST(FuzzRegression, WellFormedAsciiPlyStillReads) {
+  const std::string text =
+      "ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nproperty uchar red\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n"
+      "0 0 0 255\n1 0 0 0\n0 1 0 7\n3 0 1 2\n";
+  const fs::path path = write_input("ok.ply", text);
+  const Mesh mesh = read_mesh(path);
+  EXPECT_EQ(mesh.vertex_count(), 3u);
+  EXPECT_EQ(mesh.triangle_count(), 1u);
+}
+
+}  // namespace
+}  // namespace ccm
