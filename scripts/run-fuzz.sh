@@ -59,6 +59,10 @@ for t in "${targets[@]}"; do
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
     "$bin" "${args[@]}" "$out_dir/$t/corpus" "$out_dir/$t/seeds" >"$log" 2>&1 || rc=$?
+  # A target that crashed leaves its input folder in /dev/shm (fuzz/fuzz_input.hpp).
+  for d in /dev/shm/ccm-fuzz-*-[0-9]*; do
+    [[ -d "$d" ]] && ! kill -0 "${d##*-}" 2>/dev/null && rm -rf "$d"
+  done
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   files=$(find "$out_dir/$t/corpus" -type f | wc -l)

@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "assimp_conversion.hpp"
+#include "collada_file_check.hpp"
 #include "mesh_file_check.hpp"
 
 namespace ccm {
@@ -156,6 +157,8 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
   // OBJ, OFF, PLY and STL headers are checked against the file's size before Assimp
   // allocates for the counts they declare.
   detail::check_mesh_file(file);
+  // Collada arrays and index lists likewise (Assimp sizes buffers from them).
+  detail::check_collada_file(file);
 
   Assimp::Importer importer;
   // Triangulate, and split point/line primitives off so that they can be skipped. Vertex

@@ -7,14 +7,19 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/mesh_io.hpp>
+#include <ccm/kernel/rig_export.hpp>
+#include <ccm/kernel/rig_import.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <regex>
+#include <sstream>
 #include <string>
 
 namespace ccm {
@@ -122,6 +127,50 @@ TEST(FuzzRegression, WellFormedAsciiPlyStillReads) {
   const Mesh mesh = read_mesh(path);
   EXPECT_EQ(mesh.vertex_count(), 3u);
   EXPECT_EQ(mesh.triangle_count(), 1u);
+}
+
+// A Collada file of the suite's own cylinder, as text, for the rig importer's cases.
+std::string collada_text() {
+  Scene scene = make_cylinder_scene({.rings = 4, .segments = 4});
+  scene.animations.resize(1);
+  const fs::path path = write_input("seed.dae", "");
+  fs::remove(path);
+  export_rig_scene(path, scene);
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string rig_refusal(const std::string& name, const std::string& bytes) {
+  const fs::path path = write_input(name, bytes);
+  try {
+    import_rig_scene(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(FuzzRegression, ColladaSeedImports) {
+  EXPECT_EQ(rig_refusal("seed-copy.dae", collada_text()), "accepted");
+}
+
+TEST(FuzzRegression, ColladaIndexListWithANonNumberIsRefused) {
+  // The fuzzer's input: one '%' in a <p> list ("27%21") made Assimp 5.2 ask for 2.4 GB.
+  const std::string text = std::regex_replace(collada_text(), std::regex("<p>(\\d+) (\\d+)"),
+                                              "<p>$1%$2", std::regex_constants::format_first_only);
+  EXPECT_THAT(rig_refusal("percent.dae", text), HasSubstr("percent.dae: line "));
+  EXPECT_THAT(rig_refusal("percent.dae", text), HasSubstr("<p> index list holds '"));
+}
+
+TEST(FuzzRegression, ColladaArrayCountPastItsValuesIsRefused) {
+  // Assimp reserves what count="..." declares before reading: 900 million floats, 3.6 GB.
+  std::string text = collada_text();
+  const std::size_t count = text.find("count=\"", text.find("<float_array")) + 7;
+  text.replace(count, text.find('"', count) - count, "900000000");
+  EXPECT_THAT(rig_refusal("count.dae", text),
+              HasSubstr("<float_array> declares 900000000 values but holds "));
 }
 
 }  // namespace

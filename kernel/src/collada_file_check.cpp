@@ -1,0 +1,122 @@
+#include "collada_file_check.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <ccm/kernel/errors.hpp>
+#include <cctype>
+#include <charconv>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+namespace ccm::detail {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool space(char c) {
+  return std::isspace(static_cast<unsigned char>(c)) != 0;
+}
+
+std::size_t line_of(std::string_view text, std::size_t at) {
+  return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+// The value of attribute `name` in the tag text `tag` ("<float_array id=... count="3">").
+std::string_view attribute(std::string_view tag, std::string_view name) {
+  for (std::size_t at = tag.find(name); at != std::string_view::npos; at = tag.find(name, at + 1)) {
+    if (at == 0 || !space(tag[at - 1])) continue;
+    std::size_t i = at + name.size();
+    while (i < tag.size() && space(tag[i])) ++i;
+    if (i >= tag.size() || tag[i] != '=') continue;
+    ++i;
+    while (i < tag.size() && space(tag[i])) ++i;
+    if (i >= tag.size() || (tag[i] != '"' && tag[i] != '\'')) continue;
+    const std::size_t end = tag.find(tag[i], i + 1);
+    if (end == std::string_view::npos) return {};
+    return tag.substr(i + 1, end - i - 1);
+  }
+  return {};
+}
+
+}  // namespace
+
+void check_collada_file(const fs::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext != ".dae") return;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return;  // the importer reports it
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const auto fail = [&](std::size_t at, const std::string& problem) {
+    throw InputError(fmt::format("{}: line {}: {}", path.string(), line_of(text, at), problem));
+  };
+
+  static constexpr std::array<std::string_view, 7> kArrays{
+      "float_array", "int_array",    "Name_array", "IDREF_array",
+      "bool_array",  "SIDREF_array", "token_array"};
+  static constexpr std::array<std::string_view, 4> kIndexLists{"p", "v", "vcount", "h"};
+  for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
+    if (text.compare(at, 4, "<!--") == 0) {
+      at = text.find("-->", at);
+      if (at == std::string::npos) break;
+      continue;
+    }
+    std::size_t name_end = at + 1;
+    while (name_end < text.size() && !space(text[name_end]) && text[name_end] != '>' &&
+           text[name_end] != '/')
+      ++name_end;
+    const std::string_view name(text.data() + at + 1, name_end - at - 1);
+    const bool array = std::find(kArrays.begin(), kArrays.end(), name) != kArrays.end();
+    const bool index_list =
+        std::find(kIndexLists.begin(), kIndexLists.end(), name) != kIndexLists.end();
+    if (!array && !index_list) continue;
+    const std::size_t tag_end = text.find('>', name_end);
+    if (tag_end == std::string::npos) break;  // truncated: the importer reports it
+    if (text[tag_end - 1] == '/') continue;   // <p/>: empty
+    const std::size_t content_end = text.find('<', tag_end);
+    const std::string_view content(
+        text.data() + tag_end + 1,
+        (content_end == std::string::npos ? text.size() : content_end) - tag_end - 1);
+    std::uint64_t tokens = 0;
+    for (std::size_t i = 0; i < content.size();) {
+      while (i < content.size() && space(content[i])) ++i;
+      const std::size_t start = i;
+      while (i < content.size() && !space(content[i])) ++i;
+      if (i == start) break;
+      ++tokens;
+      if (index_list) {
+        // <v> pairs a joint with a weight, and joint -1 is the bind shape; the others are
+        // unsigned.
+        const std::string_view token = content.substr(start, i - start);
+        std::int64_t value = 0;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+        if (error != std::errc() || end != token.data() + token.size() ||
+            value < (name == "v" ? -1 : 0))
+          fail(tag_end + 1 + start,
+               fmt::format("<{}> index list holds '{}', not {}", name, token,
+                           name == "v" ? "an index or -1" : "an unsigned integer"));
+      }
+    }
+    if (array) {
+      const std::string_view declared =
+          attribute(std::string_view(text.data() + at, tag_end - at), "count");
+      std::uint64_t count = 0;
+      const auto [end, error] =
+          std::from_chars(declared.data(), declared.data() + declared.size(), count);
+      if (declared.empty() || error != std::errc() || end != declared.data() + declared.size())
+        fail(at, fmt::format("<{}> has count=\"{}\", not a non-negative integer", name, declared));
+      if (count > tokens)
+        fail(at, fmt::format("<{}> declares {} values but holds {}", name, count, tokens));
+    }
+  }
+}
+
+}  // namespace ccm::detail
