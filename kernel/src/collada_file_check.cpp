@@ -9,9 +9,12 @@
 #include <charconv>
 #include <cstdint>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace ccm::detail {
 namespace {
@@ -43,6 +46,23 @@ std::string_view attribute(std::string_view tag, std::string_view name) {
   return {};
 }
 
+// An unsigned attribute; `fallback` when absent, nullopt when not a number.
+std::optional<std::uint64_t> unsigned_attribute(std::string_view tag, std::string_view name,
+                                                std::uint64_t fallback) {
+  const std::string_view text = attribute(tag, name);
+  if (text.empty()) return fallback;
+  std::uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return value;
+}
+
+struct Accessor {
+  std::size_t at;
+  std::string source;
+  std::uint64_t count, stride, offset;
+};
+
 }  // namespace
 
 void check_collada_file(const fs::path& path) {
@@ -63,6 +83,8 @@ void check_collada_file(const fs::path& path) {
       "float_array", "int_array",    "Name_array", "IDREF_array",
       "bool_array",  "SIDREF_array", "token_array"};
   static constexpr std::array<std::string_view, 4> kIndexLists{"p", "v", "vcount", "h"};
+  std::map<std::string, std::uint64_t, std::less<>> array_counts;  // by id
+  std::vector<Accessor> accessors;
   for (std::size_t at = text.find('<'); at != std::string::npos; at = text.find('<', at + 1)) {
     if (text.compare(at, 4, "<!--") == 0) {
       at = text.find("-->", at);
@@ -77,10 +99,22 @@ void check_collada_file(const fs::path& path) {
     const bool array = std::find(kArrays.begin(), kArrays.end(), name) != kArrays.end();
     const bool index_list =
         std::find(kIndexLists.begin(), kIndexLists.end(), name) != kIndexLists.end();
-    if (!array && !index_list) continue;
+    if (!array && !index_list && name != "accessor") continue;
     const std::size_t tag_end = text.find('>', name_end);
     if (tag_end == std::string::npos) break;  // truncated: the importer reports it
-    if (text[tag_end - 1] == '/') continue;   // <p/>: empty
+    const std::string_view tag(text.data() + at, tag_end - at);
+    if (name == "accessor") {
+      const auto count = unsigned_attribute(tag, "count", 0);
+      const auto stride = unsigned_attribute(tag, "stride", 1);
+      const auto offset = unsigned_attribute(tag, "offset", 0);
+      if (!count || !stride || !offset)
+        fail(at, "<accessor> has a count, stride or offset that is not a non-negative integer");
+      std::string_view source = attribute(tag, "source");
+      if (!source.empty() && source.front() == '#') source.remove_prefix(1);
+      accessors.push_back({at, std::string(source), *count, *stride, *offset});
+      continue;
+    }
+    if (text[tag_end - 1] == '/') continue;  // <p/>: empty
     const std::size_t content_end = text.find('<', tag_end);
     const std::string_view content(
         text.data() + tag_end + 1,
@@ -106,8 +140,7 @@ void check_collada_file(const fs::path& path) {
       }
     }
     if (array) {
-      const std::string_view declared =
-          attribute(std::string_view(text.data() + at, tag_end - at), "count");
+      const std::string_view declared = attribute(tag, "count");
       std::uint64_t count = 0;
       const auto [end, error] =
           std::from_chars(declared.data(), declared.data() + declared.size(), count);
@@ -115,7 +148,20 @@ void check_collada_file(const fs::path& path) {
         fail(at, fmt::format("<{}> has count=\"{}\", not a non-negative integer", name, declared));
       if (count > tokens)
         fail(at, fmt::format("<{}> declares {} values but holds {}", name, count, tokens));
+      array_counts[std::string(attribute(tag, "id"))] = count;
     }
+  }
+  // Assimp reads an accessor's elements without checking them against its array (an
+  // ai_assert, which aborts the process, in 5.2's Collada loader): they must fit.
+  for (const Accessor& a : accessors) {
+    const auto it = array_counts.find(a.source);
+    if (it == array_counts.end()) continue;  // another kind of source: the importer's to judge
+    std::uint64_t needed = 0;
+    if (__builtin_mul_overflow(a.count, a.stride, &needed) ||
+        __builtin_add_overflow(needed, a.offset, &needed) || needed > it->second)
+      fail(a.at, fmt::format("<accessor> of '{}' reads {} x {} values from offset {}, but the "
+                             "array has {}",
+                             a.source, a.count, a.stride, a.offset, it->second));
   }
 }
 

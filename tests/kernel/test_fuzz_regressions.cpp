@@ -168,9 +168,21 @@ TEST(FuzzRegression, ColladaArrayCountPastItsValuesIsRefused) {
   // Assimp reserves what count="..." declares before reading: 900 million floats, 3.6 GB.
   std::string text = collada_text();
   const std::size_t count = text.find("count=\"", text.find("<float_array")) + 7;
-  text.replace(count, text.find('"', count) - count, "900000000");
+  text = text.substr(0, count) + "900000000" + text.substr(text.find('"', count));
   EXPECT_THAT(rig_refusal("count.dae", text),
               HasSubstr("<float_array> declares 900000000 values but holds "));
+}
+
+TEST(FuzzRegression, ColladaAccessorPastItsArrayIsRefused) {
+  // The fuzzer's input: an animation's time array declaring one value fewer than its
+  // accessor reads; Assimp 5.2's ai_assert(pos < mValues.size()) aborted the process.
+  std::string text = collada_text();
+  const std::size_t array = text.find("-input-array\" count=\"");
+  ASSERT_NE(array, std::string::npos);
+  const std::size_t count = array + 21;
+  text = text.substr(0, count) + "1" + text.substr(text.find('"', count));
+  EXPECT_THAT(rig_refusal("accessor.dae", text), HasSubstr("-input-array' reads "));
+  EXPECT_THAT(rig_refusal("accessor.dae", text), HasSubstr("but the array has 1"));
 }
 
 }  // namespace
