@@ -164,6 +164,13 @@ DeclaredMesh check_off(std::ifstream& in, const fs::path& path, std::uint64_t si
   if (!lines.next_content(line)) return {};
   std::vector<std::string> tokens = split(line);
   const std::string& keyword = tokens.front();
+  // OpenMesh takes any first word that starts with [ST][C][N][4][n]OFF for an OFF keyword,
+  // then reads the counts from wherever the stream is; "OFFproperty" made it reserve 4.6 GB
+  // for an uninitialised count (found by fuzz/fuzz_mesh_io.cpp).
+  const std::size_t off = keyword.find_first_not_of("STCN4n");
+  if (off != std::string::npos && keyword.compare(off, 3, "OFF") == 0 && keyword.size() != off + 3)
+    fail(path, fmt::format("line {}: '{}' is not an OFF keyword ([ST][C][N][4][n]OFF)",
+                           lines.number(), keyword));
   if (keyword.size() < 3 || keyword.compare(keyword.size() - 3, 3, "OFF") != 0) return {};
   const bool binary = tokens.size() > 1 && tokens[1] == "BINARY";
   const bool with_dimension = keyword.find('n') != std::string::npos;  // "nOFF": dimension first

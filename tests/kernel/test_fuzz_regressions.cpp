@@ -116,6 +116,24 @@ TEST(FuzzRegression, PlyFaceCountThatOverflowsIsRefused) {
               HasSubstr("h.ply: vertex 1 of 3, property 'y': not a float value"));
 }
 
+TEST(FuzzRegression, OffKeywordRunIntoOtherTextIsRefused) {
+  // The fuzzer's input: OpenMesh took "OFFproperty" for an OFF keyword, failed to read the
+  // counts and reserved 4.6 GB for an uninitialised one.
+  EXPECT_THAT(refusal("run-on.off", "OFFproperty floaproperty list uchar int vertex_index47\n"),
+              HasSubstr("run-on.off: line 1: 'OFFproperty' is not an OFF keyword"));
+  // The keywords OpenMesh knows still read.
+  for (const char* keyword : {"OFF", "COFF", "NOFF", "STOFF"}) {
+    const std::string body = std::string(keyword) == "OFF"    ? ""
+                             : std::string(keyword) == "COFF" ? " 255 255 255 255"
+                             : std::string(keyword) == "NOFF" ? " 0 0 1"
+                                                              : " 0 0";
+    std::string text = std::string(keyword) + "\n3 1 0\n";
+    for (const char* p : {"0 0 0", "1 0 0", "0 1 0"}) text += std::string(p) + body + "\n";
+    text += "3 0 1 2\n";
+    EXPECT_EQ(refusal(std::string("ok-") + keyword + ".off", text), "accepted") << keyword;
+  }
+}
+
 // The checks must not refuse a well-formed file: the same triangle reads back.
 TEST(FuzzRegression, WellFormedAsciiPlyStillReads) {
   const std::string text =
