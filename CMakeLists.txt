@@ -19,6 +19,7 @@ endif()
 
 include(cmake/CcmTargetDefaults.cmake)
 include(cmake/CcmDependencies.cmake)
+include(cmake/CcmSanitizers.cmake)
 
 # libFuzzer targets (fuzz/, `make fuzz`): a separate clang build of the kernel and the
 # scenario parser only, instrumented for coverage, ASan and UBSan; no tests, no reports.

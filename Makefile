@@ -4,8 +4,9 @@ BUILD_DIR ?= build
 JOBS ?= 2
 REPORT_DIR ?= out/report
 CMAKE_FLAGS ?=
+SANITIZE_BUILD_DIR ?= build-sanitize
 
-.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test bench fuzz format clean
+.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test test-sanitize bench fuzz format clean
 
 all: build
 
@@ -38,6 +39,16 @@ report: deps
 test: deps-test
 	$(MAKE) build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# Every test again on an ASan + UBSan build of the whole project (cmake/CcmSanitizers.cmake):
+# any sanitizer finding fails its test. Its own folder: the flags differ from build/'s.
+$(SANITIZE_BUILD_DIR)/build.ninja:
+	cmake -S . -B $(SANITIZE_BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DCCM_SANITIZE=ON $(CMAKE_FLAGS)
+
+test-sanitize: deps-test
+	$(MAKE) $(SANITIZE_BUILD_DIR)/build.ninja
+	cmake --build $(SANITIZE_BUILD_DIR) -j $(JOBS)
+	ctest --test-dir $(SANITIZE_BUILD_DIR) --output-on-failure -j $(JOBS)
 
 bench: deps-bench
 	$(MAKE) build

@@ -31,3 +31,8 @@ endif()
 add_test(NAME kernel_has_no_forbidden_includes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/kernel
           -P ${PROJECT_SOURCE_DIR}/cmake/CheckKernelIncludes.cmake)
+
+# The sanitizer build checks that its sanitizers catch what they should (tests/sanitizers).
+if(CCM_SANITIZE)
+  add_subdirectory(sanitizers)
+endif()
