@@ -5,12 +5,14 @@
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>  // getpid: one shared report per test process
 
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/rig_export.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "report_test_support.hpp"
 
@@ -338,14 +340,19 @@ TEST(BadBenchFile, MalformedJson) {
 class BadReport : public ::testing::Test {
  protected:
   // One small complete report, shared by the tests of this suite (a run takes a second).
+  // One folder per process: ctest -j runs each test in its own process, and a shared folder
+  // was removed by one test's set-up while another copied it (the loser then failed in
+  // SetUpTestSuite, which ctest reports as "Skipped", so the test silently did not run).
   static void SetUpTestSuite() {
-    good_ = fs::path(CCM_BINARY_DIR) / "reports-tests" / "BadReport.good";
+    good_ = fs::path(CCM_BINARY_DIR) / "reports-tests" /
+            ("BadReport.good." + std::to_string(::getpid()));
     fs::remove_all(good_);
     const auto result =
         ccm_suite({"--quiet", "run", "--scenario", testing::smoke_scenario().string(), "--out",
                    good_.string(), "--scenes", "cylinder", "--methods", "lbs"});
     ASSERT_EQ(result.exit_code, 0) << result.err;
   }
+  static void TearDownTestSuite() { fs::remove_all(good_); }
 
   // A copy of the good report with report.json replaced by `text`.
   static fs::path with_report_json(const std::string& text) {
