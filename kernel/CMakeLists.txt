@@ -4,5 +4,5 @@ ccm_folder_library(ccm_kernel)
 target_link_libraries(ccm_kernel
   PUBLIC Eigen3::Eigen TBB::tbb
   PUBLIC fmt::fmt
-  PRIVATE OpenMeshCore assimp::assimp)
+  PRIVATE OpenMeshCore assimp::assimp nlohmann_json::nlohmann_json)
 target_compile_definitions(ccm_kernel PUBLIC _USE_MATH_DEFINES)

@@ -13,6 +13,7 @@
 
 #include "assimp_conversion.hpp"
 #include "collada_file_check.hpp"
+#include "gltf_file_check.hpp"
 #include "mesh_file_check.hpp"
 
 namespace ccm {
@@ -159,6 +160,8 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
   detail::check_mesh_file(file);
   // Collada arrays and index lists likewise (Assimp sizes buffers from them).
   detail::check_collada_file(file);
+  // glTF accessors and buffer views must fit their buffers (Assimp copies past them).
+  detail::check_gltf_file(file);
 
   Assimp::Importer importer;
   // Triangulate, and split point/line primitives off so that they can be skipped. Vertex

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -160,6 +161,10 @@ std::string collada_text() {
   return text.str();
 }
 
+std::string fmt_accessor(std::size_t i) {
+  return "accessors[" + std::to_string(i) + "]: ";
+}
+
 std::string rig_refusal(const std::string& name, const std::string& bytes) {
   const fs::path path = write_input(name, bytes);
   try {
@@ -201,6 +206,49 @@ TEST(FuzzRegression, ColladaAccessorPastItsArrayIsRefused) {
   text = text.substr(0, count) + "1" + text.substr(text.find('"', count));
   EXPECT_THAT(rig_refusal("accessor.dae", text), HasSubstr("-input-array' reads "));
   EXPECT_THAT(rig_refusal("accessor.dae", text), HasSubstr("but the array has 1"));
+}
+
+// The suite's own cylinder as a .gltf (its buffer in a .bin beside it), as JSON.
+nlohmann::json gltf_json(const std::string& stem, fs::path& written) {
+  Scene scene = make_cylinder_scene({.rings = 4, .segments = 4});
+  written = write_input(stem + ".gltf", "");
+  fs::remove(written);
+  fs::remove(fs::path(written).replace_extension(".bin"));
+  export_rig_scene(written, scene);
+  std::ifstream in(written);
+  return nlohmann::json::parse(in);
+}
+
+TEST(FuzzRegression, GltfAccessorPastItsBufferViewIsRefused) {
+  // The fuzzer's input: an accessor moved one byte into its view ("byteOffset": 1), so that
+  // its last element ends past it; Assimp 5.2 copied it out of bounds (heap overflow).
+  fs::path path;
+  nlohmann::json gltf = gltf_json("accessor", path);
+  EXPECT_EQ(rig_refusal(path.filename().string(), gltf.dump()), "accepted");
+  std::size_t chosen = 0;
+  while (!gltf["accessors"][chosen].contains("bufferView")) ++chosen;
+  gltf["accessors"][chosen]["byteOffset"] = 1;
+  std::ofstream(path) << gltf.dump();
+  try {
+    import_rig_scene(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(fmt_accessor(chosen)));
+    EXPECT_THAT(e.what(), HasSubstr("overrun bufferViews["));
+  }
+}
+
+TEST(FuzzRegression, GltfBufferViewPastItsBufferIsRefused) {
+  fs::path path;
+  nlohmann::json gltf = gltf_json("view", path);
+  gltf["bufferViews"][0]["byteLength"] = gltf["buffers"][0]["byteLength"].get<std::uint64_t>() + 1;
+  std::ofstream(path) << gltf.dump();
+  try {
+    import_rig_scene(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("bufferViews[0] covers bytes 0.."));
+  }
 }
 
 }  // namespace

@@ -202,8 +202,10 @@ TEST(BadRig, HugeAccessorCountInAGltf) {
   write_text(file, gltf.dump());
   const auto result = run_on_rig(file);
   EXPECT_EQ(result.exit_code, kExitBadInput);
-  EXPECT_THAT(result.err, AllOf(HasSubstr(file.string() + ": Assimp cannot read it"),
-                                HasSubstr("out of range")));
+  // Refused by the glTF check before Assimp reads it (kernel/src/gltf_file_check.cpp).
+  EXPECT_THAT(result.err,
+              AllOf(HasSubstr(file.string() + ": accessors[0]: 2147483647 elements of 12 bytes"),
+                    HasSubstr("overrun bufferViews[0]")));
 }
 
 TEST(BadRig, MissingFileInAScenario) {
