@@ -23,7 +23,7 @@ void check_ranges(const ccm::reports::Scenario& s) {
   if (s.methods.empty() || s.scenes.empty()) finding("no method or no scene was accepted");
   for (const auto& scene : s.scenes) {
     if (scene.name.empty()) finding("an unnamed scene was accepted");
-    if (scene.kind != SceneKind::kRig && (scene.rings < 4 || scene.segments < 3))
+    if (scene.kind != SceneKind::kRig && (scene.rings < 4 || scene.segments < 4))
       finding("a scene resolution out of range was accepted");
     for (const auto* sweep : {&scene.bend, &scene.twist})
       if (!(sweep->step_deg > 0.0) || !std::isfinite(sweep->first_deg) ||

@@ -18,7 +18,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// The JSON text of a .gltf, or of a .glb's first chunk; nullopt when it is neither.
+std::uint32_t le32(const std::string& bytes, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int b = 0; b < 4; ++b)
+    v |= std::uint32_t{static_cast<unsigned char>(bytes[at + b])} << (8 * b);
+  return v;
+}
+
+// The JSON text of a .gltf, or of a .glb's first chunk; nullopt when it is neither. A .glb
+// whose lengths disagree with the file is refused: Assimp allocates what a chunk declares
+// (3.3 GB for a 7 KB file, found by fuzz/fuzz_rig_import.cpp).
 std::optional<std::string> gltf_json(const fs::path& path, const std::string& ext) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
@@ -26,14 +35,25 @@ std::optional<std::string> gltf_json(const fs::path& path, const std::string& ex
   buffer << in.rdbuf();
   std::string bytes = buffer.str();
   if (ext == ".gltf") return bytes;
-  // .glb: "glTF", version, length, then chunk 0: length, type "JSON", data.
-  if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0 || bytes.compare(16, 4, "JSON") != 0)
+  // .glb: "glTF", version, length, then chunks of (length, type, data): JSON first.
+  // (glTF 1.0's binary layout differs, and goes to another Assimp importer: not checked.)
+  if (bytes.size() < 20 || bytes.compare(0, 4, "glTF") != 0 || le32(bytes, 4) != 2)
     return std::nullopt;
-  std::uint32_t length = 0;
-  for (int b = 0; b < 4; ++b)
-    length |= std::uint32_t{static_cast<unsigned char>(bytes[12 + b])} << (8 * b);
-  if (length > bytes.size() - 20) return std::nullopt;  // the importer reports it
-  return bytes.substr(20, length);
+  const auto fail = [&](const std::string& problem) {
+    throw InputError(fmt::format("{}: {}", path.string(), problem));
+  };
+  if (le32(bytes, 8) != bytes.size())
+    fail(fmt::format("the GLB header declares {} bytes, the file has {}", le32(bytes, 8),
+                     bytes.size()));
+  for (std::size_t at = 12; at + 8 <= bytes.size();) {
+    const std::uint64_t length = le32(bytes, at);
+    if (length > bytes.size() - at - 8)
+      fail(fmt::format("a GLB chunk at byte {} declares {} bytes, the file has {} after it", at,
+                       length, bytes.size() - at - 8));
+    at += 8 + length;
+  }
+  if (bytes.compare(16, 4, "JSON") != 0) return std::nullopt;  // the importer reports it
+  return bytes.substr(20, le32(bytes, 12));
 }
 
 // A non-negative integer member, `fallback` when absent; nullopt when it is something else.

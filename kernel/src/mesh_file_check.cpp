@@ -84,7 +84,9 @@ class Lines {
   // The next line with something on it.
   bool next_content(std::string& line) {
     while (next(line))
-      if (line.find_first_not_of(" \t\r") != std::string::npos) return true;
+      // The whitespace split() uses: a line of "\v" or "\f" alone has no token (found by
+      // fuzz_mesh_io: a token-less "content" line made check_off read tokens.front()).
+      if (line.find_first_not_of(" \t\r\v\f\n") != std::string::npos) return true;
     return false;
   }
   std::uint64_t number() const { return number_; }

@@ -59,8 +59,10 @@ class Scanner {
   }
   bool at(std::string_view s) const { return text_.substr(i_, s.size()) == s; }
 
+  // '.' separates the parts of a dotted key, but in a value it is part of a number.
   bool token_start() const {
-    return std::string_view(" \t\r\n=[{,.").find(previous_) != std::string_view::npos;
+    if (previous_ == '.') return want_key_ || header_;
+    return std::string_view(" \t\r\n=[{,").find(previous_) != std::string_view::npos;
   }
   bool in_array() const { return !nesting_.empty() && nesting_.back() == '['; }
   bool in_inline_table() const { return !nesting_.empty() && nesting_.back() == '{'; }

@@ -251,5 +251,32 @@ TEST(FuzzRegression, GltfBufferViewPastItsBufferIsRefused) {
   }
 }
 
+TEST(FuzzRegression, GlbChunkLongerThanTheFileIsRefused) {
+  // The fuzzer's input: a 7 KB .glb whose JSON chunk declares 3.3 GB, which Assimp allocated.
+  Scene scene = make_cylinder_scene({.rings = 4, .segments = 4});
+  const fs::path path = write_input("chunk.glb", "");
+  fs::remove(path);
+  export_rig_scene(path, scene);
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  std::string bytes = buffer.str();
+  ASSERT_GT(bytes.size(), 20u);
+  EXPECT_EQ(rig_refusal("chunk-ok.glb", bytes), "accepted");
+  bytes[15] = static_cast<char>(0xc4);  // chunk 0's length, most significant byte
+  EXPECT_THAT(rig_refusal("chunk.glb", bytes),
+              HasSubstr("chunk.glb: a GLB chunk at byte 12 declares"));
+  bytes[15] = 0;
+  bytes += "padding";  // the header's total length no longer matches the file
+  EXPECT_THAT(rig_refusal("total.glb", bytes), HasSubstr("total.glb: the GLB header declares"));
+}
+
+TEST(FuzzRegression, OffLineOfOnlyAVerticalTabIsSkipped) {
+  // A line holding only "\v" counted as content but split into no token: check_off read
+  // tokens.front() of an empty vector (UBSan: reference binding to null).
+  EXPECT_THAT(refusal("vt.off", "\v\n"), HasSubstr("vt.off: "));
+  EXPECT_EQ(refusal("vt-ok.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n\f\n0 1 0\n3 0 1 2\n"), "accepted");
+}
+
 }  // namespace
 }  // namespace ccm

@@ -44,6 +44,15 @@ TEST(FuzzRegression, NonAsciiAfterAQuoteInsideAValueIsRefusedBeforeToml) {
               HasSubstr("fuzz.toml:1:5: a non-ASCII character outside a string"));
 }
 
+// '.' opens a dotted key's next part, but inside a value ("0.") it is part of the number.
+TEST(FuzzRegression, NonAsciiAfterAQuoteInANumberIsRefusedBeforeToml) {
+  EXPECT_THAT(rejection("s=0.'\xef\xbb\xbd"),
+              HasSubstr("fuzz.toml:1:6: a non-ASCII character outside a string"));
+  // A quoted part of a dotted key is still a string (and a key).
+  EXPECT_THAT(rejection("a.'\xd0\x96' = 1\n"),
+              HasSubstr("fuzz.toml:1:4: a non-ASCII character in a key"));
+}
+
 TEST(FuzzRegression, NonAsciiQuotedKeyIsRefusedBeforeToml) {
   EXPECT_THAT(rejection("name = \"x\"\n[tolerances.\"\xd0\x96\"]\nabs = 1.0\n"),
               HasSubstr("fuzz.toml:2:14: a non-ASCII character in a key"));
