@@ -370,7 +370,12 @@ void check_ply_tokens(const fs::path& path, std::uint64_t size) {
 DeclaredMesh check_ply(std::ifstream& in, const fs::path& path, std::uint64_t size) {
   Lines lines(in, '\0');
   std::string line;
-  if (!lines.next(line) || line != "ply") return {};
+  // OpenMesh trims the first line before comparing it ("ply\t" is a PLY to it; found by
+  // fuzz_mesh_io, whose input then skipped every check below and hung OpenMesh).
+  if (!lines.next(line)) return {};
+  const auto first = line.find_first_not_of(" \t\r\v\f");
+  const auto last = line.find_last_not_of(" \t\r\v\f");
+  if (first == std::string::npos || line.substr(first, last - first + 1) != "ply") return {};
   struct Element {
     std::string name;
     std::uint64_t count = 0;

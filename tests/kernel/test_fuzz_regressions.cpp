@@ -63,6 +63,13 @@ TEST(FuzzRegression, PlyWithoutEndHeaderIsRefused) {
   EXPECT_THAT(refusal("a.ply", "ply\no ascii"), HasSubstr("a.ply: the header has no end_header"));
 }
 
+TEST(FuzzRegression, PlyWhoseFirstLineEndsInATabIsChecked) {
+  // OpenMesh trims the first line, so "ply\t" is a PLY to it; the checks used to compare the
+  // line exactly, skip this file, and leave OpenMesh to loop on its broken header.
+  EXPECT_THAT(refusal("tab.ply", "ply\t\nformat ascii 1.0\nelement ve\nend_header\n0 0 0\n"),
+              HasSubstr("tab.ply: line 3: 'element ve' is not 'element <name>"));
+}
+
 TEST(FuzzRegression, PlyFormatWithoutVersionIsRefused) {
   // ">> version" fails on "element", every later read fails and the header loop never ends.
   EXPECT_THAT(refusal("b.ply",
