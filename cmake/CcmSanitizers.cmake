@@ -7,6 +7,8 @@
 # the code checked is the code that ships (our sources have no assert(); CGAL's and Eigen's
 # assertions stay off as in Release). -fno-sanitize-recover=undefined makes every UBSan
 # finding abort the process, as ASan already does, so a finding fails its test.
+# float-cast-overflow (not part of GCC's `undefined`): a NaN or out-of-range double converted
+# to an integer, e.g. a count or an index computed from bad input, is undefined behaviour too.
 option(CCM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(CCM_SANITIZE)
@@ -16,10 +18,11 @@ if(CCM_SANITIZE)
   # -Wno-maybe-uninitialized: with the sanitizers' instrumentation at -O1, GCC 12 warns inside
   # libstdc++'s std::regex/std::function and OpenMesh's (deliberately) uninitialised VectorT;
   # false positives it does not give in the normal Release build, which keeps the warning.
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=undefined,float-cast-overflow
                       -fno-omit-frame-pointer -Wno-maybe-uninitialized)
   set(CMAKE_CXX_FLAGS_RELEASE "-O1 -g1 -DNDEBUG")
-  add_link_options(-fsanitize=address,undefined)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 
   # The run-time options every test gets (ctest includes this file before it runs anything;
   # see cmake/sanitizers/ctest_environment.cmake.in): any finding fails the test, with a

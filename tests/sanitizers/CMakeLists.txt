@@ -13,7 +13,8 @@ set(findings
   "leak|LeakSanitizer: detected memory leaks"
   "signed-integer-overflow|runtime error: signed integer overflow"
   "misaligned|runtime error: load of misaligned address"
-  "out-of-bounds|runtime error: index 8 out of bounds")
+  "out-of-bounds|runtime error: index 8 out of bounds"
+  "nan-to-int|is outside the range of representable values of type 'int'")
 foreach(finding IN LISTS findings)
   string(REPLACE "|" ";" parts "${finding}")
   list(GET parts 0 kind)

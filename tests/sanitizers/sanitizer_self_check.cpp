@@ -1,7 +1,7 @@
 // The sanitizer build's own check: each argument commits one kind of bug the build must catch
-// (heap overflow, use after free, leak, signed overflow, misaligned load, out-of-bounds index),
-// so the tests around it prove the flags and the run-time options really reach the programs
-// ctest starts. "clean" commits none and must exit 0.
+// (heap overflow, use after free, leak, signed overflow, misaligned load, out-of-bounds index, NaN
+// cast to int), so the tests around it prove the flags and the run-time options really reach the
+// programs ctest starts. "clean" commits none and must exit 0.
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
@@ -46,6 +46,12 @@ int misaligned_load() {
   return *misaligned;
 }
 
+// A NaN resolution or angle turned into a count: UB, caught by -fsanitize=float-cast-overflow.
+volatile double g_nan = __builtin_nan("");
+int nan_to_int() {
+  return static_cast<int>(g_nan);
+}
+
 int out_of_bounds_index() {
   int values[8] = {};
   return values[g_index];
@@ -61,6 +67,7 @@ int main(int argc, char** argv) {
   if (kind == "leak") return leak();
   if (kind == "signed-integer-overflow") return signed_overflow() == 12345 ? 3 : 0;
   if (kind == "misaligned") return misaligned_load() == 12345 ? 3 : 0;
+  if (kind == "nan-to-int") return nan_to_int() == 12345 ? 3 : 0;
   if (kind == "out-of-bounds") return out_of_bounds_index() == 12345 ? 3 : 0;
   std::fprintf(stderr, "sanitizer_self_check: unknown kind '%.*s'\n", static_cast<int>(kind.size()),
                kind.data());
