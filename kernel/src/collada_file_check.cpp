@@ -63,6 +63,62 @@ struct Accessor {
   std::uint64_t count, stride, offset;
 };
 
+// The tokens of the first <name>...</name> inside text[from, to), summed (sum) and counted.
+struct ListStats {
+  std::uint64_t count = 0, sum = 0;
+};
+ListStats list_stats(std::string_view block, std::string_view name) {
+  ListStats stats;
+  std::string open(1, '<');  // (not "<" + name + ">": GCC 12 gives a false -Wrestrict)
+  open.append(name);
+  open.push_back('>');
+  const std::size_t start = block.find(open);
+  if (start == std::string_view::npos) return stats;
+  const std::size_t end = block.find('<', start + open.size());
+  const std::string_view content =
+      block.substr(start + open.size(),
+                   (end == std::string_view::npos ? block.size() : end) - start - open.size());
+  std::size_t i = 0;
+  while (i < content.size()) {
+    while (i < content.size() && space(content[i])) ++i;
+    const std::size_t token = i;
+    while (i < content.size() && !space(content[i])) ++i;
+    if (i == token) break;
+    ++stats.count;
+    std::uint64_t value = 0;
+    std::from_chars(content.data() + token, content.data() + i, value);
+    stats.sum = value > UINT64_MAX - stats.sum ? UINT64_MAX : stats.sum + value;
+  }
+  return stats;
+}
+
+// <vertex_weights count="N">: N influence counts in <vcount>, and as many (joint, weight)
+// index tuples in <v> as they add up to. Assimp 5.2 trusts all three: count="09" over 18
+// vertices made it follow a pointer made of text (a SEGV, found by fuzz_rig_import).
+template <typename Fail>
+void check_vertex_weights(std::string_view text, std::size_t at, std::size_t tag_end,
+                          const Fail& fail) {
+  const auto count = unsigned_attribute(text.substr(at, tag_end - at), "count", 0);
+  if (!count) fail(at, "<vertex_weights> has a count that is not a non-negative integer");
+  const std::size_t end = text.find("</vertex_weights", tag_end);
+  const std::string_view block =
+      text.substr(tag_end, (end == std::string_view::npos ? text.size() : end) - tag_end);
+  std::uint64_t inputs = 0;
+  for (std::size_t i = block.find("<input"); i != std::string_view::npos;
+       i = block.find("<input", i + 1))
+    ++inputs;
+  const ListStats vcount = list_stats(block, "vcount");
+  const ListStats v = list_stats(block, "v");
+  if (vcount.count != *count)
+    fail(at, fmt::format("<vertex_weights count=\"{}\"> has {} entries in <vcount>", *count,
+                         vcount.count));
+  std::uint64_t needed = 0;
+  if (__builtin_mul_overflow(vcount.sum, inputs, &needed) || needed != v.count)
+    fail(at, fmt::format("<vertex_weights>: <vcount> adds up to {} influences of {} inputs, "
+                         "<v> holds {} indices",
+                         vcount.sum, inputs, v.count));
+}
+
 }  // namespace
 
 void check_collada_file(const fs::path& path) {
@@ -99,10 +155,14 @@ void check_collada_file(const fs::path& path) {
     const bool array = std::find(kArrays.begin(), kArrays.end(), name) != kArrays.end();
     const bool index_list =
         std::find(kIndexLists.begin(), kIndexLists.end(), name) != kIndexLists.end();
-    if (!array && !index_list && name != "accessor") continue;
+    if (!array && !index_list && name != "accessor" && name != "vertex_weights") continue;
     const std::size_t tag_end = text.find('>', name_end);
     if (tag_end == std::string::npos) break;  // truncated: the importer reports it
     const std::string_view tag(text.data() + at, tag_end - at);
+    if (name == "vertex_weights") {
+      check_vertex_weights(text, at, tag_end, fail);
+      continue;
+    }
     if (name == "accessor") {
       const auto count = unsigned_attribute(tag, "count", 0);
       const auto stride = unsigned_attribute(tag, "stride", 1);

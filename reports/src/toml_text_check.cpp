@@ -34,8 +34,10 @@ class Scanner {
         continue;
       }
       if (non_ascii(c)) fail("a non-ASCII character outside a string or comment");
+      // A second '=' in a value ("i=8='x") is part of a bad value, and opens no string.
+      const bool in_value = c == '=' && !want_key_;
       structure(c);
-      previous_ = c;
+      previous_ = in_value ? 'x' : c;
       advance();
     }
   }

@@ -285,5 +285,17 @@ TEST(FuzzRegression, OffLineOfOnlyAVerticalTabIsSkipped) {
   EXPECT_EQ(refusal("vt-ok.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n\f\n0 1 0\n3 0 1 2\n"), "accepted");
 }
 
+TEST(FuzzRegression, ColladaVertexWeightsDisagreeingWithTheirListsAreRefused) {
+  // The fuzzer's input: <vertex_weights count="09"> over the 18 vertices that <vcount>
+  // lists; Assimp 5.2 then followed a pointer made of text (SEGV).
+  std::string text = collada_text();
+  const std::size_t at = text.find("<vertex_weights count=\"");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t count = at + 23;
+  text = text.substr(0, count) + "09" + text.substr(text.find('"', count));
+  EXPECT_THAT(rig_refusal("weights.dae", text),
+              HasSubstr("<vertex_weights count=\"9\"> has 18 entries in <vcount>"));
+}
+
 }  // namespace
 }  // namespace ccm

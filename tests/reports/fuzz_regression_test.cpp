@@ -53,6 +53,12 @@ TEST(FuzzRegression, NonAsciiAfterAQuoteInANumberIsRefusedBeforeToml) {
               HasSubstr("fuzz.toml:1:4: a non-ASCII character in a key"));
 }
 
+// A second '=' inside a value opens no string either: toml++ reads "8='" on as one value.
+TEST(FuzzRegression, NonAsciiAfterASecondEqualsIsRefusedBeforeToml) {
+  EXPECT_THAT(rejection("i=8='\xef\xb3\xbf"),
+              HasSubstr("fuzz.toml:1:6: a non-ASCII character outside a string"));
+}
+
 TEST(FuzzRegression, NonAsciiQuotedKeyIsRefusedBeforeToml) {
   EXPECT_THAT(rejection("name = \"x\"\n[tolerances.\"\xd0\x96\"]\nabs = 1.0\n"),
               HasSubstr("fuzz.toml:2:14: a non-ASCII character in a key"));
