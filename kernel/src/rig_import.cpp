@@ -14,6 +14,7 @@
 #include "assimp_conversion.hpp"
 #include "collada_file_check.hpp"
 #include "gltf_file_check.hpp"
+#include "isolated_import_probe.hpp"
 #include "mesh_file_check.hpp"
 
 namespace ccm {
@@ -163,10 +164,13 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
   // glTF accessors and buffer views must fit their buffers (Assimp copies past them).
   detail::check_gltf_file(file);
 
-  Assimp::Importer importer;
   // Triangulate, and split point/line primitives off so that they can be skipped. Vertex
   // welding is done below, where the skinning is known.
-  const aiScene* ai = importer.ReadFile(source, aiProcess_Triangulate | aiProcess_SortByPType);
+  const unsigned flags = aiProcess_Triangulate | aiProcess_SortByPType;
+  // FBX files Assimp would abort on are refused after a read in a child process.
+  detail::probe_fbx_import_in_child(file, flags);
+  Assimp::Importer importer;
+  const aiScene* ai = importer.ReadFile(source, flags);
   if (!ai)
     throw InputError(
         fmt::format("{}: Assimp cannot read it: {}", source, importer.GetErrorString()));

@@ -299,3 +299,25 @@ TEST(FuzzRegression, ColladaVertexWeightsDisagreeingWithTheirListsAreRefused) {
 
 }  // namespace
 }  // namespace ccm
+
+namespace ccm {
+namespace {
+
+// Found by fuzz_rig_import: a mutated ASCII FBX (made from the suite's own FBX seed) on which
+// Assimp 5.2's FBX converter fails ai_assert(out_idx != nullptr) and aborts the process. The
+// import reads FBX files once in a child process first, so the abort becomes an error.
+TEST(FuzzRegression, FbxThatAbortsAssimpIsAnInputErrorNotACrash) {
+  const std::filesystem::path file =
+      std::filesystem::path(CCM_SOURCE_DIR) / "tests/kernel/data/fbx_converter_abort.fbx";
+  ASSERT_TRUE(std::filesystem::exists(file));
+  try {
+    import_rig_scene(file);
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("fbx_converter_abort.fbx"));
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("Assimp crashed reading it"));
+  }
+}
+
+}  // namespace
+}  // namespace ccm
