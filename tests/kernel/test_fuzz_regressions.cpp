@@ -315,7 +315,8 @@ TEST(FuzzRegression, FbxThatAbortsAssimpIsAnInputErrorNotACrash) {
     FAIL() << "accepted";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), ::testing::HasSubstr("fbx_converter_abort.fbx"));
-    EXPECT_THAT(error.what(), ::testing::HasSubstr("Assimp crashed reading it"));
+    // "crashed" (killed by its signal) or "failed abnormally" (a sanitizer ended the child).
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("the FBX file is malformed"));
   }
 }
 
