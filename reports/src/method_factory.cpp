@@ -40,8 +40,6 @@ std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<dou
 
 MethodInstance make_method(const std::string& method, const Scene& scene, const Scenario& scenario,
                            const ReferenceShapeFunction& reference) {
-  (void)scenario;  // unused when PSD and CCM are not built
-  (void)reference;
   MethodInstance instance;
   if (method == "lbs") {
     instance.deformer = std::make_unique<LinearBlendSkinning>(scene.rig);
