@@ -55,6 +55,10 @@ for t in "${targets[@]}"; do
         -artifact_prefix="$out_dir/$t/crashes/")
   [[ -f "$dict" ]] && args+=(-dict="$dict")
   echo "run-fuzz.sh: fuzz_$t for ${seconds}s (log: $log)"
+  # Only inputs written by this run count: crashes/ keeps the findings of earlier runs (already
+  # turned into regression tests, or still being reduced) and must not fail a clean run.
+  started="$out_dir/$t/.run-started"
+  touch "$started"
   rc=0
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
@@ -67,13 +71,14 @@ for t in "${targets[@]}"; do
   speed=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   files=$(find "$out_dir/$t/corpus" -type f | wc -l)
   bytes=$(du -sb "$out_dir/$t/corpus" | cut -f1)
-  crashes=$(find "$out_dir/$t/crashes" -type f | wc -l)
+  crashes=$(find "$out_dir/$t/crashes" -type f -newer "$started" | wc -l)
   line=$(printf '%-11s %10s runs %8s exec/s  corpus %5s files %9s bytes  crashes %s' \
     "$t" "${runs:-?}" "${speed:-?}" "$files" "$bytes" "$crashes")
   summary+=("$line")
   if [[ $rc -ne 0 || $crashes -ne 0 ]]; then
     failed+=("$t")
-    echo "run-fuzz.sh: fuzz_$t FAILED (exit $rc); inputs in $out_dir/$t/crashes/:" >&2
+    echo "run-fuzz.sh: fuzz_$t FAILED (exit $rc); new inputs in $out_dir/$t/crashes/:" >&2
+    find "$out_dir/$t/crashes" -type f -newer "$started" >&2
     grep -E "^==[0-9]+==ERROR|^SUMMARY|runtime error|fuzz_[a-z_]+: |Test unit written" "$log" \
       | head -20 >&2 || true
   fi
