@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <ccm/kernel/blend_collapse.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/errors.hpp>
@@ -69,11 +70,32 @@ Eigen::Vector4d blended_rotation(std::span<const Influence> influences,
   return r / r.norm();
 }
 
+// The inverse rotation of the unit quaternion q.
+Eigen::Vector4d conjugate(const Eigen::Vector4d& q) {
+  return {q[0], -q[1], -q[2], -q[3]};
+}
+
 double influence_row_bytes(const SkinWeights& w, std::uint32_t v) {
   return sizeof(std::uint32_t) + static_cast<double>(w.of(v).size() * sizeof(Influence));
 }
 
 }  // namespace
+
+const char* to_string(SampleBlend blend) {
+  switch (blend) {
+    case SampleBlend::kCollapse:
+      return "collapse";
+    case SampleBlend::kPoseSpaceRbf:
+      return "rbf";
+  }
+  return "collapse";
+}
+
+std::optional<SampleBlend> sample_blend_from_string(std::string_view name) {
+  if (name == "collapse") return SampleBlend::kCollapse;
+  if (name == "rbf") return SampleBlend::kPoseSpaceRbf;
+  return std::nullopt;
+}
 
 ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& params,
                                            std::vector<ShapeSample> cluster_samples)
@@ -97,6 +119,15 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
     const auto& displaced = sample_cluster_.vertices();
     for (const std::uint32_t v : sample_candidates)
       if (!std::binary_search(displaced.begin(), displaced.end(), v)) lbs_vertices_.push_back(v);
+  }
+  if (params_.sample_blend == SampleBlend::kCollapse && !sample_cluster_.vertices().empty()) {
+    if (cluster_samples.size() == 1)
+      bind_collapse_blend(cluster_samples.front());
+    else
+      warnings_.add("ccm_sample_collapse_needs_one_sample",
+                    fmt::format("rig '{}': the sample cluster has {} samples; the collapse "
+                                "blend takes one, so it uses the pose-space RBF",
+                                rig.name, cluster_samples.size()));
   }
 
   // Procedural cluster: the bulge driven by one joint.
@@ -265,6 +296,10 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
         }
       });
   const auto& sampled = sample_cluster_.vertices();
+  const bool collapse_blend = !collapse_at_sample_.empty();
+  const std::vector<DualQuaternion> bone_dqs =
+      any_frame_ || collapse_blend ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
+                                   : std::vector<DualQuaternion>{};
   if (!sampled.empty()) {
     const std::vector<double> blend = sample_cluster_.blend_weights(pose);
     tbb::parallel_for(
@@ -272,8 +307,18 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
           for (std::size_t i = r.begin(); i != r.end(); ++i) {
             const std::uint32_t v = sampled[i];
             const Mat34 m = lbs_matrix(v);
-            out[v] =
-                m.leftCols<3>() * (bind[v] + sample_cluster_.displacement(i, blend)) + m.col(3);
+            if (collapse_blend && collapse_at_sample_[i] > 0.0) {
+              const auto influences = weights.of(v);
+              const double scale =
+                  std::min(1.0, blend_collapse(influences, skinning) / collapse_at_sample_[i]);
+              out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+              if (scale > 0.0)
+                out[v] +=
+                    scale * rotate(blended_rotation(influences, bone_dqs), collapse_offsets_[i]);
+            } else {
+              out[v] =
+                  m.leftCols<3>() * (bind[v] + sample_cluster_.displacement(i, blend)) + m.col(3);
+            }
           }
         });
   }
@@ -305,9 +350,6 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   });
 
   // Pass 3: free vertices, averaged over their chains.
-  const std::vector<DualQuaternion> bone_dqs =
-      any_frame_ ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
-                 : std::vector<DualQuaternion>{};
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(0, free_vertices_.size(), kGrain), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
@@ -326,6 +368,37 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
       });
 }
 
+void ControlClusterMethod::bind_collapse_blend(const ShapeSample& sample) {
+  const std::vector<Mat34> skinning = rig_.skeleton.skinning_matrices(sample.pose);
+  const std::vector<DualQuaternion> bone_dqs =
+      DualQuaternionSkinning::bone_dual_quaternions(skinning);
+  const auto& sampled = sample_cluster_.vertices();
+  collapse_offsets_.assign(sampled.size(), Vec3::Zero());
+  collapse_at_sample_.assign(sampled.size(), 0.0);
+  std::size_t uncollapsed = 0;
+  for (std::size_t i = 0; i < sampled.size(); ++i) {
+    const std::uint32_t v = sampled[i];
+    const auto influences = rig_.weights.of(v);
+    const double collapse = blend_collapse(influences, skinning);
+    // Below this LBS keeps the vertex where it was (a rigidly bound sculpted vertex): its
+    // correction is not explained by the collapse and would be scaled by noise.
+    if (!(collapse > 1e-6)) {
+      ++uncollapsed;
+      continue;
+    }
+    const Vec3 lbs =
+        LinearBlendSkinning::skin_point(influences, skinning.data(), rig_.bind_mesh.positions[v]);
+    collapse_offsets_[i] =
+        rotate(conjugate(blended_rotation(influences, bone_dqs)), sample.positions[v] - lbs);
+    collapse_at_sample_[i] = collapse;
+  }
+  if (uncollapsed > 0)
+    warnings_.add("ccm_sample_vertex_not_collapsed",
+                  fmt::format("rig '{}': {} sample-cluster vertices are not collapsed by LBS at "
+                              "the sample pose; they use the pose-space RBF",
+                              rig_.name, uncollapsed));
+}
+
 double ControlClusterMethod::bytes_per_vertex() const {
   const SkinWeights& w = rig_.weights;
   double total = static_cast<double>(rig_.bind_mesh.vertex_count() * sizeof(Vec3));  // output
@@ -335,6 +408,7 @@ double ControlClusterMethod::bytes_per_vertex() const {
   for (const std::uint32_t v : lbs_vertices_) total += cluster(v);
   for (const std::uint32_t v : sample_cluster_.vertices())
     total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
+  total += static_cast<double>(collapse_at_sample_.size() * (sizeof(Vec3) + sizeof(double)));
   for (const std::uint32_t v : procedural_vertices_)
     total += cluster(v) + sizeof(Vec3) + sizeof(double);
   // Each knot is read once per chain; each segment's Hermite form is written once and read

@@ -57,6 +57,7 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     params.tension = scenario.ccm.tension;
     params.tangent_rule = *tangent_rule_from_string(scenario.ccm.tangent_rule);
     params.bulge_amplitude = scenario.ccm.bulge_amplitude;
+    params.sample_blend = *sample_blend_from_string(scenario.ccm.sample_blend);
     auto ccm = std::make_unique<ControlClusterMethod>(
         scene.rig, params,
         sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method));

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <ccm/kernel/cardinal_spline.hpp>
+#include <ccm/kernel/ccm.hpp>
 #include <ccm/reports/run_memory_estimate.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm_reports_embedded_texts.hpp>
@@ -445,12 +446,15 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
     r.get_string("tangent_rule", scenario.ccm.tangent_rule);
     r.get_double("bulge_amplitude", scenario.ccm.bulge_amplitude);
     r.get_double("sample_bend_deg", scenario.ccm.sample_bend_deg);
+    r.get_string("sample_blend", scenario.ccm.sample_blend);
     require(r, "alpha", scenario.ccm.alpha >= 0.0 && scenario.ccm.alpha <= 1.0,
             "must lie in [0, 1] (0 uniform, 0.5 centripetal, 1 chord length)");
     require(r, "tension", scenario.ccm.tension >= -1.0 && scenario.ccm.tension <= 1.0,
             "must lie in [-1, 1]");
     require(r, "tangent_rule", tangent_rule_from_string(scenario.ccm.tangent_rule).has_value(),
             "must be \"non_uniform\" or \"paper\"");
+    require(r, "sample_blend", sample_blend_from_string(scenario.ccm.sample_blend).has_value(),
+            "must be \"collapse\" or \"rbf\"");
     require(r, "bulge_amplitude", scenario.ccm.bulge_amplitude >= 0.0, "must be >= 0");
     require(r, "sample_bend_deg",
             scenario.ccm.sample_bend_deg > 0.0 && scenario.ccm.sample_bend_deg <= 180.0,

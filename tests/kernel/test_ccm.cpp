@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/blend_collapse.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/dqs.hpp>
@@ -72,6 +73,7 @@ TEST(Ccm, ClusterVerticesSitWhereTheirGroupsDeformerPutsThem) {
   const Scene scene = make_cylinder_scene(small_cylinder());
   const Rig& rig = scene.rig;
   CcmParams params;
+  params.sample_blend = SampleBlend::kPoseSpaceRbf;
   const auto samples = elbow_sample(rig);
   const ControlClusterMethod ccm(rig, params, samples);
   const LinearBlendSkinning lbs(rig);
@@ -107,6 +109,60 @@ TEST(Ccm, ClusterVerticesSitWhereTheirGroupsDeformerPutsThem) {
       }
     EXPECT_GT(procedural, 0u);
   }
+}
+
+// The default sample blend: a sample vertex is its LBS position plus the sample's correction,
+// turned with the vertex's DQS rotation and scaled by how far LBS collapses it now against at
+// the sample (never past the sample itself). So it is LBS at the bind pose, the sample at
+// 90 degrees, a fraction (1 - cos 15) / (1 - cos 45) of the sample's correction at 30 degrees
+// on a vertex half-way along the hinge, and the whole correction past 90.
+TEST(Ccm, TheCollapseBlendScalesTheSampleByTheVertexsLbsCollapse) {
+  const Scene scene = make_cylinder_scene(small_cylinder());
+  const Rig& rig = scene.rig;
+  ASSERT_EQ(CcmParams{}.sample_blend, SampleBlend::kCollapse);
+  const auto samples = elbow_sample(rig);
+  const ControlClusterMethod ccm(rig, {}, samples);
+  EXPECT_EQ(ccm.warnings().total(), 0u);
+  const LinearBlendSkinning lbs(rig);
+  const DualQuaternionSkinning dqs(rig);
+  const auto lbs90 = run(lbs, rig, bend(rig, 90));
+  const auto collapse_at = [&](std::uint32_t v, double deg) {
+    return blend_collapse(rig.weights.of(v), rig.skeleton.skinning_matrices(bend(rig, deg)));
+  };
+  std::size_t sampled = 0;
+  for (std::uint32_t v = 0; v < rig.layout.kind.size(); ++v) {
+    if (rig.layout.kind[v] != ClusterKind::kSample) continue;
+    ++sampled;
+    const double sample_correction = (samples[0].positions[v] - lbs90[v]).norm();
+    ASSERT_GT(sample_correction, 1e-3 * rig.limb_radius) << "vertex " << v;
+    for (const double deg : {0.0, 10.0, 30.0, 60.0, 90.0, 120.0, 150.0}) {
+      const Pose pose = bend(rig, deg);
+      const auto c = run(ccm, rig, pose), l = run(lbs, rig, pose), d = run(dqs, rig, pose);
+      const double scale = std::min(1.0, collapse_at(v, deg) / collapse_at(v, 90));
+      EXPECT_NEAR((c[v] - l[v]).norm(), scale * sample_correction, 1e-12)
+          << "vertex " << v << " at " << deg;
+      if (deg == 0.0) {
+        EXPECT_EQ(c[v], rig.bind_mesh.positions[v]);
+      }
+      if (deg == 90.0) {
+        EXPECT_LT((c[v] - samples[0].positions[v]).norm(), 1e-12);
+      }
+      // The sample is DQS at 90 degrees; up to 90 the blend tracks DQS, where the RBF's 0.36
+      // of the sample at 30 degrees put the vertex three times as far out as DQS.
+      if (deg > 0.0 && deg < 90.0) {
+        EXPECT_LT((c[v] - d[v]).norm(), 0.25 * (l[v] - d[v]).norm())
+            << "vertex " << v << " at " << deg;
+      }
+    }
+  }
+  EXPECT_EQ(sampled, 4u);
+  // On this cylinder the sample vertices sit on the joint (weights 1/2), where the collapse
+  // is the hinge's 1 - cos(theta / 2).
+  const std::uint32_t v = static_cast<std::uint32_t>(
+      std::find(rig.layout.kind.begin(), rig.layout.kind.end(), ClusterKind::kSample) -
+      rig.layout.kind.begin());
+  EXPECT_NEAR(collapse_at(v, 30) / collapse_at(v, 90),
+              (1 - std::cos(M_PI / 12)) / (1 - std::cos(M_PI / 4)), 0.02);
 }
 
 TEST(Ccm, RigidMotionOfTheRootIsRigidMotionOfTheMesh) {
@@ -233,6 +289,28 @@ TEST(Ccm, SameNumbersWhateverTheThreadCount) {
   }
   const auto parallel = run(ccm, rig, pose);
   for (std::size_t v = 0; v < serial.size(); ++v) ASSERT_EQ(serial[v], parallel[v]) << v;
+}
+
+TEST(Ccm, TheCollapseBlendTakesOneSampleAndLeavesSeveralToTheRbf) {
+  const Scene scene = make_cylinder_scene(small_cylinder());
+  const Rig& rig = scene.rig;
+  const DualQuaternionSkinning dqs(rig);
+  std::vector<ShapeSample> two;
+  for (const double deg : {60.0, 120.0})
+    two.push_back({bend(rig, deg), run(dqs, rig, bend(rig, deg))});
+  CcmParams rbf;
+  rbf.sample_blend = SampleBlend::kPoseSpaceRbf;
+  const ControlClusterMethod by_default(rig, {}, two), by_rbf(rig, rbf, two);
+  EXPECT_EQ(by_default.warnings().count("ccm_sample_collapse_needs_one_sample"), 1u);
+  EXPECT_EQ(by_rbf.warnings().total(), 0u);
+  for (const double deg : {30.0, 100.0})
+    EXPECT_EQ(run(by_default, rig, bend(rig, deg)), run(by_rbf, rig, bend(rig, deg)));
+}
+
+TEST(Ccm, SampleBlendNamesRoundTrip) {
+  for (const SampleBlend b : {SampleBlend::kCollapse, SampleBlend::kPoseSpaceRbf})
+    EXPECT_EQ(sample_blend_from_string(to_string(b)), b);
+  EXPECT_FALSE(sample_blend_from_string("gaussian").has_value());
 }
 
 TEST(Ccm, WithoutSamplesTheSampleClusterFallsBackToLbsWithAWarning) {

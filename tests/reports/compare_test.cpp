@@ -105,6 +105,21 @@ TEST(Compare, CcmTangentRuleChangesOnlyCcm) {
     EXPECT_EQ(result.out.find(other), std::string::npos) << other << "\n" << result.out;
 }
 
+// The scenario's sample_blend reaches the CCM deformer: PSD's RBF gives other CCM frames than
+// the default collapse blend, and nothing else changes.
+TEST(Compare, CcmSampleBlendChangesOnlyCcm) {
+  const fs::path folder = fresh_folder();
+  const fs::path baseline = run_report(
+      cylinder_scenario(folder, "a.toml", "sample_blend = \"collapse\""), folder / "baseline");
+  const fs::path current =
+      run_report(cylinder_scenario(folder, "b.toml", "sample_blend = \"rbf\""), folder / "current");
+  const auto result = ccm_suite({"compare", baseline.string(), current.string()});
+  EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
+  EXPECT_NE(result.out.find("cylinder/ccm/bend"), std::string::npos) << result.out;
+  for (const char* other : {"cylinder/lbs/", "cylinder/dqs/", "cylinder/psd/"})
+    EXPECT_EQ(result.out.find(other), std::string::npos) << other << "\n" << result.out;
+}
+
 // The scenario's [samples] source reaches PSD and CCM (the sculpts they learn from) and
 // nothing else: the ARAP reference as sample gives other PSD and CCM frames than DQS.
 TEST(Compare, SampleSourceChangesOnlyPsdAndCcm) {

@@ -83,6 +83,8 @@ TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
                "must lie in [-1, 1]");
   expect_error(std::string(kScene) + "[ccm]\ntangent_rule = \"catmull\"\n", 4, "ccm.tangent_rule",
                "must be \"non_uniform\" or \"paper\"");
+  expect_error(std::string(kScene) + "[ccm]\nsample_blend = \"gaussian\"\n", 4, "ccm.sample_blend",
+               "must be \"collapse\" or \"rbf\"");
   expect_error(std::string(kScene) + "[samples]\nsource = \"artist\"\n", 4, "samples.source",
                "must be \"dqs\" or \"reference\"");
   expect_error(

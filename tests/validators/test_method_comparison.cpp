@@ -56,6 +56,41 @@ TEST(MethodComparison, LbsJointCollapsesFurtherThanCcmAt120DegreesOnTheDefaultCy
   EXPECT_LT(std::abs(r.ccm_volume - 1.0), std::abs(r.lbs_volume - 1.0));
 }
 
+// Why the default sample blend is the collapse blend: PSD's RBF gives a single 90-degree
+// sample 0.36 of its correction at 30 degrees, where LBS has lost 0.12 of what it loses at 90,
+// so the four sample vertices stand proud of their neighbours (measured on the default
+// cylinder: max_dihedral_deg 85 at 30 degrees, 135 self-intersecting pairs at 60 against
+// LBS's 66; with the collapse blend 33 and 72).
+TEST(MethodComparison, TheCollapseBlendKeepsCcmsElbowSampleFlushAtSmallBends) {
+  const Rig& rig = ccm::testing::default_cylinder().rig;
+  const DualQuaternionSkinning dqs(rig);
+  const ShapeSample elbow =
+      elbow_sample(rig, ccm::testing::deformed(dqs, rig, ccm::testing::bend_pose(rig, 90.0)));
+  CcmParams rbf;
+  rbf.sample_blend = SampleBlend::kPoseSpaceRbf;
+  const ControlClusterMethod with_collapse(rig, CcmParams{}, {elbow}), with_rbf(rig, rbf, {elbow});
+  const LinearBlendSkinning lbs(rig);
+  const FrameValidator validator(rig);
+  const auto measure = [&](const Deformer& d, double deg) {
+    const Pose pose = ccm::testing::bend_pose(rig, deg);
+    return validator.measure(pose, ccm::testing::deformed(d, rig, pose));
+  };
+  const FrameMetrics collapse30 = measure(with_collapse, 30), rbf30 = measure(with_rbf, 30);
+  ASSERT_TRUE(collapse30.max_dihedral_deg.defined() && rbf30.max_dihedral_deg.defined());
+  std::cout << "[ METRICS  ] 30 deg max_dihedral_deg: collapse "
+            << *collapse30.max_dihedral_deg.value << ", rbf " << *rbf30.max_dihedral_deg.value
+            << "\n";
+  EXPECT_LT(*collapse30.max_dihedral_deg.value, 0.5 * *rbf30.max_dihedral_deg.value);
+  const FrameMetrics collapse60 = measure(with_collapse, 60), rbf60 = measure(with_rbf, 60),
+                     lbs60 = measure(lbs, 60);
+  const double c = *collapse60.self_intersections.value, r = *rbf60.self_intersections.value,
+               l = *lbs60.self_intersections.value;
+  std::cout << "[ METRICS  ] 60 deg self_intersections: collapse " << c << ", rbf " << r << ", lbs "
+            << l << "\n";
+  EXPECT_LT(c, r);
+  EXPECT_LT(c, 1.2 * l);
+}
+
 // Why the default sample is not the ARAP reference: ARAP with rigid limbs folds the inner
 // elbow inwards (its own joint_min_distance_ratio at 120 degrees is ~0.04), and a sample cut
 // from it puts CCM's inner-elbow knots where LBS puts them (measured 120 degrees: LBS 0.4925,

@@ -19,9 +19,27 @@
 #include <ccm/kernel/shape_sample.hpp>
 #include <cstdint>
 #include <mutex>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 namespace ccm {
+
+// How a sample cluster's correction follows the pose between its samples.
+//  kCollapse: the correction seen at the sample, in the frame of the vertex's blended DQS
+//    rotation, scaled by how far LBS collapses the vertex now against at the sample
+//    (blend_collapse.hpp): zero at the bind pose, the sample at its pose, and in between
+//    the part of the limb's radius that LBS loses, which is what an elbow sculpt restores.
+//    One sample per cluster (the paper's case); a cluster with several uses kPoseSpaceRbf.
+//  kPoseSpaceRbf: PSD's Gaussian RBF over the samples and the rest pose (eq. 3-4 with PSD's
+//    interpolation). With the paper's single 90-degree sample it gives 0.36 of the sample's
+//    correction at 30 degrees, where LBS has lost 0.12 of what it loses at 90, and 0.72 at
+//    150, where it has lost 2.5 times as much: the sample stands proud at small bends and
+//    fades when the elbow collapses most.
+enum class SampleBlend { kCollapse, kPoseSpaceRbf };
+const char* to_string(SampleBlend blend);
+// "collapse" or "rbf" (the names to_string gives); nullopt for anything else.
+std::optional<SampleBlend> sample_blend_from_string(std::string_view name);
 
 struct CcmParams {
   double alpha = 1.0;     // 1 chord length (paper), 0.5 centripetal, 0 uniform
@@ -41,6 +59,7 @@ struct CcmParams {
   // the paper's elbow has a single sample (90 degrees): 90 degrees keeps its correction
   // through full flexion instead of fading past the sample.
   double sample_rbf_width_deg = 90.0;
+  SampleBlend sample_blend = SampleBlend::kCollapse;
 };
 
 class ControlClusterMethod final : public Deformer {
@@ -82,6 +101,7 @@ class ControlClusterMethod final : public Deformer {
   void build_chain_segments(std::size_t c, std::span<const Vec3> positions, HermiteSegment* out,
                             ChainScratch& scratch) const;
   void bind_free_vertices();
+  void bind_collapse_blend(const ShapeSample& sample);
 
   const Rig& rig_;
   CcmParams params_;
@@ -89,6 +109,12 @@ class ControlClusterMethod final : public Deformer {
 
   std::vector<std::uint32_t> lbs_vertices_;  // LBS clusters and every fallback
   PoseSpaceSamples sample_cluster_;          // displaced sample-cluster vertices
+  // SampleBlend::kCollapse, per row of sample_cluster_.vertices(): the sample's correction
+  // in the frame of the vertex's blended DQS rotation at the sample pose, and the vertex's
+  // collapse there. Empty under kPoseSpaceRbf; a collapse of 0 (a vertex LBS does not
+  // collapse at the sample pose, so nothing to scale by) marks a row that uses the RBF.
+  std::vector<Vec3> collapse_offsets_;
+  std::vector<double> collapse_at_sample_;
 
   std::vector<std::uint32_t> procedural_vertices_;
   std::vector<Vec3> procedural_normals_;  // bind normals

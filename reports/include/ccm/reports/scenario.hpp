@@ -47,6 +47,9 @@ struct CcmSettings {
   std::string tangent_rule = "non_uniform";  // or "paper": eq. 1 as printed (see ccm.hpp)
   double bulge_amplitude = 0.15;
   double sample_bend_deg = 90.0;
+  // How the sample cluster's correction follows the pose: "collapse" (scaled by LBS's
+  // collapse of each vertex) or "rbf" (PSD's pose-space RBF); see SampleBlend in ccm.hpp.
+  std::string sample_blend = "collapse";
 };
 
 // Where the sample shapes of PSD and of CCM's sample cluster come from (the shapes an artist
