@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/validators/frame_validator.hpp>
 
@@ -37,6 +38,33 @@ TEST(FrameValidatorReference, TranslatedCopyIsAtTheTranslationDistance) {
   EXPECT_NEAR(*m.hausdorff_to_reference.value, expected, options.hausdorff_error_bound);
   EXPECT_NEAR(*m.rms_to_reference.value, expected, 1e-12);
   EXPECT_NEAR(*m.max_to_reference.value, expected, 1e-12);
+}
+
+// The surfaces share their faces, so the largest vertex distance bounds the Hausdorff
+// distance; CGAL's bounded-error estimate alone came out at its error bound (1e-3 limb radii)
+// for a reference 1e-14 away, larger than the per-vertex maximum beside it.
+TEST(FrameValidatorReference, HausdorffNeverExceedsTheLargestVertexDistance) {
+  const Rig& rig = small_cylinder().rig;
+  ValidatorOptions options;
+  const FrameValidator validator(rig, options);
+  std::vector<Vec3> nudged = rig.bind_mesh.positions;
+  nudged[7] += Vec3(0.0, 0.0, 1e-5 * rig.limb_radius);
+  const FrameMetrics tiny = validator.measure(Pose::identity(2), rig.bind_mesh.positions, nudged);
+  ASSERT_TRUE(tiny.hausdorff_to_reference.defined()) << tiny.hausdorff_to_reference.reason;
+  EXPECT_NEAR(*tiny.max_to_reference.value, 1e-5, 1e-12);
+  EXPECT_LE(*tiny.hausdorff_to_reference.value, *tiny.max_to_reference.value);
+  EXPECT_GT(*tiny.hausdorff_to_reference.value, 0.0);
+
+  const LinearBlendSkinning lbs(rig);
+  const DualQuaternionSkinning dqs(rig);
+  for (const double deg : {30.0, 90.0, 150.0}) {
+    const Pose pose = ccm::testing::bend_pose(rig, deg);
+    const FrameMetrics m = validator.measure(pose, ccm::testing::deformed(lbs, rig, pose),
+                                             ccm::testing::deformed(dqs, rig, pose));
+    ASSERT_TRUE(m.hausdorff_to_reference.defined()) << m.hausdorff_to_reference.reason;
+    EXPECT_LE(*m.hausdorff_to_reference.value, *m.max_to_reference.value) << deg;
+    EXPECT_GT(*m.hausdorff_to_reference.value, 0.0) << deg;
+  }
 }
 
 TEST(FrameValidatorReference, NoReferenceGivesNullsWithAReasonAndNoWarning) {

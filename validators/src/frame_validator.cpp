@@ -8,6 +8,7 @@
 #include <ccm/kernel/mesh_topology.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -312,6 +313,7 @@ FrameMetrics FrameValidator::measure(const Pose& pose, std::span<const Vec3> pos
   }
 
   // Per-vertex distances to the reference (same topology, vertex to vertex).
+  std::optional<double> max_vertex_distance;
   if (reference_problem.empty() && first_non_finite(positions) < 0) {
     double max_d = 0.0, sum_sq = 0.0;
     for (std::size_t v = 0; v < n; ++v) {
@@ -321,6 +323,7 @@ FrameMetrics FrameValidator::measure(const Pose& pose, std::span<const Vec3> pos
     }
     m.rms_to_reference = Metric::of(std::sqrt(sum_sq / static_cast<double>(n)) / unit);
     m.max_to_reference = Metric::of(max_d / unit);
+    max_vertex_distance = max_d;
   } else {
     const std::string why = reference_problem.empty() ? frame_problem : reference_problem;
     m.rms_to_reference = m.max_to_reference = Metric::undefined(why);
@@ -381,10 +384,20 @@ FrameMetrics FrameValidator::measure(const Pose& pose, std::span<const Vec3> pos
     } else if (si.degenerate_faces > 0) {
       m.hausdorff_to_reference = Metric::undefined("frame has degenerate faces");
     } else {
-      detail::SurfaceGeometry ref(*s.surface);
-      ref.set_points(reference);
-      m.hausdorff_to_reference =
-          Metric::of(frame.symmetric_hausdorff(ref, s.options.hausdorff_error_bound * unit) / unit);
+      // The two surfaces share their faces (caps included), so every point of one lies
+      // within the largest vertex distance of the same barycentric point of the other:
+      // that distance bounds the Hausdorff distance from above. CGAL's estimate is only
+      // within its error bound, so it can exceed it (1e-3 limb radii at a bind pose that
+      // matches to 1e-14); the smaller of the two is the better estimate, and below the
+      // error bound CGAL has nothing to add.
+      const double error_bound = s.options.hausdorff_error_bound * unit;
+      double hausdorff = max_vertex_distance.value_or(std::numeric_limits<double>::infinity());
+      if (!(hausdorff <= error_bound)) {
+        detail::SurfaceGeometry ref(*s.surface);
+        ref.set_points(reference);
+        hausdorff = std::min(hausdorff, frame.symmetric_hausdorff(ref, error_bound));
+      }
+      m.hausdorff_to_reference = Metric::of(hausdorff / unit);
     }
 
     // Joints: the centre is fixed to the parent bone, so it moves with S_parent.
