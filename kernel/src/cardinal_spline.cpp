@@ -28,13 +28,6 @@ Vec3 HermiteSegment::second_derivative(double u) const {
          (6.0 * u - 2.0) * end_tangent;
 }
 
-Vec3 cardinal_tangent(const Vec3& before, const Vec3& after, double t_before, double t_after,
-                      double tension) {
-  const double dt = t_after - t_before;
-  if (!(dt > 0.0)) return Vec3::Zero();
-  return ((1.0 - tension) / dt) * (after - before);
-}
-
 const char* to_string(TangentRule rule) {
   switch (rule) {
     case TangentRule::kPaper:
@@ -49,15 +42,6 @@ std::optional<TangentRule> tangent_rule_from_string(std::string_view name) {
   for (const TangentRule r : {TangentRule::kPaper, TangentRule::kNonUniform})
     if (name == to_string(r)) return r;
   return std::nullopt;
-}
-
-Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& after, double t_before,
-                         double t_at, double t_after, double tension) {
-  Vec3 m = Vec3::Zero();
-  if (t_at - t_before > 0.0) m += (at - before) / (t_at - t_before);
-  if (t_after - t_before > 0.0) m -= (after - before) / (t_after - t_before);
-  if (t_after - t_at > 0.0) m += (after - at) / (t_after - t_at);
-  return (1.0 - tension) * m;
 }
 
 HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, double tension,

@@ -58,13 +58,24 @@ std::optional<TangentRule> tangent_rule_from_string(std::string_view name);
 
 // Paper eq. 1. Returns zero (a defined, flat tangent) when t_after == t_before, which only
 // happens when both chords around the knot vanish under a non-uniform parameterisation.
-Vec3 cardinal_tangent(const Vec3& before, const Vec3& after, double t_before, double t_after,
-                      double tension);
+// Inline, with knot_interval: CCM builds every chain segment of every frame with them.
+inline Vec3 cardinal_tangent(const Vec3& before, const Vec3& after, double t_before, double t_after,
+                             double tension) {
+  const double dt = t_after - t_before;
+  if (!(dt > 0.0)) return Vec3::Zero();
+  return ((1.0 - tension) / dt) * (after - before);
+}
 
 // The kNonUniform rule; terms whose interval vanishes are dropped, so coincident knots give a
 // finite (possibly zero) tangent.
-Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& after, double t_before,
-                         double t_at, double t_after, double tension);
+inline Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& after,
+                                double t_before, double t_at, double t_after, double tension) {
+  // One division per interval, not per coordinate: this is most of a CCM frame's spline pass.
+  const auto inverse = [](double dt) { return dt > 0.0 ? 1.0 / dt : 0.0; };
+  const double a = inverse(t_at - t_before), b = inverse(t_after - t_before),
+               c = inverse(t_after - t_at);
+  return (1.0 - tension) * (a * (at - before) - b * (after - before) + c * (after - at));
+}
 
 // The knot a chain lacks beyond its end: 2 P_end - P_neighbour (DESIGN.md section 3).
 inline Vec3 phantom_knot(const Vec3& end, const Vec3& neighbour) {
