@@ -11,6 +11,7 @@
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/vertex_normals.hpp>
 #include <cmath>
+#include <limits>
 
 namespace ccm {
 namespace {
@@ -161,7 +162,8 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
 }
 
 void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const Vec3> positions,
-                                                HermiteSegment* out, ChainScratch& scratch) const {
+                                                HermiteSegment* out, const std::uint32_t* slots,
+                                                ChainScratch& scratch) const {
   const std::uint32_t* knot = chain_knots_.data() + chain_knot_offsets_[c];
   const std::size_t m = chain_knot_offsets_[c + 1] - chain_knot_offsets_[c];
   std::vector<Vec3>& p = scratch.knots;
@@ -181,7 +183,7 @@ void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const V
                                            params_.tension)
                      : cardinal_tangent(p[k], p[k + 2], 0.0, d[k] + d[k + 1], params_.tension);
   for (std::size_t s = 0; s + 1 < m; ++s) {
-    HermiteSegment& seg = out[s];
+    HermiteSegment& seg = out[slots ? slots[s] : s];
     seg.span = d[s + 1];
     seg.start = p[s + 1];
     seg.end = p[s + 2];
@@ -214,7 +216,8 @@ void ControlClusterMethod::bind_free_vertices() {
       chain_knot_offsets_.push_back(static_cast<std::uint32_t>(chain_knots_.size()));
       bind_segments.resize(knot_at.size() - 1);
       segment_count_ += bind_segments.size();
-      build_chain_segments(chain_knot_offsets_.size() - 2, bind, bind_segments.data(), scratch);
+      build_chain_segments(chain_knot_offsets_.size() - 2, bind, bind_segments.data(), nullptr,
+                           scratch);
       for (std::size_t k = 0; k + 1 < knot_at.size(); ++k) {
         const std::uint32_t a = chain[knot_at[k]], b = chain[knot_at[k + 1]];
         if ((bind[a] - bind[b]).norm() <= tiny)
@@ -263,6 +266,17 @@ void ControlClusterMethod::bind_free_vertices() {
     bindings_.push_back(pairs[i].second);
   }
   binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
+  // Frame-buffer slots in the order the free-vertex pass reads the segments; segments no
+  // free vertex reads go last.
+  constexpr std::uint32_t kUnassigned = std::numeric_limits<std::uint32_t>::max();
+  segment_slot_.assign(segment_count_, kUnassigned);
+  std::uint32_t next_slot = 0;
+  for (FreeBinding& b : bindings_) {
+    if (segment_slot_[b.segment] == kUnassigned) segment_slot_[b.segment] = next_slot++;
+    b.segment = segment_slot_[b.segment];
+  }
+  for (std::uint32_t& slot : segment_slot_)
+    if (slot == kUnassigned) slot = next_slot++;
   // Once here, not a scan of every free vertex each frame.
   any_frame_ = std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
 
@@ -346,7 +360,8 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chains, 4), [&](const auto& r) {
     ChainScratch scratch;
     for (std::size_t c = r.begin(); c != r.end(); ++c)
-      build_chain_segments(c, knots, segments.data() + (chain_knot_offsets_[c] - c), scratch);
+      build_chain_segments(c, knots, segments.data(),
+                           segment_slot_.data() + (chain_knot_offsets_[c] - c), scratch);
   });
 
   // Pass 3: free vertices, averaged over their chains.
@@ -413,8 +428,9 @@ double ControlClusterMethod::bytes_per_vertex() const {
     total += cluster(v) + sizeof(Vec3) + sizeof(double);
   // Each knot is read once per chain; each segment's Hermite form is written once and read
   // by its free vertices (counted once: it stays in cache).
-  total += static_cast<double>(chain_knots_.size() * (sizeof(std::uint32_t) + sizeof(Vec3)) +
-                               segment_count_ * 2 * sizeof(HermiteSegment));
+  total +=
+      static_cast<double>(chain_knots_.size() * (sizeof(std::uint32_t) + sizeof(Vec3)) +
+                          segment_count_ * (2 * sizeof(HermiteSegment) + sizeof(std::uint32_t)));
   for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
     total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
     total +=

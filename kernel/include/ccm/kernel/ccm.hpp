@@ -98,8 +98,9 @@ class ControlClusterMethod final : public Deformer {
     std::vector<double> intervals;  // between consecutive entries of `knots`
     std::vector<Vec3> tangents;     // m_k of the real knots
   };
+  // Segment s goes to out[s], or to out[slots[s]] when `slots` is given.
   void build_chain_segments(std::size_t c, std::span<const Vec3> positions, HermiteSegment* out,
-                            ChainScratch& scratch) const;
+                            const std::uint32_t* slots, ChainScratch& scratch) const;
   void bind_free_vertices();
   void bind_collapse_blend(const ShapeSample& sample);
 
@@ -130,7 +131,13 @@ class ControlClusterMethod final : public Deformer {
   std::size_t segment_count_ = 0;
   std::vector<std::uint32_t> free_vertices_;
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
-  std::vector<FreeBinding> bindings_;
+  std::vector<FreeBinding> bindings_;           // FreeBinding::segment is a slot of segment_buffer_
+  // Slot in the frame's segment buffer of chain segment chain_knot_offsets_[c] - c + s, in
+  // the order the free-vertex pass first reads them. Chains run across the vertex order (a
+  // cylinder's chains run along it, its vertices ring by ring), so in chain order each free
+  // vertex read a segment far from the last one; in this order they are read one after the
+  // other and the chain pass scatters its writes instead, once per segment.
+  std::vector<std::uint32_t> segment_slot_;
   std::vector<std::uint8_t> needs_frame_;
   // The per-frame chain segments, kept between frames so a frame does not allocate and zero
   // them again (at 1M vertices that single-threaded fill was a third of the frame). A
