@@ -103,7 +103,8 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
     : rig_(checked_rig(rig)), params_(checked_params(params)) {
   const CcmLayout& layout = rig.layout;
 
-  // Sample clusters: PSD restricted to their vertices. An undisplaced sample vertex is
+  // Sample clusters: PSD's sample pairs restricted to their vertices (blended as
+  // params_.sample_blend says, below). An undisplaced sample vertex is
   // exactly an LBS vertex (eq. 4 with d = 0).
   const std::vector<std::uint32_t> sample_candidates =
       vertices_of_kind(layout, ClusterKind::kSample);

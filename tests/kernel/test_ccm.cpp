@@ -90,7 +90,7 @@ TEST(Ccm, ClusterVerticesSitWhereTheirGroupsDeformerPutsThem) {
           EXPECT_EQ(c[v], l[v]) << "LBS vertex " << v;
           break;
         case ClusterKind::kSample:
-          // The sample cluster is PSD restricted to its vertices.
+          // Under the RBF blend the sample cluster is PSD restricted to its vertices.
           EXPECT_LT((c[v] - p[v]).norm(), 1e-12) << "sample vertex " << v;
           if (deg == 90.0) {
             EXPECT_LT((c[v] - samples[0].positions[v]).norm(), 1e-9);
