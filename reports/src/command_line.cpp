@@ -16,6 +16,7 @@
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/metric_plots.hpp>
+#include <ccm/reports/paper_claims.hpp>
 #include <ccm/reports/quality_checks.hpp>
 #include <ccm/reports/report_comparison.hpp>
 #include <ccm/reports/report_files.hpp>
@@ -54,6 +55,7 @@ struct RunArguments {
   bool force = false;
   bool print_default = false;
   bool no_images = false;
+  bool fail_on_checks = false;
 };
 
 struct SingleJobArguments {
@@ -146,7 +148,10 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     run.machine = report.machine;
     report = std::move(run);
     report.bench = bench;
-    report.checks = evaluate_checks(report, scenario.checks);
+    // Claims first: the summary opens with them.
+    report.checks = evaluate_claims(report, scenario.claims);
+    for (CheckRecord& check : evaluate_checks(report, scenario.checks))
+      report.checks.push_back(std::move(check));
     const auto write_start = std::chrono::steady_clock::now();
     if (args.no_images && report.bench.empty()) {
       // Plots are still wanted without images; they need gnuplot either way.
@@ -187,8 +192,8 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
         error.what(), failed.string(), folder.target().string());
     return exit_code_for(error);
   }
-  std::size_t failed_checks = 0, frames = 0;
-  for (const CheckRecord& check : report.checks) failed_checks += !check.passed;
+  std::size_t frames = 0;
+  const CheckTally tally = tally_checks(report.checks);
   for (const RunRecord& run : report.runs) frames += run.frames.size();
   const std::size_t failed_frames = report.failed_frame_count();
   // Failed frames go to stderr whatever the output mode: they decide the exit code.
@@ -199,21 +204,41 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
             "ccm-suite run: FAILED frame {} frame {} ({:g} deg) at the {} stage: {}\n", run.key(),
             frame.index, frame.angle_deg, frame.failed_stage, frame.error);
   if (global.json_output) {
-    out << json{{"status", "complete"},           {"report", folder.target().string()},
-                {"runs", report.runs.size()},     {"frames", frames},
-                {"frames_failed", failed_frames}, {"checks", report.checks.size()},
-                {"checks_failed", failed_checks}, {"timing_s", timing_json(report.times)}}
+    out << json{{"status", "complete"},
+                {"report", folder.target().string()},
+                {"runs", report.runs.size()},
+                {"frames", frames},
+                {"frames_failed", failed_frames},
+                {"checks", report.checks.size()},
+                {"checks_failed", tally.unexpected()},
+                {"check_outcomes",
+                 {{"pass", tally.pass},
+                  {"fail", tally.fail},
+                  {"xfail", tally.xfail},
+                  {"xpass", tally.xpass},
+                  {"skip", tally.skipped}}},
+                {"timing_s", timing_json(report.times)}}
                .dump(1)
         << "\n";
   } else if (!global.quiet) {
     out << fmt::format(
-        "ccm-suite run: report written to {} ({} runs, {} frames, {} failed; {} of {} checks "
-        "failed)\n",
-        folder.target().string(), report.runs.size(), frames, failed_frames, failed_checks,
-        report.checks.size());
+        "ccm-suite run: report written to {} ({} runs, {} frames, {} failed; {} checks: {} "
+        "pass, {} fail, {} expected failures, {} unexpected passes, {} skipped)\n",
+        folder.target().string(), report.runs.size(), frames, failed_frames, tally.total(),
+        tally.pass, tally.fail, tally.xfail, tally.xpass, tally.skipped);
     out << "ccm-suite run: " << timing_text(report.times) << "\n";
   }
-  return failed_frames ? kExitFramesFailed : kExitSuccess;
+  // Unexpected results are listed whatever the output mode when they decide the exit code.
+  if (args.fail_on_checks)
+    for (const CheckRecord& check : report.checks)
+      if (check.unexpected())
+        err << fmt::format(
+            "ccm-suite run: {} {} {}/{} ({}): {}\n",
+            check.outcome == CheckOutcome::kUnexpectedPass ? "UNEXPECTED PASS" : "FAILED",
+            to_string(check.kind), check.scene, check.method, check.check, check.message);
+  if (failed_frames) return kExitFramesFailed;
+  if (args.fail_on_checks && tally.unexpected()) return kExitChecksFailed;
+  return kExitSuccess;
 }
 
 int command_compare(const std::string& baseline_dir, const std::string& current_dir,
@@ -479,6 +504,9 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       ->check(CLI::ExistingFile);
   run->add_flag("--force", run_args.force, "Replace an existing report folder");
   run->add_flag("--no-images", run_args.no_images, "Skip rendering (metrics and plots only)");
+  run->add_flag("--fail-on-checks", run_args.fail_on_checks,
+                "Exit 8 when a check or claim has an unexpected result (a failure, or an "
+                "expected failure that passed); without it a completed run exits 0");
   run->add_flag("--print-default", run_args.print_default,
                 "Print the built-in default scenario and exit");
 

@@ -47,7 +47,9 @@ table { border-collapse: collapse; margin: 0.6em 0; }
 td, th { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; vertical-align: top; }
 th { background: #f0f0f0; } td.l, th.l { text-align: left; }
 .pass { color: #176d1e; font-weight: bold; } .fail { color: #b00020; font-weight: bold; }
-.skip { color: #777; } .improvement { color: #176d1e; } .regression { color: #b00020; }
+.skip { color: #777; } .xfail { color: #a15c00; font-weight: bold; }
+.xpass { color: #7a1fa2; font-weight: bold; }
+.claims td.l { max-width: 48em; } .improvement { color: #176d1e; } .regression { color: #b00020; }
 .plots img { width: 480px; margin: 4px; border: 1px solid #ddd; }
 .frames img { width: 72px; height: 72px; margin: 1px; cursor: zoom-in; border: 1px solid #ddd; }
 .sheet img { max-width: 100%; border: 1px solid #ddd; }
@@ -95,6 +97,66 @@ struct Summary {
   std::size_t failed_frames = 0;
 };
 
+const char* css_class(CheckOutcome outcome) {
+  switch (outcome) {
+    case CheckOutcome::kPass:
+      return "pass";
+    case CheckOutcome::kFail:
+      return "fail";
+    case CheckOutcome::kExpectedFailure:
+      return "xfail";
+    case CheckOutcome::kUnexpectedPass:
+      return "xpass";
+    case CheckOutcome::kSkipped:
+      return "skip";
+  }
+  return "";
+}
+
+const char* outcome_text(CheckOutcome outcome) {
+  switch (outcome) {
+    case CheckOutcome::kPass:
+      return "pass";
+    case CheckOutcome::kFail:
+      return "FAIL";
+    case CheckOutcome::kExpectedFailure:
+      return "expected failure";
+    case CheckOutcome::kUnexpectedPass:
+      return "UNEXPECTED PASS";
+    case CheckOutcome::kSkipped:
+      return "skipped";
+  }
+  return "";
+}
+
+// The claims of the paper first: they decide whether the method keeps its promise.
+void claims_table(std::string& html, const Report& report) {
+  std::size_t claims = 0, holding = 0;
+  for (const CheckRecord& check : report.checks)
+    if (check.kind == CheckKind::kClaim) {
+      ++claims;
+      holding += check.outcome == CheckOutcome::kPass;
+    }
+  if (claims == 0) return;
+  html += fmt::format(
+      "<h3 id=\"claims\">Claims: {} of {} hold</h3>\n<table class=\"claims\"><tr><th "
+      "class=\"l\">claim</th><th class=\"l\">scene</th><th class=\"l\">frames</th><th "
+      "class=\"l\">measured</th><th class=\"l\">result</th><th>margin</th></tr>\n",
+      holding, claims);
+  for (const CheckRecord& check : report.checks) {
+    if (check.kind != CheckKind::kClaim) continue;
+    const bool holds = check.outcome == CheckOutcome::kPass;
+    html += fmt::format(
+        "<tr><td class=\"l\"><b>{}</b><br><code>{}</code></td><td class=\"l\">{}</td><td "
+        "class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td><td>{}</td></tr>\n",
+        escape(check.statement), escape(check.check), escape(check.scene), escape(check.range),
+        escape(check.message), css_class(check.outcome),
+        check.skipped() ? "not evaluated" : (holds ? "holds" : "FAILS"),
+        check.margin ? fmt::format("{:+.4g}", *check.margin) : std::string("-"));
+  }
+  html += "</table>\n";
+}
+
 void summary_section(std::string& html, const Report& report) {
   std::vector<std::string> scenes, methods;
   std::map<std::pair<std::string, std::string>, Summary> cells;
@@ -121,14 +183,21 @@ void summary_section(std::string& html, const Report& report) {
         if (!s.worst_rms || *v > *s.worst_rms) s.worst_rms = v;
     }
   }
-  std::map<std::pair<std::string, std::string>, std::pair<int, int>> verdicts;  // failed, total
+  // Per scene x method: unexpected results, expected failures, checks.
+  struct Verdict {
+    int unexpected = 0, expected = 0, total = 0;
+  };
+  std::map<std::pair<std::string, std::string>, Verdict> verdicts;
   for (const CheckRecord& check : report.checks) {
-    auto& v = verdicts[{check.scene, check.method}];
-    v.first += !check.passed;
-    v.second += 1;
+    if (check.kind == CheckKind::kClaim) continue;
+    Verdict& v = verdicts[{check.scene, check.method}];
+    v.unexpected += check.unexpected();
+    v.expected += check.outcome == CheckOutcome::kExpectedFailure;
+    v.total += 1;
   }
-  html +=
-      "<h2 id=\"summary\">Summary</h2>\n<table class=\"summary\"><tr><th class=\"l\">method</th>";
+  html += "<h2 id=\"summary\">Summary</h2>\n";
+  claims_table(html, report);
+  html += "<table class=\"summary\"><tr><th class=\"l\">method</th>";
   for (const std::string& scene : scenes) html += fmt::format("<th>{}</th>", escape(scene));
   html += "</tr>\n";
   for (const std::string& method : methods) {
@@ -140,14 +209,15 @@ void summary_section(std::string& html, const Report& report) {
         continue;
       }
       const Summary& s = it->second;
-      const auto [failed, total] = verdicts[{scene, method}];
+      const Verdict v = verdicts[{scene, method}];
       html += fmt::format(
           "<td><span class=\"{}\">{}</span><br>worst volume ratio {}<br>self-intersecting "
           "frames {}<br>worst rms to reference {}<br>{:.3f} ms / frame<br>sample vertices "
           "{}{}</td>",
-          failed ? "fail" : "pass",
-          failed ? fmt::format("FAIL ({} of {} checks)", failed, total)
-                 : fmt::format("PASS ({} checks)", total),
+          v.unexpected ? "fail" : (v.expected ? "xfail" : "pass"),
+          v.unexpected ? fmt::format("FAIL ({} of {} checks)", v.unexpected, v.total)
+          : v.expected ? fmt::format("PASS ({} checks, {} expected failures)", v.total, v.expected)
+                       : fmt::format("PASS ({} checks)", v.total),
           number(s.worst_volume_ratio), s.si_frames, number(s.worst_rms),
           s.frames ? s.total_ms / static_cast<double>(s.frames) : 0.0,
           s.sample_vertices ? std::to_string(*s.sample_vertices) : std::string("-"),
@@ -158,15 +228,22 @@ void summary_section(std::string& html, const Report& report) {
     html += "</tr>\n";
   }
   html +=
-      "</table>\n<table><tr><th class=\"l\">scene</th><th class=\"l\">method</th>"
-      "<th class=\"l\">check</th><th class=\"l\">result</th><th class=\"l\">detail</th></tr>\n";
-  for (const CheckRecord& check : report.checks)
+      "</table>\n<table class=\"checks\"><tr><th class=\"l\">scene</th><th "
+      "class=\"l\">method</th><th class=\"l\">check</th><th class=\"l\">kind</th><th "
+      "class=\"l\">frames</th><th class=\"l\">result</th><th class=\"l\">detail</th></tr>\n";
+  for (const CheckRecord& check : report.checks) {
+    if (check.kind == CheckKind::kClaim) continue;
     html += fmt::format(
         "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td "
-        "class=\"l {}\">{}</td><td class=\"l\">{}</td></tr>\n",
-        escape(check.scene), escape(check.method), escape(check.check),
-        check.skipped ? "skip" : (check.passed ? "pass" : "fail"),
-        check.skipped ? "skipped" : (check.passed ? "pass" : "FAIL"), escape(check.message));
+        "class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td><td "
+        "class=\"l\">{}{}</td></tr>\n",
+        escape(check.scene), escape(check.method), escape(check.check), to_string(check.kind),
+        escape(check.range), css_class(check.outcome), outcome_text(check.outcome),
+        escape(check.message),
+        check.expected_reason.empty()
+            ? std::string()
+            : fmt::format("<br><em>expected to fail: {}</em>", escape(check.expected_reason)));
+  }
   html += "</table>\n";
 }
 

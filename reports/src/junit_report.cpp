@@ -24,8 +24,8 @@ std::string render_junit_xml(const Report& report) {
   std::size_t tests = 0, failures = 0, skipped = 0;
   for (const CheckRecord& check : report.checks) {
     ++tests;
-    failures += !check.passed;
-    skipped += check.skipped;
+    failures += check.unexpected();
+    skipped += !check.unexpected() && check.outcome != CheckOutcome::kPass;
   }
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   xml += fmt::format(
@@ -36,25 +36,48 @@ std::string render_junit_xml(const Report& report) {
     const auto& checks = by_scene[scene];
     std::size_t scene_failures = 0, scene_skipped = 0;
     for (const CheckRecord* check : checks) {
-      scene_failures += !check->passed;
-      scene_skipped += check->skipped;
+      scene_failures += check->unexpected();
+      scene_skipped += !check->unexpected() && check->outcome != CheckOutcome::kPass;
     }
     xml += fmt::format(
         "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\" skipped=\"{}\">\n",
         xml_escape(scene), checks.size(), scene_failures, scene_skipped);
     for (const CheckRecord* check : checks) {
       xml += fmt::format("    <testcase classname=\"{}.{}\" name=\"{}\"", xml_escape(scene),
-                         xml_escape(check->method), xml_escape(check->check));
-      if (check->skipped) {
-        xml += fmt::format("><skipped message=\"{}\"/></testcase>\n", xml_escape(check->message));
-      } else if (!check->passed) {
-        // A failed frame is not a threshold missed: CI tools show the type.
-        xml += fmt::format("><failure message=\"{}\" type=\"{}\">{}</failure></testcase>\n",
-                           xml_escape(check->message),
-                           check->check == "frames" ? "frame_failed" : "threshold",
-                           xml_escape(check->message));
-      } else {
-        xml += fmt::format("><system-out>{}</system-out></testcase>\n", xml_escape(check->message));
+                         xml_escape(check->kind == CheckKind::kClaim ? "claim" : check->method),
+                         xml_escape(check->check));
+      // Three outcomes for CI dashboards: a pass, a failure (unexpected: a failed check or
+      // claim, or an expected failure that passed), and a skip (not measured, or an expected
+      // failure, with its reason).
+      switch (check->outcome) {
+        case CheckOutcome::kSkipped:
+          xml += fmt::format("><skipped message=\"{}\"/></testcase>\n", xml_escape(check->message));
+          break;
+        case CheckOutcome::kExpectedFailure:
+          xml += fmt::format("><skipped message=\"{}\"/><system-out>{}</system-out></testcase>\n",
+                             xml_escape("expected failure: " + check->expected_reason),
+                             xml_escape(check->message));
+          break;
+        case CheckOutcome::kFail:
+        case CheckOutcome::kUnexpectedPass: {
+          // A failed frame is not a threshold missed, nor a claim that does not hold: CI tools
+          // show the type.
+          const char* type = check->outcome == CheckOutcome::kUnexpectedPass ? "unexpected_pass"
+                             : check->check == "frames"                      ? "frame_failed"
+                             : check->kind == CheckKind::kClaim              ? "claim"
+                                                                             : "threshold";
+          const std::string message = check->outcome == CheckOutcome::kUnexpectedPass
+                                          ? fmt::format("passed although expected to fail ({}): {}",
+                                                        check->expected_reason, check->message)
+                                          : check->message;
+          xml += fmt::format("><failure message=\"{}\" type=\"{}\">{}</failure></testcase>\n",
+                             xml_escape(message), type, xml_escape(message));
+          break;
+        }
+        case CheckOutcome::kPass:
+          xml +=
+              fmt::format("><system-out>{}</system-out></testcase>\n", xml_escape(check->message));
+          break;
       }
     }
     xml += "  </testsuite>\n";

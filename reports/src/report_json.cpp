@@ -83,13 +83,22 @@ std::string report_to_json_text(const Report& report) {
                       {"path", sheet.path}});
   root["contact_sheets"] = sheets;
   json checks = json::array();
-  for (const CheckRecord& check : report.checks)
-    checks.push_back({{"scene", check.scene},
-                      {"method", check.method},
-                      {"check", check.check},
-                      {"passed", check.passed},
-                      {"skipped", check.skipped},
-                      {"message", check.message}});
+  for (const CheckRecord& check : report.checks) {
+    // "passed" and "skipped" stay for readers of the first form: passed is "no gate stops".
+    json item{{"scene", check.scene},
+              {"method", check.method},
+              {"check", check.check},
+              {"kind", to_string(check.kind)},
+              {"outcome", to_string(check.outcome)},
+              {"passed", !check.unexpected()},
+              {"skipped", check.skipped()},
+              {"message", check.message},
+              {"range", check.range},
+              {"margin", metric_value(check.margin)}};
+    if (!check.statement.empty()) item["statement"] = check.statement;
+    if (!check.expected_reason.empty()) item["expected_reason"] = check.expected_reason;
+    checks.push_back(std::move(item));
+  }
   root["checks"] = checks;
   root["plots"] = report.plots;
   if (!report.bench.empty()) {
@@ -180,9 +189,30 @@ Report parse_report(std::string_view text, const std::string& source) {
   for (const json& sheet : root["contact_sheets"])
     report.contact_sheets.push_back(
         {sheet["scene"], sheet["animation"], sheet["view"], sheet["path"]});
-  for (const json& check : root["checks"])
-    report.checks.push_back({check["scene"], check["method"], check["check"], check["passed"],
-                             check["skipped"], check["message"]});
+  for (const json& check : root["checks"]) {
+    CheckRecord record;
+    record.scene = check["scene"];
+    record.method = check["method"];
+    record.check = check["check"];
+    record.message = check["message"];
+    // A report of the first form has only passed / skipped.
+    const bool skipped = check["skipped"];
+    const bool passed = check["passed"];
+    record.outcome = skipped  ? CheckOutcome::kSkipped
+                     : passed ? CheckOutcome::kPass
+                              : CheckOutcome::kFail;
+    if (check.contains("outcome"))
+      record.outcome =
+          check_outcome_from_string(check["outcome"].get<std::string>()).value_or(record.outcome);
+    if (check.contains("kind"))
+      record.kind =
+          check_kind_from_string(check["kind"].get<std::string>()).value_or(CheckKind::kAbsolute);
+    if (check.contains("range")) record.range = check["range"];
+    if (check.contains("margin") && !check["margin"].is_null()) record.margin = check["margin"];
+    if (check.contains("statement")) record.statement = check["statement"];
+    if (check.contains("expected_reason")) record.expected_reason = check["expected_reason"];
+    report.checks.push_back(std::move(record));
+  }
   report.plots = root["plots"].get<std::vector<std::string>>();
   if (root.contains("bench")) {
     report.bench_plot = root["bench"]["plot"];

@@ -110,11 +110,11 @@ TEST_P(FailedFrame, IsRecordedWithItsStageAndTheRestOfTheMatrixRuns) {
     ADD_FAILURE() << "no frames check for " << method;
     return CheckRecord{};
   };
-  EXPECT_FALSE(frames_check("ccm").passed);
+  EXPECT_EQ(frames_check("ccm").outcome, CheckOutcome::kFail);
   EXPECT_NE(frames_check("ccm").message.find("1 of 3 frames failed: bend @ 60 deg"),
             std::string::npos)
       << frames_check("ccm").message;
-  EXPECT_EQ(frames_check("lbs").passed, stage != FrameStage::kReference);
+  EXPECT_EQ(frames_check("lbs").outcome == CheckOutcome::kPass, stage != FrameStage::kReference);
 
   // junit.xml: a failure of its own type per scene x method with failed frames.
   const std::string junit = read_text(out / "junit.xml");

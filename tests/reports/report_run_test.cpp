@@ -89,13 +89,14 @@ TEST(ReportRun, SmokeReportValidatesAndHoldsEverySceneMethodAndFrame) {
     EXPECT_NE(read_text(out / plot).find("<svg"), std::string::npos) << plot;
   }
 
-  // junit.xml: one test case per scene x method x check.
+  // junit.xml: one test case per scene x method x check; the smoke scenario sets no [checks]
+  // or claims, so each gets the built-in four (frames, finite, volume, distance_to_reference).
   const std::string junit = read_text(out / "junit.xml");
   std::size_t testcases = 0;
   for (auto at = junit.find("<testcase"); at != std::string::npos;
        at = junit.find("<testcase", at + 1))
     ++testcases;
-  EXPECT_EQ(testcases, scenario.scenes.size() * scenario.methods.size() * 5);
+  EXPECT_EQ(testcases, scenario.scenes.size() * scenario.methods.size() * 4);
   EXPECT_EQ(report.checks.size(), testcases);
   EXPECT_NE(read_text(out / "index.html").find("Summary"), std::string::npos);
   // Nothing left beside the report: no temporary or failed folder.

@@ -1,6 +1,7 @@
 #pragma once
 // The in-memory form of a report folder's report.json: every scene x method x animation run,
 // every frame's pose, metrics and images, and the run's settings, machine and timings.
+#include <ccm/reports/check_record.hpp>
 #include <map>
 #include <optional>
 #include <string>
@@ -46,15 +47,6 @@ struct ContactSheetRecord {
   std::string animation;
   std::string view;
   std::string path;
-};
-
-struct CheckRecord {
-  std::string scene;
-  std::string method;
-  std::string check;  // "volume", "self_intersections", "distance_to_reference", "finite"
-  bool passed = true;
-  bool skipped = false;  // the metric was unavailable
-  std::string message;
 };
 
 struct StageTimes {

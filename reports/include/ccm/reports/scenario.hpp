@@ -3,8 +3,11 @@
 // judge it. Read from TOML (toml++), where every node carries its source line, so that an
 // error names the file, the line and the key.
 #include <ccm/kernel/errors.hpp>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -70,10 +73,82 @@ struct ImageSettings {
   std::vector<std::string> views{"side"};
 };
 
+// The frames a check or claim looks at: those of the listed animations (all when empty)
+// whose pose lies in [from, through], in degrees for generated sweeps and seconds for clips.
+struct FrameRange {
+  double from = -std::numeric_limits<double>::infinity();
+  double through = std::numeric_limits<double>::infinity();
+  std::vector<std::string> animations;
+
+  bool bounded() const { return std::isfinite(from) || std::isfinite(through); }
+};
+
+// A limit on one metric per scene x method; a check whose `max` is unset is not run.
+struct LimitCheck {
+  std::optional<double> max;
+  FrameRange range;
+};
+
+// A check the scenario knows fails for a method (LBS's volume loss, by design): reported as
+// an expected failure (amber) with the reason, and as an unexpected pass if it starts passing.
+struct ExpectedFailure {
+  std::string check;   // a LimitCheck's name: "volume", "self_intersections_vs_reference", ...
+  std::string method;  // a known method
+  std::string scene;   // empty: every scene
+  std::string reason;
+};
+
 struct CheckSettings {
-  double max_volume_loss = 0.05;
-  int max_self_intersection_frames = 0;
-  double max_rms_to_reference = 0.10;
+  // Absolute: worst |volume_ratio - 1|.
+  LimitCheck volume{0.05, {}};
+  // Absolute: frames with any self-intersecting face pair (off unless set: rigid tubes bent
+  // by theta overlap within r tan(theta / 2) of the joint, so every method has some).
+  LimitCheck self_intersection_frames;
+  // Relative to the reference: worst rms_to_reference, in limb radii.
+  LimitCheck distance_to_reference{0.10, {}};
+  // Relative to LBS: a method's worst |volume_ratio - 1| over its worst frames as a fraction
+  // of LBS's at the same frames (methods other than LBS).
+  LimitCheck volume_loss_vs_lbs;
+  // Relative to the reference: self-intersecting pairs beyond the reference's own, per frame.
+  LimitCheck self_intersections_vs_reference;
+  std::vector<ExpectedFailure> expected;
+};
+
+// The limit checks by name, as [checks.<name>] and [[checks.expected]] spell them.
+const std::vector<std::string>& limit_check_names();
+// Throws std::invalid_argument for a name not in limit_check_names().
+LimitCheck& limit_check(CheckSettings& settings, std::string_view name);
+const LimitCheck& limit_check(const CheckSettings& settings, std::string_view name);
+
+// A claim of the paper (or one the suite adds), checked on the run's own numbers per scene.
+enum class ClaimKind {
+  // Each of `methods` keeps |volume_ratio - 1| <= max_loss, and loses less than `against`
+  // (when given) at every frame where `against` loses any.
+  kVolumeKept,
+  // Each of `methods` needs at most max_vertices sculpted vertices, fewer than `against`.
+  kFewerSampleVertices,
+  // Each of `methods` keeps the joint wider than `against` (joint_min_distance_ratio) at
+  // every frame.
+  kLessCollapse,
+  // Each of `methods` forms a crease: max_dihedral_deg >= min_dihedral_deg at every frame,
+  // with no more self-intersecting pairs than the reference's own plus max_extra_pairs.
+  kCusp,
+};
+const char* to_string(ClaimKind kind);
+std::optional<ClaimKind> claim_kind_from_string(std::string_view name);
+
+struct ClaimSpec {
+  std::string id;
+  std::string statement;
+  ClaimKind kind = ClaimKind::kVolumeKept;
+  std::vector<std::string> methods;
+  std::string against;              // the method compared with; empty: none
+  std::vector<std::string> scenes;  // empty: every scene
+  FrameRange range;
+  double max_loss = 0.01;          // volume_kept
+  int max_vertices = 4;            // fewer_sample_vertices
+  double min_dihedral_deg = 60.0;  // cusp
+  int max_extra_pairs = 0;         // cusp
 };
 
 // Which way a metric improves, so `compare` can tell a regression from an improvement.
@@ -110,6 +185,7 @@ struct Scenario {
   SampleSettings samples;
   ImageSettings images;
   CheckSettings checks;
+  std::vector<ClaimSpec> claims;  // [[claim]], in the order written
   Tolerances tolerances;
 };
 
