@@ -44,13 +44,13 @@ RunRecord volumes(const std::string& method, std::array<double, 4> ratios,
   return sweep("cylinder", method, animation, frames);
 }
 
-const CheckRecord& find_check(const std::vector<CheckRecord>& checks, const std::string& method,
-                              const std::string& check) {
+// By value: callers pass the temporary result of evaluate_checks.
+CheckRecord find_check(const std::vector<CheckRecord>& checks, const std::string& method,
+                       const std::string& check) {
   for (const CheckRecord& record : checks)
     if (record.method == method && record.check == check) return record;
-  static const CheckRecord none;
   ADD_FAILURE() << "no check " << check << " for " << method;
-  return none;
+  return {};
 }
 
 CheckSettings only_volume(double max) {
@@ -64,7 +64,7 @@ TEST(LimitChecks, VolumeFailsAtTheWorstFrameAndSaysWhereAndByHowMuch) {
   Report report;
   report.runs = {volumes("lbs", {1.0, 0.99, 0.96, 0.94})};
   const auto checks = evaluate_checks(report, only_volume(0.05));
-  const CheckRecord& volume = find_check(checks, "lbs", "volume");
+  const CheckRecord volume = find_check(checks, "lbs", "volume");
   EXPECT_EQ(volume.outcome, CheckOutcome::kFail);
   EXPECT_EQ(volume.kind, CheckKind::kAbsolute);
   ASSERT_TRUE(volume.margin.has_value());
@@ -80,13 +80,13 @@ TEST(LimitChecks, ARangeLeavesOutTheFramesBeyondIt) {
   report.runs = {volumes("lbs", {1.0, 0.99, 0.96, 0.94})};
   CheckSettings settings = only_volume(0.05);
   settings.volume.range.through = 120.0;
-  const CheckRecord& volume = find_check(evaluate_checks(report, settings), "lbs", "volume");
+  const CheckRecord volume = find_check(evaluate_checks(report, settings), "lbs", "volume");
   EXPECT_EQ(volume.outcome, CheckOutcome::kPass);
   EXPECT_NEAR(*volume.margin, 0.05 - 0.04, 1e-12);
   EXPECT_EQ(volume.range, "every animation through 120 deg");
   settings.volume.range.from = 130.0;
   settings.volume.range.through = 140.0;
-  const CheckRecord& empty = find_check(evaluate_checks(report, settings), "lbs", "volume");
+  const CheckRecord empty = find_check(evaluate_checks(report, settings), "lbs", "volume");
   EXPECT_EQ(empty.outcome, CheckOutcome::kSkipped);
   EXPECT_NE(empty.message.find("no frame in the check's range"), std::string::npos);
 }
@@ -99,7 +99,7 @@ TEST(LimitChecks, ARangeOfAnimationsLeavesOutTheOthers) {
   EXPECT_EQ(find_check(evaluate_checks(report, settings), "dqs", "volume").outcome,
             CheckOutcome::kFail);
   settings.volume.range.animations = {"bend"};
-  const CheckRecord& bend = find_check(evaluate_checks(report, settings), "dqs", "volume");
+  const CheckRecord bend = find_check(evaluate_checks(report, settings), "dqs", "volume");
   EXPECT_EQ(bend.outcome, CheckOutcome::kPass);
   EXPECT_EQ(bend.range, "bend");
 }
@@ -111,11 +111,11 @@ TEST(LimitChecks, ExpectedFailureIsAmberAndAPassingOneIsUnexpected) {
   settings.expected = {{"volume", "lbs", "", "LBS collapses by design"},
                        {"volume", "ccm", "", "a stale expectation"}};
   const auto checks = evaluate_checks(report, settings);
-  const CheckRecord& lbs = find_check(checks, "lbs", "volume");
+  const CheckRecord lbs = find_check(checks, "lbs", "volume");
   EXPECT_EQ(lbs.outcome, CheckOutcome::kExpectedFailure);
   EXPECT_FALSE(lbs.unexpected());
   EXPECT_EQ(lbs.expected_reason, "LBS collapses by design");
-  const CheckRecord& ccm = find_check(checks, "ccm", "volume");
+  const CheckRecord ccm = find_check(checks, "ccm", "volume");
   EXPECT_EQ(ccm.outcome, CheckOutcome::kUnexpectedPass);
   EXPECT_TRUE(ccm.unexpected());
   const CheckTally tally = tally_checks(checks);
@@ -135,11 +135,11 @@ TEST(LimitChecks, VolumeLossIsComparedWithLbsOverTheSameFrames) {
   CheckSettings settings = only_volume(1.0);
   settings.volume_loss_vs_lbs.max = 0.5;
   const auto checks = evaluate_checks(report, settings);
-  const CheckRecord& psd = find_check(checks, "psd", "volume_loss_vs_lbs");
+  const CheckRecord psd = find_check(checks, "psd", "volume_loss_vs_lbs");
   EXPECT_EQ(psd.kind, CheckKind::kRelative);
   EXPECT_EQ(psd.outcome, CheckOutcome::kPass);  // 0.04 / 0.10
   EXPECT_NEAR(*psd.margin, 0.5 - 0.4, 1e-12);
-  const CheckRecord& ccm = find_check(checks, "ccm", "volume_loss_vs_lbs");
+  const CheckRecord ccm = find_check(checks, "ccm", "volume_loss_vs_lbs");
   EXPECT_EQ(ccm.outcome, CheckOutcome::kFail);  // 0.07 / 0.10
   EXPECT_NE(ccm.message.find("0.700 of LBS's 0.1000"), std::string::npos) << ccm.message;
   for (const CheckRecord& check : checks)
@@ -164,7 +164,7 @@ TEST(LimitChecks, SelfIntersectionsAreCountedBeyondTheReferencesOwn) {
   CheckSettings settings = only_volume(1.0);
   settings.self_intersections_vs_reference.max = 2.0;
   settings.self_intersections_vs_reference.range.through = 120.0;
-  const CheckRecord& within =
+  const CheckRecord within =
       find_check(evaluate_checks(report, settings), "dqs", "self_intersections_vs_reference");
   EXPECT_EQ(within.outcome, CheckOutcome::kPass);
   EXPECT_NEAR(*within.margin, 0.0, 1e-12);
@@ -174,7 +174,7 @@ TEST(LimitChecks, SelfIntersectionsAreCountedBeyondTheReferencesOwn) {
             CheckOutcome::kFail);
   settings.self_intersections_vs_reference.range.through = 150.0;
   settings.self_intersections_vs_reference.max = 85.0;
-  const CheckRecord& all =
+  const CheckRecord all =
       find_check(evaluate_checks(report, settings), "dqs", "self_intersections_vs_reference");
   EXPECT_EQ(all.outcome, CheckOutcome::kFail);
   EXPECT_NE(all.message.find("86 self-intersecting pairs beyond the reference's own at bend @ 150"),
@@ -190,7 +190,7 @@ TEST(LimitChecks, NullMetricsSkipWithTheirReason) {
     frame.null_reasons["rms_to_reference"] = "reference: soft-weighted rig";
   }
   CheckSettings settings;
-  const CheckRecord& distance =
+  const CheckRecord distance =
       find_check(evaluate_checks(report, settings), "ccm", "distance_to_reference");
   EXPECT_EQ(distance.outcome, CheckOutcome::kSkipped);
   EXPECT_NE(distance.message.find("soft-weighted rig"), std::string::npos);
@@ -214,7 +214,7 @@ TEST(Claims, VolumeKeptHoldsWithinTheToleranceAndFailsBeyondIt) {
                  volumes("ccm", {1.0, 0.998, 0.992, 0.9})};
   const auto claims = evaluate_claims(report, {volume_claim()});
   ASSERT_EQ(claims.size(), 1u);
-  const CheckRecord& claim = claims[0];
+  const CheckRecord claim = claims[0];
   EXPECT_EQ(claim.kind, CheckKind::kClaim);
   EXPECT_EQ(claim.outcome, CheckOutcome::kPass) << claim.message;
   EXPECT_EQ(claim.method, "psd, ccm");
