@@ -294,6 +294,10 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
     for (const ImageChange& i : result.images)
       out << fmt::format("{} image {} frame {} {}: {}\n", i.passed ? "changed" : "REGRESSION",
                          i.run, i.frame, i.current_path, i.summary);
+    for (const VerdictChange& v : result.verdicts)
+      out << fmt::format("{} verdict {}: {} -> {}: {}\n", v.regression() ? "REGRESSION" : "changed",
+                         v.item, v.baseline ? to_string(*v.baseline) : "new", to_string(v.current),
+                         v.message);
     out << fmt::format(
         "ccm-suite compare: {} ({} metric values, {} images compared; see {}/compare.json)\n",
         result.regressed() ? fmt::format("{} regressions", result.regression_count())

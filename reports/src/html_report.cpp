@@ -291,6 +291,19 @@ void comparison_section(std::string& html, const ComparisonResult& c) {
           p.missing ? "missing (regression)" : "new");
     html += "</table>\n";
   }
+  if (!c.verdicts.empty()) {
+    html +=
+        "<table><tr><th class=\"l\">check or claim</th><th class=\"l\">baseline</th><th "
+        "class=\"l\">current</th><th class=\"l\">measured now</th></tr>\n";
+    for (const VerdictChange& v : c.verdicts)
+      html += fmt::format(
+          "<tr><td class=\"l\">{}</td><td class=\"l {}\">{}</td><td class=\"l {}\">{}{}</td><td "
+          "class=\"l\">{}</td></tr>\n",
+          escape(v.item), v.baseline ? css_class(*v.baseline) : "",
+          v.baseline ? outcome_text(*v.baseline) : "new", css_class(v.current),
+          outcome_text(v.current), v.regression() ? " (REGRESSION)" : "", escape(v.message));
+    html += "</table>\n";
+  }
   if (!c.failed_frames.empty()) {
     html +=
         "<table><tr><th class=\"l\">failed frame</th><th>angle</th><th class=\"l\">stage</th>"

@@ -52,6 +52,7 @@ std::size_t ComparisonResult::regression_count() const {
   for (const ImageChange& image : images) count += !image.passed;
   for (const PresenceChange& change : presence) count += change.missing;
   for (const FailedFrameChange& change : failed_frames) count += change.regression();
+  for (const VerdictChange& change : verdicts) count += change.regression();
   return count;
 }
 
@@ -217,7 +218,33 @@ ComparisonResult compare_reports(const Report& baseline,
       }
     }
   }
+  result.verdicts = compare_verdicts(baseline, current);
   return result;
+}
+
+namespace {
+
+std::string verdict_item(const CheckRecord& check) {
+  return check.kind == CheckKind::kClaim
+             ? fmt::format("{} claim {}", check.scene, check.check)
+             : fmt::format("{}/{} {}", check.scene, check.method, check.check);
+}
+
+}  // namespace
+
+std::vector<VerdictChange> compare_verdicts(const Report& baseline, const Report& current) {
+  std::map<std::string, const CheckRecord*> before;
+  for (const CheckRecord& check : baseline.checks) before[verdict_item(check)] = &check;
+  std::vector<VerdictChange> changes;
+  for (const CheckRecord& check : current.checks) {
+    const auto it = before.find(verdict_item(check));
+    // One that vanished is not listed: the runs it covered are, as presence changes.
+    const std::optional<CheckOutcome> was =
+        it == before.end() ? std::nullopt : std::optional(it->second->outcome);
+    if (was == check.outcome) continue;
+    changes.push_back({verdict_item(check), was, check.outcome, check.message});
+  }
+  return changes;
 }
 
 std::string comparison_to_json_text(const ComparisonResult& result) {
@@ -259,6 +286,13 @@ std::string comparison_to_json_text(const ComparisonResult& result) {
                              {"failed_in_baseline", c.failed_in_baseline},
                              {"failed_in_current", c.failed_in_current},
                              {"verdict", c.verdict()}});
+  json verdicts = json::array();
+  for (const VerdictChange& v : result.verdicts)
+    verdicts.push_back({{"item", v.item},
+                        {"baseline", v.baseline ? json(to_string(*v.baseline)) : json()},
+                        {"current", to_string(v.current)},
+                        {"message", v.message},
+                        {"verdict", v.regression() ? "regression" : "changed"}});
   json root = {{"baseline", result.baseline_folder},
                {"current", result.current_folder},
                {"regressed", result.regressed()},
@@ -268,7 +302,8 @@ std::string comparison_to_json_text(const ComparisonResult& result) {
                {"metrics", metrics},
                {"images", images},
                {"presence", presence},
-               {"failed_frames", failed_frames}};
+               {"failed_frames", failed_frames},
+               {"verdicts", verdicts}};
   return root.dump(1) + "\n";
 }
 

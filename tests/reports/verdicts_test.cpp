@@ -5,6 +5,7 @@
 
 #include <ccm/reports/paper_claims.hpp>
 #include <ccm/reports/quality_checks.hpp>
+#include <ccm/reports/report_comparison.hpp>
 #include <ccm/reports/scenario.hpp>
 
 #include "report_test_support.hpp"
@@ -327,6 +328,35 @@ TEST(Claims, AClaimOfAnAnimationASceneLacksIsNotAboutThatScene) {
   report.runs = {volumes("lbs", {1.0, 0.99, 0.965, 0.95}), volumes("psd", {1.0, 1.0, 1.0, 1.0}),
                  volumes("ccm", {1.0, 1.0, 1.0, 1.0})};
   EXPECT_TRUE(evaluate_claims(report, {claim}).empty());
+}
+
+TEST(VerdictComparison, AClaimThatStopsHoldingIsARegressionEvenWithinTheTolerances) {
+  Report baseline, current;
+  baseline.runs = {volumes("lbs", {1.0, 0.99, 0.965, 0.95}), volumes("psd", {1.0, 1.0, 0.995, 0.9}),
+                   volumes("ccm", {1.0, 1.0, 0.991, 0.9})};
+  current.runs = baseline.runs;
+  current.runs[2] = volumes("ccm", {1.0, 1.0, 0.989, 0.9});  // 0.2 % worse: within tolerances
+  baseline.checks = evaluate_claims(baseline, {volume_claim()});
+  current.checks = evaluate_claims(current, {volume_claim()});
+  const auto changes = compare_verdicts(baseline, current);
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_EQ(changes[0].item, "cylinder claim volume_kept");
+  EXPECT_EQ(changes[0].baseline, CheckOutcome::kPass);
+  EXPECT_EQ(changes[0].current, CheckOutcome::kFail);
+  EXPECT_TRUE(changes[0].regression());
+  // The way back is a change, not a regression; an unchanged verdict is not listed.
+  EXPECT_FALSE(compare_verdicts(current, baseline)[0].regression());
+  EXPECT_TRUE(compare_verdicts(current, current).empty());
+  // A check the baseline did not have is new, never a regression.
+  Report empty_baseline;
+  const auto fresh = compare_verdicts(empty_baseline, current);
+  ASSERT_EQ(fresh.size(), 1u);
+  EXPECT_FALSE(fresh[0].baseline.has_value());
+  EXPECT_FALSE(fresh[0].regression());
+  // An expected failure that starts passing is a regression of the expectation.
+  VerdictChange stale{"cylinder/lbs volume", CheckOutcome::kExpectedFailure,
+                      CheckOutcome::kUnexpectedPass, ""};
+  EXPECT_TRUE(stale.regression());
 }
 
 TEST(VerdictScenario, DefaultScenarioHasTheClaimsAndRelativeChecks) {

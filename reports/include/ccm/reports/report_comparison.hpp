@@ -68,6 +68,24 @@ struct FailedFrameChange {
   }
 };
 
+// A check or claim whose outcome differs from the baseline's. A regression when it has an
+// unexpected result now (fail, xpass) and had none in the baseline: a claim that held and no
+// longer does is a regression even when every metric moved within its tolerance. A check the
+// baseline did not have (a run new in CURRENT) is reported, never a regression.
+struct VerdictChange {
+  std::string item;                      // "cylinder claim volume_kept", "arm/ccm volume"
+  std::optional<CheckOutcome> baseline;  // none: not in the baseline
+  CheckOutcome current = CheckOutcome::kPass;
+  std::string message;  // the current measured values
+
+  bool regression() const {
+    auto unexpected = [](CheckOutcome o) {
+      return o == CheckOutcome::kFail || o == CheckOutcome::kUnexpectedPass;
+    };
+    return baseline && unexpected(current) && !unexpected(*baseline);
+  }
+};
+
 struct ComparisonResult {
   std::string baseline_folder;
   std::string current_folder;
@@ -77,6 +95,7 @@ struct ComparisonResult {
   std::vector<ImageChange> images;           // only images that differ at all
   std::vector<PresenceChange> presence;
   std::vector<FailedFrameChange> failed_frames;
+  std::vector<VerdictChange> verdicts;  // checks and claims whose outcome changed
 
   std::size_t regression_count() const;
   bool regressed() const { return regression_count() > 0; }
@@ -94,6 +113,10 @@ ComparisonResult compare_reports(const Report& baseline,
                                  const std::filesystem::path& baseline_folder,
                                  const Report& current, const std::filesystem::path& current_folder,
                                  const Tolerances& tolerances);
+
+// The checks and claims of CURRENT whose outcome differs from BASELINE's (by scene, method
+// and check; a claim by scene and id).
+std::vector<VerdictChange> compare_verdicts(const Report& baseline, const Report& current);
 
 std::string comparison_to_json_text(const ComparisonResult& result);
 
