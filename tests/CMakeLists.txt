@@ -21,6 +21,12 @@ foreach(area validators renderers reports)
   endif()
 endforeach()
 
+# test_self_intersection_count.cpp checks PMP's count against a brute force through CGAL's
+# exact kernel, so that one test unit includes CGAL (ccm_validators links it privately).
+if(TARGET ccm-validators-tests)
+  target_link_libraries(ccm-validators-tests PRIVATE CGAL::CGAL)
+endif()
+
 # The interrupt test signals the real program, not the in-process command line.
 if(TARGET ccm-reports-tests)
   target_compile_definitions(ccm-reports-tests PRIVATE CCM_SUITE_BINARY="$<TARGET_FILE:ccm-suite>")
