@@ -150,6 +150,21 @@ std::size_t expect_count_equals_brute_force(const Rig& rig, const Pose& pose,
   return expected.pairs;
 }
 
+// A coarser tube (16 rings x 12 segments, 410 faces) for the constructed cases: the brute
+// force costs most on its many coplanar neighbours (the prism's columns, the cap fans), and
+// the sanitizer build runs this file five times slower.
+CylinderParams coarse_cylinder_params() {
+  CylinderParams p;
+  p.rings = 16;
+  p.segments = 12;
+  return p;
+}
+
+const Scene& coarse_cylinder() {
+  static const Scene scene = make_cylinder_scene(coarse_cylinder_params());
+  return scene;
+}
+
 // An axis-aligned box of 8 vertices and 12 outward triangles, appended to `mesh`. Each side
 // is split along the diagonal from its (low u, low v) corner to its (high u, high v) corner,
 // u and v being the next two axes after the side's normal axis (for the x sides: y then z, so
@@ -285,8 +300,9 @@ TEST(SelfIntersectionCount, OverlappingBoxesEqualTheBruteForce) {
 }
 
 TEST(SelfIntersectionCount, CrossingTubesEqualTheBruteForce) {
-  // test_self_intersections.cpp's two tubes crossing at right angles, counted exactly.
-  const Mesh& tube = ccm::testing::small_cylinder().rig.bind_mesh;
+  // test_self_intersections.cpp's two tubes crossing at right angles (coarser), counted
+  // exactly.
+  const Mesh& tube = coarse_cylinder().rig.bind_mesh;
   Mesh crossing = tube;
   const auto offset = static_cast<std::uint32_t>(tube.vertex_count());
   const Affine turn = Eigen::Translation3d(2.0, 0.0, 0.0) *
@@ -315,18 +331,29 @@ TEST(SelfIntersectionCount, LbsInnerElbowAt150DegreesEqualsTheBruteForce) {
   EXPECT_EQ(expect_count_equals_brute_force(rig, Pose::identity(2), rig.bind_mesh.positions), 0u);
 }
 
-TEST(SelfIntersectionCount, VertexPushedThroughTheOppositeWallEqualsTheBruteForce) {
-  // One vertex of the middle ring moved straight across the tube and 0.5 radii beyond the
-  // far wall: its six faces become spikes that pierce the far wall.
-  const Rig& rig = ccm::testing::small_cylinder().rig;
-  const CylinderParams p = ccm::testing::small_cylinder_params();
-  const std::size_t v = static_cast<std::size_t>(p.rings / 2) * p.segments;  // segment 0
-  std::vector<Vec3> frame = rig.bind_mesh.positions;
-  const Vec3 radial(0.0, frame[v].y(), frame[v].z());
-  frame[v] -= 2.5 * radial;
-  const std::size_t count = expect_count_equals_brute_force(rig, Pose::identity(2), frame);
-  EXPECT_GT(count, 0u);
-  RecordProperty("pairs", static_cast<int>(count));
+TEST(SelfIntersectionCount, VertexOrFacePushedThroughTheOppositeWallEqualsTheBruteForce) {
+  // A vertex, then a face (its three vertices by one translation), of the middle ring moved
+  // straight across the tube to 0.5 radii beyond the far wall: the faces around them are
+  // stretched into spikes that pierce the far wall (the moved face itself ends up outside).
+  const Rig& rig = coarse_cylinder().rig;
+  const CylinderParams p = coarse_cylinder_params();
+  const auto ring = static_cast<std::uint32_t>(p.rings / 2);
+  const auto segments = static_cast<std::uint32_t>(p.segments);
+  // The generator's first triangle of the quad at (ring, segment 0).
+  const Triangle face = rig.bind_mesh.triangles[2 * ring * segments];
+  ASSERT_EQ(face[0], ring * segments);
+  const std::vector<std::vector<std::uint32_t>> pushed = {{ring * segments},
+                                                          {face[0], face[1], face[2]}};
+  for (const std::vector<std::uint32_t>& moved : pushed) {
+    std::vector<Vec3> frame = rig.bind_mesh.positions;
+    Vec3 centre = Vec3::Zero();
+    for (const std::uint32_t v : moved) centre += frame[v] / static_cast<double>(moved.size());
+    const Vec3 across = -2.5 * Vec3(0.0, centre.y(), centre.z());
+    for (const std::uint32_t v : moved) frame[v] += across;
+    const std::size_t count = expect_count_equals_brute_force(rig, Pose::identity(2), frame);
+    EXPECT_GT(count, 0u) << moved.size() << " vertices moved";
+    RecordProperty(moved.size() == 1 ? "vertex_pairs" : "face_pairs", static_cast<int>(count));
+  }
 }
 
 }  // namespace
