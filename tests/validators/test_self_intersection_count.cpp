@@ -7,9 +7,11 @@
 //   - faces sharing one vertex v intersect iff their intersection is more than the point v;
 //   - faces sharing an edge e intersect iff their intersection is more than the segment e
 //     (it can only be more when they are coplanar and overlap: a fold onto itself).
-// The two sharing cases construct the intersection exactly (EPECK) and look at its kind;
-// CGAL's self_intersections instead tests the opposite edges against the other triangle and
-// the coplanar orientation of the fourth vertex, so the two routes share only the kernel.
+// The two sharing cases construct the intersection exactly (EPECK) and look at its kind,
+// unless one face's own vertices lie strictly on one side of the other's plane (then it can
+// meet that plane only in what they share). CGAL's self_intersections instead tests the
+// opposite edges against the other triangle and the coplanar orientation of the fourth
+// vertex, so the two routes share only the kernel.
 // The validator's count and face list must EQUAL the brute force's on meshes that intersect
 // in known ways; the two-triangle cases and the rod through a box also state the answer by
 // hand. These pin frame_validator.cpp's `m.self_intersections = Metric::of(si.pairs)` and
