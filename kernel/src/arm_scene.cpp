@@ -51,7 +51,7 @@ Scene make_arm_scene(const ArmParams& p) {
                  {"wrist", 1, 2, wrist, p.wrist_blend_half_width, p.wrist_radius}};
   if (elbow + p.elbow_blend_half_width >= wrist - p.wrist_blend_half_width)
     throw std::invalid_argument("arm: the elbow and wrist blend zones overlap");
-  spec.lbs_ring_stride = p.lbs_ring_stride;
+  spec.layout = p.layout;
   spec.biceps_x0 = biceps_x0;
   spec.biceps_x1 = std::min(biceps_x1, elbow - p.elbow_blend_half_width);
   spec.biceps_half_angle = M_PI / 4.0;

@@ -18,12 +18,17 @@ namespace {
 
 constexpr std::size_t kGrain = 2048;
 
-const Rig& checked_rig(const Rig& rig) {
+const Rig& checked_rig(const Rig& rig, const CcmLayout& layout) {
   validate_rig(rig);
-  if (rig.layout.kind.size() != rig.bind_mesh.vertex_count())
+  if (layout.kind.size() != rig.bind_mesh.vertex_count())
     throw InputError(
         fmt::format("ccm: rig '{}' has no CCM layout ({} vertex kinds for {} vertices)", rig.name,
-                    rig.layout.kind.size(), rig.bind_mesh.vertex_count()));
+                    layout.kind.size(), rig.bind_mesh.vertex_count()));
+  for (const SplineChain& chain : layout.chains)
+    for (const std::uint32_t v : chain.vertices)
+      if (v >= layout.kind.size())
+        throw InputError(fmt::format("ccm: rig '{}': a chain lists vertex {} of {}", rig.name, v,
+                                     layout.kind.size()));
   return rig;
 }
 
@@ -76,6 +81,27 @@ Eigen::Vector4d conjugate(const Eigen::Vector4d& q) {
   return {q[0], -q[1], -q[2], -q[3]};
 }
 
+// A vertex's blended DQS transform as a rotation and a translation (SplineFrame::kBone): the
+// same blend as DualQuaternionSkinning::blended, so a free vertex whose chain passes through
+// its bind position lands exactly where DQS puts it.
+struct RigidFrame {
+  Eigen::Vector4d rotation{1.0, 0.0, 0.0, 0.0};
+  Vec3 translation = Vec3::Zero();
+  Vec3 apply(const Vec3& p) const { return rotate(rotation, p) + translation; }
+  Vec3 unapply(const Vec3& p) const { return rotate(conjugate(rotation), p - translation); }
+};
+
+RigidFrame blended_frame(std::span<const Influence> influences,
+                         std::span<const DualQuaternion> bones) {
+  const DualQuaternion b = DualQuaternionSkinning::blended(influences, bones);
+  RigidFrame f;
+  f.rotation = b.real;
+  const double r0 = b.real[0], d0 = b.dual[0];
+  const Vec3 rv = b.real.tail<3>(), dv = b.dual.tail<3>();
+  f.translation = 2.0 * (r0 * dv - d0 * rv + rv.cross(dv));
+  return f;
+}
+
 double influence_row_bytes(const SkinWeights& w, std::uint32_t v) {
   return sizeof(std::uint32_t) + static_cast<double>(w.of(v).size() * sizeof(Influence));
 }
@@ -98,10 +124,33 @@ std::optional<SampleBlend> sample_blend_from_string(std::string_view name) {
   return std::nullopt;
 }
 
+const char* to_string(SplineFrame frame) {
+  switch (frame) {
+    case SplineFrame::kBone:
+      return "bone";
+    case SplineFrame::kWorld:
+      return "world";
+  }
+  return "bone";
+}
+
+std::optional<SplineFrame> spline_frame_from_string(std::string_view name) {
+  if (name == "bone") return SplineFrame::kBone;
+  if (name == "world") return SplineFrame::kWorld;
+  return std::nullopt;
+}
+
 ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& params,
                                            std::vector<ShapeSample> cluster_samples)
-    : rig_(checked_rig(rig)), params_(checked_params(params)) {
-  const CcmLayout& layout = rig.layout;
+    : ControlClusterMethod(rig, params, std::move(cluster_samples), rig.layout) {}
+
+ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& params,
+                                           std::vector<ShapeSample> cluster_samples,
+                                           CcmLayout layout_in)
+    : rig_(checked_rig(rig, layout_in)),
+      layout_(std::move(layout_in)),
+      params_(checked_params(params)) {
+  const CcmLayout& layout = layout_;
 
   // Sample clusters: PSD's sample pairs restricted to their vertices (blended as
   // params_.sample_blend says, below). An undisplaced sample vertex is
@@ -195,19 +244,50 @@ void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const V
 
 void ControlClusterMethod::bind_free_vertices() {
   const Rig& rig = rig_;
-  const CcmLayout& layout = rig.layout;
+  const CcmLayout& layout = layout_;
   const std::vector<Vec3>& bind = rig.bind_mesh.positions;
   const std::size_t n = bind.size();
   const double tiny = 1e-12 * rig.limb_radius;
 
+  // A chain's knots: its cluster vertices, and for a level-1 chain its derived end knots.
+  const auto is_knot = [&](const SplineChain& chain, std::size_t i) {
+    const std::size_t ends = chain.derived_end_knots;
+    return layout.kind[chain.vertices[i]] != ClusterKind::kFree || i < ends ||
+           i + ends >= chain.vertices.size();
+  };
+  // Free vertices bound inside level-1 chains: a level-1 chain may not end on one of them,
+  // since its derived knots must be placed before it is built.
+  std::vector<bool> inside_level1(n, false);
+  for (const SplineChain& chain : layout.chains) {
+    if (chain.derived_end_knots == 0) continue;
+    for (std::size_t i = 0; i < chain.vertices.size(); ++i)
+      if (!is_knot(chain, i)) inside_level1[chain.vertices[i]] = true;
+  }
+
   std::vector<std::pair<std::uint32_t, FreeBinding>> pairs;
-  std::vector<bool> on_chain(n, false);
+  std::vector<bool> on_chain(n, false), on_level1(n, false);
   ChainScratch scratch;
   for (std::size_t c = 0; c < layout.chains.size(); ++c) {
-    const std::vector<std::uint32_t>& chain = layout.chains[c].vertices;
-    std::vector<std::size_t> knot_at;  // positions in the chain of its cluster vertices
+    const SplineChain& spline_chain = layout.chains[c];
+    const std::vector<std::uint32_t>& chain = spline_chain.vertices;
+    const bool level1 = spline_chain.derived_end_knots > 0;
+    if (level1) {
+      bool ends_ok = chain.size() > 2 * std::size_t{spline_chain.derived_end_knots};
+      for (std::size_t i = 0; ends_ok && i < chain.size(); ++i)
+        if (layout.kind[chain[i]] == ClusterKind::kFree && is_knot(spline_chain, i) &&
+            inside_level1[chain[i]])
+          ends_ok = false;
+      if (!ends_ok) {
+        warnings_.add("ccm_chain_ends_on_derived_vertex",
+                      fmt::format("chain {}: a derived end knot is itself placed by a chain "
+                                  "with derived ends, or the chain is too short; chain skipped",
+                                  c));
+        continue;
+      }
+    }
+    std::vector<std::size_t> knot_at;  // positions in the chain of its knots
     for (std::size_t i = 0; i < chain.size(); ++i)
-      if (layout.kind[chain[i]] != ClusterKind::kFree) knot_at.push_back(i);
+      if (is_knot(spline_chain, i)) knot_at.push_back(i);
 
     // The chain's bind segments, built by the same code as every frame's.
     const std::size_t first_segment = segment_count_;
@@ -215,10 +295,11 @@ void ControlClusterMethod::bind_free_vertices() {
     if (knot_at.size() >= 2) {
       for (const std::size_t i : knot_at) chain_knots_.push_back(chain[i]);
       chain_knot_offsets_.push_back(static_cast<std::uint32_t>(chain_knots_.size()));
+      const auto spline_index = static_cast<std::uint32_t>(chain_knot_offsets_.size() - 2);
+      (level1 ? level1_chains_ : level0_chains_).push_back(spline_index);
       bind_segments.resize(knot_at.size() - 1);
       segment_count_ += bind_segments.size();
-      build_chain_segments(chain_knot_offsets_.size() - 2, bind, bind_segments.data(), nullptr,
-                           scratch);
+      build_chain_segments(spline_index, bind, bind_segments.data(), nullptr, scratch);
       for (std::size_t k = 0; k + 1 < knot_at.size(); ++k) {
         const std::uint32_t a = chain[knot_at[k]], b = chain[knot_at[k + 1]];
         if ((bind[a] - bind[b]).norm() <= tiny)
@@ -231,7 +312,7 @@ void ControlClusterMethod::bind_free_vertices() {
     std::size_t s = 0;  // the segment whose end knot is the next knot ahead
     for (std::size_t i = 0; i < chain.size(); ++i) {
       const std::uint32_t v = chain[i];
-      if (layout.kind[v] != ClusterKind::kFree) continue;
+      if (is_knot(spline_chain, i)) continue;
       on_chain[v] = true;
       while (s < knot_at.size() && knot_at[s] < i) ++s;
       // Knot s is the first one after i; a free vertex needs one before it too.
@@ -248,12 +329,16 @@ void ControlClusterMethod::bind_free_vertices() {
       b.offset = bind[v] - segment.position(b.basis);
       // Exactly zero below round-off, so vertices on their chain skip the frame rotation.
       if (b.offset.norm() <= tiny) b.offset.setZero();
+      if (level1) on_level1[v] = true;
       pairs.emplace_back(v, b);
     }
   }
 
-  std::stable_sort(pairs.begin(), pairs.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Level-0 free vertices first, then those a level-1 chain also places; by vertex within.
+  std::stable_sort(pairs.begin(), pairs.end(), [&](const auto& a, const auto& b) {
+    const bool la = on_level1[a.first], lb = on_level1[b.first];
+    return la != lb ? lb : a.first < b.first;
+  });
   std::vector<bool> bound(n, false);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const std::uint32_t v = pairs[i].first;
@@ -262,6 +347,7 @@ void ControlClusterMethod::bind_free_vertices() {
       binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
       needs_frame_.push_back(0);
       bound[v] = true;
+      if (!on_level1[v]) level1_begin_ = free_vertices_.size();
     }
     if (!pairs[i].second.offset.isZero(0.0)) needs_frame_.back() = 1;
     bindings_.push_back(pairs[i].second);
@@ -289,6 +375,52 @@ void ControlClusterMethod::bind_free_vertices() {
                     on_chain[v] ? "on no chain segment with knots on both sides" : "on no chain"));
     lbs_vertices_.push_back(static_cast<std::uint32_t>(v));
   }
+
+  // SplineFrame::kBone: the knots the free-vertex pass does not place are taken back to rest
+  // space each frame (the others it leaves there itself).
+  if (params_.spline_frame == SplineFrame::kBone) {
+    rest_knots_ = chain_knots_;
+    std::sort(rest_knots_.begin(), rest_knots_.end());
+    rest_knots_.erase(std::unique(rest_knots_.begin(), rest_knots_.end()), rest_knots_.end());
+    rest_knots_.erase(std::remove_if(rest_knots_.begin(), rest_knots_.end(),
+                                     [&](std::uint32_t v) { return bound[v]; }),
+                      rest_knots_.end());
+  }
+}
+
+void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::size_t last_vertex,
+                                               std::span<const HermiteSegment> segments,
+                                               std::span<const DualQuaternion> bone_dqs,
+                                               std::span<Vec3> out, Vec3* rest) const {
+  const SkinWeights& weights = rig_.weights;
+  const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
+  tbb::parallel_for(
+      tbb::blocked_range<std::size_t>(first_vertex, last_vertex, kGrain), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const std::uint32_t v = free_vertices_[i];
+          const std::uint32_t first = binding_offsets_[i], last = binding_offsets_[i + 1];
+          Vec3 sum = Vec3::Zero();
+          if (bone_frame) {
+            // In rest space the offsets are already in the bind frame.
+            for (std::uint32_t b = first; b != last; ++b) {
+              const FreeBinding& fb = bindings_[b];
+              sum += segments[fb.segment].position(fb.basis) + fb.offset;
+            }
+            const Vec3 at_rest = last - first == 1 ? sum : Vec3(sum / double(last - first));
+            if (rest) rest[v] = at_rest;  // a derived knot of a level-1 chain
+            out[v] = blended_frame(weights.of(v), bone_dqs).apply(at_rest);
+            continue;
+          }
+          Eigen::Vector4d frame(1.0, 0.0, 0.0, 0.0);
+          if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
+          for (std::uint32_t b = first; b != last; ++b) {
+            const FreeBinding& fb = bindings_[b];
+            sum += segments[fb.segment].position(fb.basis);
+            if (needs_frame_[i]) sum += rotate(frame, fb.offset);
+          }
+          out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
+        }
+      });
 }
 
 void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
@@ -312,30 +444,36 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
       });
   const auto& sampled = sample_cluster_.vertices();
   const bool collapse_blend = !collapse_at_sample_.empty();
+  const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
   const std::vector<DualQuaternion> bone_dqs =
-      any_frame_ || collapse_blend ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
-                                   : std::vector<DualQuaternion>{};
+      any_frame_ || collapse_blend || params_.spline_frame == SplineFrame::kBone
+          ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
+          : std::vector<DualQuaternion>{};
   if (!sampled.empty()) {
     const std::vector<double> blend = sample_cluster_.blend_weights(pose);
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain), [&](const auto& r) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            const std::uint32_t v = sampled[i];
-            const Mat34 m = lbs_matrix(v);
-            if (collapse_blend && collapse_at_sample_[i] > 0.0) {
-              const auto influences = weights.of(v);
-              const double scale =
-                  std::min(1.0, blend_collapse(influences, skinning) / collapse_at_sample_[i]);
-              out[v] = m.leftCols<3>() * bind[v] + m.col(3);
-              if (scale > 0.0)
-                out[v] +=
-                    scale * rotate(blended_rotation(influences, bone_dqs), collapse_offsets_[i]);
-            } else {
-              out[v] =
-                  m.leftCols<3>() * (bind[v] + sample_cluster_.displacement(i, blend)) + m.col(3);
-            }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain), [&](const auto&
+                                                                                          r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const std::uint32_t v = sampled[i];
+        const Mat34 m = lbs_matrix(v);
+        if (collapse_blend && collapse_at_sample_[i] > 0.0) {
+          const auto influences = weights.of(v);
+          const double scale =
+              std::min(1.0, blend_collapse(influences, skinning) / collapse_at_sample_[i]);
+          if (bone_frame) {
+            // The correction over the bones' frame, in rest space (bind_collapse_blend).
+            out[v] =
+                blended_frame(influences, bone_dqs).apply(bind[v] + scale * collapse_offsets_[i]);
+            continue;
           }
-        });
+          out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+          if (scale > 0.0)
+            out[v] += scale * rotate(blended_rotation(influences, bone_dqs), collapse_offsets_[i]);
+        } else {
+          out[v] = m.leftCols<3>() * (bind[v] + sample_cluster_.displacement(i, blend)) + m.col(3);
+        }
+      }
+    });
   }
   if (!procedural_vertices_.empty()) {
     const double push = bulge_.push(joint_bend_angle(rig_.joints[bulge_joint_], skinning));
@@ -351,37 +489,48 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
                       });
   }
 
-  // Pass 2: the chain segments through the deformed knots, chain by chain (t recomputed).
+  // Pass 2: the chain segments through the deformed knots, chain by chain (t recomputed);
+  // under SplineFrame::kBone through the knots taken back to rest space by their own DQS.
+  // Pass 3: the free vertices, averaged over their chains. Both run twice: for the chains
+  // whose knots are all cluster vertices, then for those whose end knots the first pass 3
+  // has just placed (the chains round a sample ring).
   std::unique_lock<std::mutex> buffer_lock(segment_buffer_mutex_, std::try_to_lock);
   std::vector<HermiteSegment> own_segments;
+  std::vector<Vec3> own_rest;
   std::vector<HermiteSegment>& segments = buffer_lock.owns_lock() ? segment_buffer_ : own_segments;
   segments.resize(segment_count_);  // every element is rewritten below
-  const std::span<const Vec3> knots(out.data(), out.size());
-  const std::size_t chains = chain_knot_offsets_.size() - 1;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chains, 4), [&](const auto& r) {
-    ChainScratch scratch;
-    for (std::size_t c = r.begin(); c != r.end(); ++c)
-      build_chain_segments(c, knots, segments.data(),
-                           segment_slot_.data() + (chain_knot_offsets_[c] - c), scratch);
-  });
-
-  // Pass 3: free vertices, averaged over their chains.
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, free_vertices_.size(), kGrain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const std::uint32_t v = free_vertices_[i];
-          const std::uint32_t first = binding_offsets_[i], last = binding_offsets_[i + 1];
-          Eigen::Vector4d frame(1.0, 0.0, 0.0, 0.0);
-          if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
-          Vec3 sum = Vec3::Zero();
-          for (std::uint32_t b = first; b != last; ++b) {
-            const FreeBinding& fb = bindings_[b];
-            sum += segments[fb.segment].position(fb.basis);
-            if (needs_frame_[i]) sum += rotate(frame, fb.offset);
-          }
-          out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
-        }
-      });
+  Vec3* rest = nullptr;
+  if (bone_frame) {
+    std::vector<Vec3>& buffer = buffer_lock.owns_lock() ? rest_buffer_ : own_rest;
+    buffer.resize(n);  // only the knots' entries are read, each after it is written
+    rest = buffer.data();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rest_knots_.size(), kGrain),
+                      [&](const auto& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                          const std::uint32_t v = rest_knots_[i];
+                          rest[v] = blended_frame(weights.of(v), bone_dqs).unapply(out[v]);
+                        }
+                      });
+  }
+  const std::span<const Vec3> knots =
+      bone_frame ? std::span<const Vec3>(rest, n) : std::span<const Vec3>(out.data(), n);
+  const auto build = [&](const std::vector<std::uint32_t>& chains) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chains.size(), 4), [&](const auto& r) {
+      ChainScratch scratch;
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        const std::size_t c = chains[k];
+        build_chain_segments(c, knots, segments.data(),
+                             segment_slot_.data() + (chain_knot_offsets_[c] - c), scratch);
+      }
+    });
+  };
+  build(level0_chains_);
+  place_free_vertices(0, level1_begin_, segments, bone_dqs, out,
+                      level1_chains_.empty() ? nullptr : rest);
+  if (!level1_chains_.empty()) {
+    build(level1_chains_);
+    place_free_vertices(level1_begin_, free_vertices_.size(), segments, bone_dqs, out, nullptr);
+  }
 }
 
 void ControlClusterMethod::bind_collapse_blend(const ShapeSample& sample) {
@@ -402,10 +551,17 @@ void ControlClusterMethod::bind_collapse_blend(const ShapeSample& sample) {
       ++uncollapsed;
       continue;
     }
-    const Vec3 lbs =
-        LinearBlendSkinning::skin_point(influences, skinning.data(), rig_.bind_mesh.positions[v]);
-    collapse_offsets_[i] =
-        rotate(conjugate(blended_rotation(influences, bone_dqs)), sample.positions[v] - lbs);
+    const Vec3& bind = rig_.bind_mesh.positions[v];
+    if (params_.spline_frame == SplineFrame::kBone) {
+      // In the bones' frame the correction is what the sculpt adds to that frame's own shape
+      // (DQS's), so the sample cluster and the chains through it agree on what is corrected.
+      collapse_offsets_[i] =
+          blended_frame(influences, bone_dqs).unapply(sample.positions[v]) - bind;
+    } else {
+      const Vec3 lbs = LinearBlendSkinning::skin_point(influences, skinning.data(), bind);
+      collapse_offsets_[i] =
+          rotate(conjugate(blended_rotation(influences, bone_dqs)), sample.positions[v] - lbs);
+    }
     collapse_at_sample_[i] = collapse;
   }
   if (uncollapsed > 0)
@@ -436,8 +592,12 @@ double ControlClusterMethod::bytes_per_vertex() const {
     total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
     total +=
         static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) * sizeof(FreeBinding));
-    if (needs_frame_[i]) total += influence_row_bytes(w, free_vertices_[i]);
+    // SplineFrame::kBone places every free vertex by its blended DQS transform.
+    if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
+      total += influence_row_bytes(w, free_vertices_[i]);
   }
+  // kBone: each rest-space knot is read, taken back and written once per frame.
+  for (const std::uint32_t v : rest_knots_) total += 2 * sizeof(Vec3) + influence_row_bytes(w, v);
   return total / static_cast<double>(rig_.bind_mesh.vertex_count());
 }
 

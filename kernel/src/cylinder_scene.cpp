@@ -26,7 +26,7 @@ Scene make_cylinder_scene(const CylinderParams& p) {
   Bone lower{"lower", 0, Affine(Eigen::Translation3d(half, 0.0, 0.0))};
   spec.bones = {upper, lower};
   spec.joints = {{"elbow", 0, 1, half, p.blend_half_width, r}};
-  spec.lbs_ring_stride = p.lbs_ring_stride;
+  spec.layout = p.layout;
   // The biceps sits on the middle of the upper bone, clear of the blend zone.
   spec.biceps_x0 = 0.2 * half;
   spec.biceps_x1 = std::max(spec.biceps_x0, half - p.blend_half_width - 0.1 * half);

@@ -44,8 +44,12 @@ Rig build_limb_rig(const LimbSpec& spec) {
   if (spec.rings < 4) throw std::invalid_argument(fmt::format("{}: rings must be >= 4", spec.name));
   if (spec.segments < 4)
     throw std::invalid_argument(fmt::format("{}: segments must be >= 4", spec.name));
-  if (spec.lbs_ring_stride < 1)
+  if (spec.layout.lbs_ring_stride < 1)
     throw std::invalid_argument(fmt::format("{}: lbs_ring_stride must be >= 1", spec.name));
+  if (!(spec.layout.knot_min_weight > 0.5 && spec.layout.knot_min_weight <= 1.0))
+    throw std::invalid_argument(fmt::format("{}: knot_min_weight must be in (0.5, 1]", spec.name));
+  if (spec.layout.ring_chain_reach < 0)
+    throw std::invalid_argument(fmt::format("{}: ring_chain_reach must be >= 0", spec.name));
   if (!(spec.length > 0.0))
     throw std::invalid_argument(fmt::format("{}: length must be positive", spec.name));
   for (const auto& j : spec.joints)
@@ -99,10 +103,15 @@ Rig build_limb_rig(const LimbSpec& spec) {
   layout.kind.assign(n, ClusterKind::kFree);
   layout.procedural_weight.assign(n, 0.0);
   std::vector<bool> rigid(R);
+  // KnotRule::kRigid: LBS is right where one bone all but owns the ring.
+  std::vector<bool> knot_eligible(R);
   for (int i = 0; i < R; ++i) {
     bool r = false;
     const auto inf = ring_influences(spec, ring_x[i], r);
     rigid[i] = r;
+    double largest = 0.0;
+    for (const Influence& f : inf) largest = std::max(largest, f.weight);
+    knot_eligible[i] = largest >= spec.layout.knot_min_weight;
     for (int j = 0; j < S; ++j) influences[vid(i, j)] = inf;
   }
   // Knot rings inside a blend zone keep the same stride but are placed symmetrically about
@@ -116,7 +125,7 @@ Rig build_limb_rig(const LimbSpec& spec) {
       if (ring_x[i] <= j.x) below = i;
     ring_below_joint.push_back(std::clamp(below, 0, R - 2));
   }
-  const int stride = spec.lbs_ring_stride;
+  const int stride = spec.layout.lbs_ring_stride;
   const auto interior_knot_ring = [&](int i) {
     for (std::size_t k = 0; k < spec.joints.size(); ++k) {
       if (std::abs(ring_x[i] - spec.joints[k].x) >= spec.joints[k].blend_half_width) continue;
@@ -128,9 +137,18 @@ Rig build_limb_rig(const LimbSpec& spec) {
     return false;
   };
   for (int i = 0; i < R; ++i) {
-    const bool next_to_blend = (i > 0 && !rigid[i - 1]) || (i + 1 < R && !rigid[i + 1]);
-    const bool knot_ring = rigid[i] ? (i == 0 || i == R - 1 || i % stride == 0 || next_to_blend)
-                                    : interior_knot_ring(i);
+    bool knot_ring = false;
+    if (spec.layout.knot_rule == KnotRule::kBlendRings) {
+      const bool next_to_blend = (i > 0 && !rigid[i - 1]) || (i + 1 < R && !rigid[i + 1]);
+      knot_ring = rigid[i] ? (i == 0 || i == R - 1 || i % stride == 0 || next_to_blend)
+                           : interior_knot_ring(i);
+    } else {
+      // The ring next to a free region is a knot, so the splines start where LBS stops
+      // being right; every ring between the two is free.
+      const bool next_to_free =
+          (i > 0 && !knot_eligible[i - 1]) || (i + 1 < R && !knot_eligible[i + 1]);
+      knot_ring = knot_eligible[i] && (i == 0 || i == R - 1 || i % stride == 0 || next_to_free);
+    }
     if (!knot_ring) continue;
     for (int j = 0; j < S; ++j) layout.kind[vid(i, j)] = ClusterKind::kLbs;
   }
@@ -151,7 +169,8 @@ Rig build_limb_rig(const LimbSpec& spec) {
     layout.procedural_joint = 0;
   }
   // The inner-elbow sample cluster: the 2 x 2 vertices nearest the first joint's inner side.
-  if (!spec.joints.empty()) {
+  int sample_ring = -1, sample_segment = -1;
+  if (!spec.joints.empty() && spec.layout.sample_cluster) {
     const double jx = spec.joints.front().x;
     int ring_below = 0;
     for (int i = 0; i < R; ++i)
@@ -161,6 +180,8 @@ Rig build_limb_rig(const LimbSpec& spec) {
     for (int di = 0; di < 2; ++di)
       for (int dj = 0; dj < 2; ++dj)
         layout.kind[vid(ring_below + di, seg_below + dj)] = ClusterKind::kSample;
+    sample_ring = ring_below;
+    sample_segment = seg_below;
   }
   layout.kind[start_cap] = ClusterKind::kLbs;
   layout.kind[end_cap] = ClusterKind::kLbs;
@@ -171,6 +192,20 @@ Rig build_limb_rig(const LimbSpec& spec) {
     chain.vertices.reserve(R);
     for (int i = 0; i < R; ++i) chain.vertices.push_back(vid(i, j));
     layout.chains.push_back(std::move(chain));
+  }
+  // Chains round the two sample rings: from a free vertex `reach` segments beyond the sample
+  // on one side, through the two sample vertices, to the same on the other side, with one
+  // more vertex outside each end for the end tangents. Their ends are derived knots (placed
+  // by the column chains first): the joint ring has no cluster vertex but the sample.
+  const int reach = std::min(spec.layout.ring_chain_reach, (S - 4) / 2);
+  if (sample_ring >= 0 && reach > 0) {
+    for (int di = 0; di < 2; ++di) {
+      SplineChain chain;
+      chain.derived_end_knots = 2;
+      for (int j = sample_segment - reach - 1; j <= sample_segment + 1 + reach + 1; ++j)
+        chain.vertices.push_back(vid(sample_ring + di, (j + 2 * S) % S));
+      layout.chains.push_back(std::move(chain));
+    }
   }
   rig.weights =
       SkinWeights::from_lists(influences, spec.bones.size(), WeightPolicy::kStrict, spec.name);

@@ -1,6 +1,7 @@
 #pragma once
 // Private to the kernel: the shared recipe of the generated scenes. A limb is a closed tube
 // along +x whose rings carry the same weights all round, with joints where two bones blend.
+#include <ccm/kernel/limb_layout_options.hpp>
 #include <ccm/kernel/rig.hpp>
 #include <functional>
 
@@ -22,7 +23,7 @@ struct LimbSpec {
   std::function<Eigen::Vector2d(double x, double theta)> section;
   std::vector<Bone> bones;
   std::vector<LimbJointSpec> joints;  // in order along x, blend zones must not overlap
-  int lbs_ring_stride = 4;
+  LimbLayoutOptions layout{};
   // Biceps cluster: rings within [biceps_x0, biceps_x1] on the +y side within half-angle.
   double biceps_x0 = 0.0, biceps_x1 = 0.0, biceps_half_angle = 0.0;
   double limb_radius = 1.0;

@@ -97,18 +97,18 @@ TEST(AutoCcmLayout, FindsClusterRegionsAndChainsOnTheUnlabelledCylinder) {
   EXPECT_EQ(warnings.count("ccm_lbs_fallback"), 0u);
   EXPECT_GT(summary.free_vertices, 0u);
   EXPECT_EQ(summary.cluster_vertices + summary.free_vertices, rig.bind_mesh.vertex_count());
-  // Clusters where one bone reaches 0.95, plus the interior knot rings; free vertices only
-  // inside the blend zone.
+  // Clusters where one bone reaches 0.99 (LBS only where LBS is right); the joint region
+  // free, with no interior knots by default.
   std::size_t blend_knots = 0;
   for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
-    const bool dominated = rig.weights.dominant(v).weight >= 0.95;
+    const bool dominated = rig.weights.dominant(v).weight >= 0.99;
     if (dominated) {
       EXPECT_EQ(layout.kind[v], ClusterKind::kLbs) << v;
     }
     if (!dominated && layout.kind[v] != ClusterKind::kFree) ++blend_knots;
   }
   EXPECT_EQ(blend_knots, summary.interior_knots);
-  EXPECT_EQ(summary.interior_knots, 2u * p.segments);  // two knot rings, one vertex per column
+  EXPECT_EQ(summary.interior_knots, 0u);
   // One chain per column, along the column, from a knot to a knot, with outer knots.
   EXPECT_EQ(layout.chains.size(), static_cast<std::size_t>(p.segments));
   std::set<std::uint32_t> on_chain;
@@ -177,7 +177,11 @@ AutoLayoutOptions generator_groups(const Rig& labelled) {
 }
 
 TEST(AutoCcmLayout, GeneratorGroupsAsUserGroupsMatchTheHandLabelledCcm) {
-  const Rig labelled = make_cylinder_scene(small_cylinder()).rig;
+  // The automatic layout builds column chains only: compare with the generator's layout
+  // without its chains round the sample rings.
+  CylinderParams columns_only = small_cylinder();
+  columns_only.layout.ring_chain_reach = 0;
+  const Rig labelled = make_cylinder_scene(columns_only).rig;
   Rig automatic = labelled;
   AutoLayoutSummary summary;
   automatic.layout =

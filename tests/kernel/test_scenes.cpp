@@ -38,7 +38,8 @@ TEST(CylinderScene, HasTheRequestedVertexCountAndGroups) {
   EXPECT_GT(rig.layout.count(ClusterKind::kProcedural), 0u);
   EXPECT_GT(rig.layout.count(ClusterKind::kLbs), 0u);
   EXPECT_GT(rig.layout.count(ClusterKind::kFree), 0u);
-  EXPECT_EQ(rig.layout.chains.size(), 20u);
+  // A chain per column, and one round each of the two sample rings.
+  EXPECT_EQ(rig.layout.chains.size(), 20u + 2u);
   // The sample cluster sits at the inner elbow: +y side, next to the joint.
   for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
     if (rig.layout.kind[v] != ClusterKind::kSample) continue;

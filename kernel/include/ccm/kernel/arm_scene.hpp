@@ -2,6 +2,7 @@
 // An arm: upper arm, forearm and hand along +x; tapered, slightly elliptic cross-sections
 // with a biceps profile on the flexion (+y) side. Bend at the elbow about +z, twist at the
 // wrist about the forearm axis (the candy-wrapper case).
+#include <ccm/kernel/limb_layout_options.hpp>
 #include <ccm/kernel/scene.hpp>
 
 namespace ccm {
@@ -14,7 +15,7 @@ struct ArmParams {
   double ellipticity = 0.85;    // z radius over y radius
   double biceps_height = 0.08;  // extra radius at the biceps peak
   double elbow_blend_half_width = 0.3, wrist_blend_half_width = 0.3;  // see CylinderParams
-  int lbs_ring_stride = 4;
+  LimbLayoutOptions layout{};  // CCM's cluster groups and chains (limb_layout_options.hpp)
   double bend_first_deg = 0.0, bend_last_deg = 150.0, bend_step_deg = 10.0;
   double twist_first_deg = 0.0, twist_last_deg = 180.0, twist_step_deg = 15.0;
 };

@@ -28,20 +28,20 @@ struct UserClusterGroup {
 };
 
 struct AutoLayoutOptions {
-  // A vertex whose largest weight is at least this is an LBS cluster vertex. Above 1 turns
-  // the rule off, so that only user groups are clusters.
-  double dominance_threshold = 0.95;
+  // A vertex whose largest weight is at least this is an LBS cluster vertex: LBS only where
+  // LBS is right, the joint region free (a knot inside the blend zone collapses exactly like
+  // LBS). Above 1 turns the rule off, so that only user groups are clusters.
+  double dominance_threshold = 0.99;
   // Soft-weighted rigs (game exports often never give a vertex more than 0.7): a bone that
   // dominates vertices but none up to dominance_threshold takes those within this fraction of
   // its own largest dominant weight instead, so every such bone has a cluster region.
   double relative_dominance = 0.95;
   std::vector<UserClusterGroup> groups;
   // LBS knots added inside each chain's blend run, evenly by arc length (the free vertex
-  // nearest each split point). Knot rings through the blend zone, as in the paper's Fig. 1,
-  // let the splines round the collapsing LBS rings outwards; without them a spline between
-  // the two rigid regions cuts the elbow's corner and loses more volume than LBS. Two is the
-  // best of 0..6 on the generated cylinder (docs/rigs.md); 0 keeps exactly the user's groups.
-  int interior_knots = 2;
+  // nearest each split point). They helped the world-space splines (SplineFrame::kWorld),
+  // which otherwise cut the elbow's corner; they collapse like LBS, so with the bone-frame
+  // splines (the default) the joint stays free: 0, exactly the user's groups.
+  int interior_knots = 0;
   // The outer knot beyond each end of a chain is the first cluster vertex met at least this
   // many times the chain's knot-to-knot length beyond the end (0: the very next cluster
   // vertex, as DESIGN.md words it). Farther outer knots turn the end tangents along the limb.

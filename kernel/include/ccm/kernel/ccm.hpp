@@ -14,6 +14,7 @@
 #include <array>
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/deformer.hpp>
+#include <ccm/kernel/dual_quaternion.hpp>
 #include <ccm/kernel/pose_space_samples.hpp>
 #include <ccm/kernel/procedural_bulge.hpp>
 #include <ccm/kernel/shape_sample.hpp>
@@ -37,6 +38,18 @@ namespace ccm {
 //    150, where it has lost 2.5 times as much: the sample stands proud at small bends and
 //    fades when the elbow collapses most.
 enum class SampleBlend { kCollapse, kPoseSpaceRbf };
+
+// The space the chains are interpolated in.
+//  kBone: each knot is taken back to rest space by the inverse of its own blended DQS
+//    transform, the chain's spline is built there, and each free vertex is placed by its own
+//    blended DQS transform. The frame follows the bones, so a twist does not pull a chain
+//    through the limb's axis, and a bend leaves nothing for the spline to cut.
+//  kWorld: the paper's literal construction, the spline through the deformed knots in world
+//    space, the free vertex's bind offset carried by its blended DQS rotation.
+enum class SplineFrame { kBone, kWorld };
+const char* to_string(SplineFrame frame);
+// "bone" or "world"; nullopt for anything else.
+std::optional<SplineFrame> spline_frame_from_string(std::string_view name);
 const char* to_string(SampleBlend blend);
 // "collapse" or "rbf" (the names to_string gives); nullopt for anything else.
 std::optional<SampleBlend> sample_blend_from_string(std::string_view name);
@@ -60,6 +73,7 @@ struct CcmParams {
   // through full flexion instead of fading past the sample.
   double sample_rbf_width_deg = 90.0;
   SampleBlend sample_blend = SampleBlend::kCollapse;
+  SplineFrame spline_frame = SplineFrame::kBone;
 };
 
 class ControlClusterMethod final : public Deformer {
@@ -71,6 +85,10 @@ class ControlClusterMethod final : public Deformer {
   // fallback and a counted warning.
   ControlClusterMethod(const Rig& rig, const CcmParams& params,
                        std::vector<ShapeSample> cluster_samples);
+  // The same with `layout` in place of rig.layout (an ablation on the same rig: without the
+  // sample, without the free joint). It must have one kind per vertex of the rig.
+  ControlClusterMethod(const Rig& rig, const CcmParams& params,
+                       std::vector<ShapeSample> cluster_samples, CcmLayout layout);
   std::string_view name() const override { return "ccm"; }
   void deform(const Pose& pose, std::span<Vec3> out) const override;
   double bytes_per_vertex() const override;
@@ -103,8 +121,15 @@ class ControlClusterMethod final : public Deformer {
                             const std::uint32_t* slots, ChainScratch& scratch) const;
   void bind_free_vertices();
   void bind_collapse_blend(const ShapeSample& sample);
+  // Pass 3 of a frame for free_vertices_[first, last): each placed by its chains, in world
+  // space or (SplineFrame::kBone) in rest space then by its own blended DQS transform.
+  void place_free_vertices(std::size_t first, std::size_t last,
+                           std::span<const HermiteSegment> segments,
+                           std::span<const DualQuaternion> bone_dqs, std::span<Vec3> out,
+                           Vec3* rest) const;
 
   const Rig& rig_;
+  CcmLayout layout_;  // rig_.layout, or the ablation's layout
   CcmParams params_;
   std::size_t sample_cluster_size_ = 0;
 
@@ -128,6 +153,15 @@ class ControlClusterMethod final : public Deformer {
   // segment chain_knot_offsets_[c] - c + s.
   std::vector<std::uint32_t> chain_knots_;
   std::vector<std::uint32_t> chain_knot_offsets_{0};
+  // Spline chains whose knots are all cluster vertices (level 0) and those with derived end
+  // knots (level 1, SplineChain::derived_end_knots), built after the level-0 free vertices.
+  std::vector<std::uint32_t> level0_chains_, level1_chains_;
+  // free_vertices_[0, level1_begin_) have every binding on level-0 chains; the rest have at
+  // least one on a level-1 chain and are placed after.
+  std::size_t level1_begin_ = 0;
+  // SplineFrame::kBone: cluster vertices (and LBS fallbacks) that are knots of some chain,
+  // taken back to rest space each frame.
+  std::vector<std::uint32_t> rest_knots_;
   std::size_t segment_count_ = 0;
   std::vector<std::uint32_t> free_vertices_;
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
@@ -138,13 +172,14 @@ class ControlClusterMethod final : public Deformer {
   // vertex read a segment far from the last one; in this order they are read one after the
   // other and the chain pass scatters its writes instead, once per segment.
   std::vector<std::uint32_t> segment_slot_;
-  std::vector<std::uint8_t> needs_frame_;
+  std::vector<std::uint8_t> needs_frame_;  // per free vertex: any offset non-zero
   // The per-frame chain segments, kept between frames so a frame does not allocate and zero
   // them again (at 1M vertices that single-threaded fill was a third of the frame). A
   // concurrent deform() that finds the buffer taken uses its own.
   mutable std::mutex segment_buffer_mutex_;
-  mutable std::vector<HermiteSegment> segment_buffer_;  // per free vertex: any offset non-zero
-  bool any_frame_ = false;                              // some needs_frame_ entry is set
+  mutable std::vector<HermiteSegment> segment_buffer_;
+  mutable std::vector<Vec3> rest_buffer_;  // kBone: rest-space knots, indexed by vertex
+  bool any_frame_ = false;                 // some needs_frame_ entry is set
 };
 
 }  // namespace ccm

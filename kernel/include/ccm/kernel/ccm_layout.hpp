@@ -1,6 +1,7 @@
 #pragma once
 // How the Control Cluster Method sees a mesh: each vertex's cluster group, and the spline
-// chains (ordered runs of vertices along the limb) on which the free vertices lie.
+// chains (ordered runs of vertices across the surface, along the limb or round it) on which
+// the free vertices lie.
 #include <cstdint>
 #include <vector>
 
@@ -16,7 +17,13 @@ enum class ClusterKind : std::uint8_t {
 const char* to_string(ClusterKind kind);
 
 struct SplineChain {
-  std::vector<std::uint32_t> vertices;  // ordered along the limb; cluster vertices are knots
+  std::vector<std::uint32_t> vertices;  // ordered along the surface; cluster vertices are knots
+  // The first and the last this many vertices are knots even when they are free: they take
+  // the positions the chains without such ends give them, first. This is how a chain round
+  // a ring reaches from a sample cluster to free vertices on either side of it (the joint
+  // ring has no other cluster vertex to end on). Such chains must not end on a vertex that
+  // is itself bound on one of them.
+  std::uint32_t derived_end_knots = 0;
 };
 
 struct CcmLayout {

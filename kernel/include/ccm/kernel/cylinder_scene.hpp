@@ -1,6 +1,7 @@
 #pragma once
 // The paper's Fig. 1: a closed, capped tube along +x with two bones and the joint in the
 // middle. Bending rotates the child bone about +z, so the inner elbow is on the +y side.
+#include <ccm/kernel/limb_layout_options.hpp>
 #include <ccm/kernel/scene.hpp>
 
 namespace ccm {
@@ -14,7 +15,7 @@ struct CylinderParams {
   // tubes interpenetrate early in the bend (every method, ARAP included, self-intersects from
   // 60 degrees at 0.15); much wider ones soften every elbow.
   double blend_half_width = 0.35;
-  int lbs_ring_stride = 4;  // every k-th ring outside the blend zone is an LBS cluster
+  LimbLayoutOptions layout{};  // CCM's cluster groups and chains (limb_layout_options.hpp)
   double bend_first_deg = 0.0, bend_last_deg = 150.0, bend_step_deg = 10.0;
 };
 
