@@ -81,6 +81,9 @@ Scenario scenario_for(const std::string& scenario_file, const std::string& rig_f
     rig.rig_path = rig_file;
     rig.bend = {0.0, 90.0, 10.0};
     scenario.scenes = {rig};
+    // The default scenario's CCM ablations and variants are about the generated limbs'
+    // layout; the shortcut runs the four methods.
+    if (scenario_file.empty()) scenario.methods = {"lbs", "dqs", "psd", "ccm"};
     scenario.source += fmt::format(" with --rig {}", rig_file);
   }
   return scenario;

@@ -5,6 +5,7 @@
 // and frame of the animation, so pictures differ only where the meshes differ. A frame whose
 // stage throws is recorded as failed and skipped by its later stages; the matrix goes on.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -65,7 +66,8 @@ std::vector<std::string> selected_methods(const Scenario& scenario, const RunOpt
   const auto& known = known_methods();
   for (const std::string& method : options.methods)
     if (std::find(known.begin(), known.end(), method) == known.end())
-      throw UsageError(fmt::format("--methods: '{}' is not a method (lbs, dqs, psd, ccm)", method));
+      throw UsageError(
+          fmt::format("--methods: '{}' is not a method ({})", method, fmt::join(known, ", ")));
   return options.methods;
 }
 
@@ -362,8 +364,12 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           for (const char* wanted : {"lbs", "psd", "ccm"})
             if (std::find(methods.begin(), methods.end(), wanted) != methods.end())
               fig2_rows.push_back(wanted);
-          if (std::find(methods.begin(), methods.end(), "ccm") != methods.end())
-            fig3_rows.push_back("ccm");
+          // Fig. 2 is without bulging (CCM's default); Fig. 3 shows the bulge when the run
+          // has ccm_bulge, else plain CCM.
+          for (const char* wanted : {"ccm_bulge", "ccm"})
+            if (fig3_rows.empty() &&
+                std::find(methods.begin(), methods.end(), wanted) != methods.end())
+              fig3_rows.push_back(wanted);
           detail::ContactSheetBuilder fig2(
               fmt::format("{}: the paper's Fig. 2 (LBS | PSD | CCM, side view)", scene.name),
               fig2_rows, figure_labels, kThumbnailSize);

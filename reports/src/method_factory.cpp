@@ -3,6 +3,7 @@
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/lbs.hpp>
+#include <ccm/kernel/limb_layout_options.hpp>
 #include <ccm/kernel/psd.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
@@ -36,6 +37,40 @@ std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<dou
   return samples;
 }
 
+// The generated limbs' layout as the scenario's [ccm] keys say.
+LimbLayoutOptions layout_options(const CcmSettings& ccm) {
+  LimbLayoutOptions options;
+  options.knot_rule = *knot_rule_from_string(ccm.knot_rule);
+  options.knot_min_weight = ccm.knot_min_weight;
+  options.lbs_ring_stride = ccm.lbs_ring_stride;
+  options.ring_chain_reach = ccm.ring_chain_reach;
+  return options;
+}
+
+// The layout a CCM method runs on: for a generated scene rebuilt from its spec with the
+// scenario's layout keys, the ablation overriding one of them ("ccm_no_sample": the sample
+// vertices free; "ccm_no_free_joint": knot rings through the blend zone); an imported rig
+// keeps its own layout (without the sample cluster for "ccm_no_sample").
+CcmLayout ccm_layout(const std::string& method, const Scene& scene, const Scenario& scenario) {
+  LimbLayoutOptions options = layout_options(scenario.ccm);
+  if (method == "ccm_no_sample") options.sample_cluster = false;
+  if (method == "ccm_no_free_joint") options.knot_rule = KnotRule::kBlendRings;
+  for (const SceneSpec& spec : scenario.scenes) {
+    if (spec.name != scene.name || spec.kind == SceneKind::kRig) continue;
+    Scene rebuilt = build_scene(spec, options);
+    if (rebuilt.rig.bind_mesh.vertex_count() == scene.rig.bind_mesh.vertex_count())
+      return std::move(rebuilt.rig.layout);
+  }
+  if (method == "ccm_no_free_joint")
+    throw InputError(fmt::format("scene '{}': method '{}' needs a generated scene (cylinder, arm)",
+                                 scene.name, method));
+  CcmLayout layout = scene.rig.layout;
+  if (method == "ccm_no_sample")
+    for (ClusterKind& kind : layout.kind)
+      if (kind == ClusterKind::kSample) kind = ClusterKind::kFree;
+  return layout;
+}
+
 }  // namespace
 
 MethodInstance make_method(const std::string& method, const Scene& scene, const Scenario& scenario,
@@ -51,16 +86,21 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
         sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method));
     instance.sample_vertices = psd->sample_vertices();
     instance.deformer = std::move(psd);
-  } else if (method == "ccm") {
+  } else if (method == "ccm" || method.rfind("ccm_", 0) == 0) {
     CcmParams params;
     params.alpha = scenario.ccm.alpha;
     params.tension = scenario.ccm.tension;
     params.tangent_rule = *tangent_rule_from_string(scenario.ccm.tangent_rule);
-    params.bulge_amplitude = scenario.ccm.bulge_amplitude;
+    params.bulge_amplitude =
+        method == "ccm_bulge" ? scenario.ccm.fig3_bulge_amplitude : scenario.ccm.bulge_amplitude;
     params.sample_blend = *sample_blend_from_string(scenario.ccm.sample_blend);
+    params.spline_frame = method == "ccm_world"
+                              ? SplineFrame::kWorld
+                              : *spline_frame_from_string(scenario.ccm.spline_frame);
     auto ccm = std::make_unique<ControlClusterMethod>(
         scene.rig, params,
-        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method));
+        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method),
+        ccm_layout(method, scene, scenario));
     instance.sample_vertices = ccm->sample_vertices();
     instance.deformer = std::move(ccm);
   } else {

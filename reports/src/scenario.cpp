@@ -3,11 +3,13 @@
 // names the file, line and key" needs, and TOML's types (integer vs float vs string) are
 // explicit, so a wrong type is an error rather than a silent conversion.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/ccm.hpp>
+#include <ccm/kernel/limb_layout_options.hpp>
 #include <ccm/reports/run_memory_estimate.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm_reports_embedded_texts.hpp>
@@ -259,6 +261,9 @@ SceneSpec read_scene(const toml::table& table, std::size_t index, const std::str
   } else {
     reader.get_int("rings", scene.rings);
     reader.get_int("segments", scene.segments);
+    reader.get_double("blend_half_width", scene.blend_half_width);
+    require(reader, "blend_half_width", scene.blend_half_width >= 0.0,
+            "must be >= 0 (0: the scene's own default)");
     require(reader, "rings", scene.rings >= 4 && scene.rings % 2 == 0,
             "must be an even number >= 4");
     require(reader, "segments", scene.segments >= 4, "must be >= 4");
@@ -389,7 +394,9 @@ const char* to_string(Better better) {
 }
 
 const std::vector<std::string>& known_methods() {
-  static const std::vector<std::string> methods{"lbs", "dqs", "psd", "ccm"};
+  // The ccm_* methods are CCM ablations and variants (method_factory.hpp).
+  static const std::vector<std::string> methods{
+      "lbs", "dqs", "psd", "ccm", "ccm_no_sample", "ccm_no_free_joint", "ccm_world", "ccm_bulge"};
   return methods;
 }
 
@@ -409,7 +416,7 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
   for (const std::string& method : scenario.methods) {
     const auto& known = known_methods();
     require(reader, "methods", std::find(known.begin(), known.end(), method) != known.end(),
-            fmt::format("'{}' is not a method (lbs, dqs, psd, ccm)", method));
+            fmt::format("'{}' is not a method ({})", method, fmt::join(known, ", ")));
     require(reader, "methods", seen.insert(method).second,
             fmt::format("'{}' is listed twice", method));
   }
@@ -447,6 +454,23 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
     r.get_double("bulge_amplitude", scenario.ccm.bulge_amplitude);
     r.get_double("sample_bend_deg", scenario.ccm.sample_bend_deg);
     r.get_string("sample_blend", scenario.ccm.sample_blend);
+    r.get_double("fig3_bulge_amplitude", scenario.ccm.fig3_bulge_amplitude);
+    r.get_string("spline_frame", scenario.ccm.spline_frame);
+    r.get_string("knot_rule", scenario.ccm.knot_rule);
+    r.get_double("knot_min_weight", scenario.ccm.knot_min_weight);
+    r.get_int("lbs_ring_stride", scenario.ccm.lbs_ring_stride);
+    r.get_int("ring_chain_reach", scenario.ccm.ring_chain_reach);
+    require(r, "spline_frame", spline_frame_from_string(scenario.ccm.spline_frame).has_value(),
+            "must be \"bone\" or \"world\"");
+    require(r, "knot_rule", knot_rule_from_string(scenario.ccm.knot_rule).has_value(),
+            "must be \"rigid\" or \"blend_rings\"");
+    require(r, "knot_min_weight",
+            scenario.ccm.knot_min_weight > 0.5 && scenario.ccm.knot_min_weight <= 1.0,
+            "must lie in (0.5, 1]");
+    require(r, "lbs_ring_stride", scenario.ccm.lbs_ring_stride >= 1, "must be >= 1");
+    require(r, "ring_chain_reach", scenario.ccm.ring_chain_reach >= 0,
+            "must be >= 0 (0: column chains only)");
+    require(r, "fig3_bulge_amplitude", scenario.ccm.fig3_bulge_amplitude >= 0.0, "must be >= 0");
     require(r, "alpha", scenario.ccm.alpha >= 0.0 && scenario.ccm.alpha <= 1.0,
             "must lie in [0, 1] (0 uniform, 0.5 centripetal, 1 chord length)");
     require(r, "tension", scenario.ccm.tension >= -1.0 && scenario.ccm.tension <= 1.0,

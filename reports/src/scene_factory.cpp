@@ -37,6 +37,10 @@ void reject_non_manifold_edges(const Mesh& mesh, const std::string& source) {
 }  // namespace
 
 Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
+  return build_scene(spec, LimbLayoutOptions{}, warnings);
+}
+
+Scene build_scene(const SceneSpec& spec, const LimbLayoutOptions& layout, WarningLog* warnings) {
   try {
     Scene scene;
     switch (spec.kind) {
@@ -47,6 +51,8 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
         params.bend_first_deg = spec.bend.first_deg;
         params.bend_last_deg = spec.bend.last_deg;
         params.bend_step_deg = spec.bend.step_deg;
+        if (spec.blend_half_width > 0.0) params.blend_half_width = spec.blend_half_width;
+        params.layout = layout;
         scene = make_cylinder_scene(params);
         break;
       }
@@ -60,6 +66,9 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
         params.twist_first_deg = spec.twist.first_deg;
         params.twist_last_deg = spec.twist.last_deg;
         params.twist_step_deg = spec.twist.step_deg;
+        if (spec.blend_half_width > 0.0)
+          params.elbow_blend_half_width = params.wrist_blend_half_width = spec.blend_half_width;
+        params.layout = layout;
         scene = make_arm_scene(params);
         break;
       }

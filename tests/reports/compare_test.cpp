@@ -27,6 +27,11 @@ fs::path cylinder_scenario(const fs::path& folder, const std::string& name,
   return path;
 }
 
+// Tension and tangent rule shape the world-space splines; in the bones' frame (the default)
+// every chain passes through knots at their rest positions, which any tension interpolates
+// the same way, so there they change nothing.
+const std::string kWorld = "spline_frame = \"world\"";
+
 fs::path run_report(const fs::path& scenario, const fs::path& out) {
   const auto result =
       ccm_suite({"--quiet", "run", "--scenario", scenario.string(), "--out", out.string()});
@@ -57,10 +62,10 @@ TEST(Compare, ReportWithItselfExits0AndBaselineUpdateKeepsIt) {
 
 TEST(Compare, CcmTensionChangeExits1NamingMetricsAndImages) {
   const fs::path folder = fresh_folder();
-  const fs::path baseline =
-      run_report(cylinder_scenario(folder, "a.toml", "tension = -0.5"), folder / "baseline");
-  const fs::path current =
-      run_report(cylinder_scenario(folder, "b.toml", "tension = 0.5"), folder / "current");
+  const fs::path baseline = run_report(
+      cylinder_scenario(folder, "a.toml", "tension = -0.5\n" + kWorld), folder / "baseline");
+  const fs::path current = run_report(
+      cylinder_scenario(folder, "b.toml", "tension = 0.5\n" + kWorld), folder / "current");
   const auto result = ccm_suite({"compare", baseline.string(), current.string()});
   EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
   EXPECT_NE(result.out.find("REGRESSION cylinder/ccm/bend"), std::string::npos) << result.out;
@@ -94,10 +99,12 @@ TEST(Compare, CcmTensionChangeExits1NamingMetricsAndImages) {
 // frames than the default non-uniform rule, and nothing else changes.
 TEST(Compare, CcmTangentRuleChangesOnlyCcm) {
   const fs::path folder = fresh_folder();
-  const fs::path baseline = run_report(
-      cylinder_scenario(folder, "a.toml", "tangent_rule = \"non_uniform\""), folder / "baseline");
-  const fs::path current = run_report(
-      cylinder_scenario(folder, "b.toml", "tangent_rule = \"paper\""), folder / "current");
+  const fs::path baseline =
+      run_report(cylinder_scenario(folder, "a.toml", "tangent_rule = \"non_uniform\"\n" + kWorld),
+                 folder / "baseline");
+  const fs::path current =
+      run_report(cylinder_scenario(folder, "b.toml", "tangent_rule = \"paper\"\n" + kWorld),
+                 folder / "current");
   const auto result = ccm_suite({"compare", baseline.string(), current.string()});
   EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
   EXPECT_NE(result.out.find("cylinder/ccm/bend"), std::string::npos) << result.out;
@@ -113,6 +120,31 @@ TEST(Compare, CcmSampleBlendChangesOnlyCcm) {
       cylinder_scenario(folder, "a.toml", "sample_blend = \"collapse\""), folder / "baseline");
   const fs::path current =
       run_report(cylinder_scenario(folder, "b.toml", "sample_blend = \"rbf\""), folder / "current");
+  const auto result = ccm_suite({"compare", baseline.string(), current.string()});
+  EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
+  EXPECT_NE(result.out.find("cylinder/ccm/bend"), std::string::npos) << result.out;
+  for (const char* other : {"cylinder/lbs/", "cylinder/dqs/", "cylinder/psd/"})
+    EXPECT_EQ(result.out.find(other), std::string::npos) << other << "\n" << result.out;
+}
+
+// The scenario's layout keys reach the CCM deformer's layout (rebuilt for the generated
+// scene): knot rings through the blend zone give other CCM frames, and nothing else changes.
+TEST(Compare, CcmKnotRuleChangesOnlyCcm) {
+  const fs::path folder = fresh_folder();
+  // The smoke cylinder's blend zone holds only the two rings that straddle the joint, which
+  // both rules leave free: widen it so that the blend-ring rule puts knots in it.
+  const auto wide = [&](const std::string& name, const std::string& ccm_line) {
+    const fs::path path = cylinder_scenario(folder, name, ccm_line);
+    std::string text = read_text(path);
+    const std::string kind = "kind = \"cylinder\"\n";
+    text.insert(text.find(kind) + kind.size(), "blend_half_width = 0.9\n");
+    write_text(path, text);
+    return path;
+  };
+  const fs::path baseline =
+      run_report(wide("a.toml", "knot_rule = \"rigid\"\nlbs_ring_stride = 1"), folder / "baseline");
+  const fs::path current = run_report(
+      wide("b.toml", "knot_rule = \"blend_rings\"\nlbs_ring_stride = 1"), folder / "current");
   const auto result = ccm_suite({"compare", baseline.string(), current.string()});
   EXPECT_EQ(result.exit_code, 1) << result.out << result.err;
   EXPECT_NE(result.out.find("cylinder/ccm/bend"), std::string::npos) << result.out;

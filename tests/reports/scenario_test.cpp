@@ -23,7 +23,10 @@ TEST(Scenario, BuiltInDefaultIsTheShippedFile) {
 
 TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   const Scenario scenario = default_scenario();
-  EXPECT_EQ(scenario.methods, (std::vector<std::string>{"lbs", "dqs", "psd", "ccm"}));
+  // The paper's three and DQS, then CCM's ablations (issue 15) and the Fig. 3 bulge run.
+  EXPECT_EQ(scenario.methods,
+            (std::vector<std::string>{"lbs", "dqs", "psd", "ccm", "ccm_no_sample",
+                                      "ccm_no_free_joint", "ccm_world", "ccm_bulge"}));
   ASSERT_EQ(scenario.scenes.size(), 2u);
   EXPECT_EQ(scenario.scenes[0].kind, SceneKind::kCylinder);
   EXPECT_EQ(scenario.scenes[1].kind, SceneKind::kArm);
@@ -40,6 +43,15 @@ TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   EXPECT_DOUBLE_EQ(scenario.ccm.tension, -0.5);
   EXPECT_EQ(scenario.samples.source, "dqs");
   EXPECT_DOUBLE_EQ(scenario.ccm.alpha, 1.0);
+  // The paper's Fig. 2 comparison is without bulging; the CCM layout keys (issue 15).
+  EXPECT_DOUBLE_EQ(scenario.ccm.bulge_amplitude, 0.0);
+  EXPECT_DOUBLE_EQ(scenario.ccm.fig3_bulge_amplitude, 0.15);
+  EXPECT_EQ(scenario.ccm.spline_frame, "bone");
+  EXPECT_EQ(scenario.ccm.knot_rule, "rigid");
+  EXPECT_DOUBLE_EQ(scenario.ccm.knot_min_weight, 0.99);
+  EXPECT_EQ(scenario.ccm.ring_chain_reach, 6);
+  EXPECT_DOUBLE_EQ(scenario.scenes[0].blend_half_width, 0.35);
+  EXPECT_DOUBLE_EQ(scenario.scenes[1].blend_half_width, 0.3);
   EXPECT_EQ(scenario.tolerances.metrics.at("volume_ratio").better, Better::kCloserToOne);
   EXPECT_EQ(scenario.tolerances.metrics.at("self_intersections").better, Better::kLower);
 }
@@ -85,6 +97,16 @@ TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
                "must be \"non_uniform\" or \"paper\"");
   expect_error(std::string(kScene) + "[ccm]\nsample_blend = \"gaussian\"\n", 4, "ccm.sample_blend",
                "must be \"collapse\" or \"rbf\"");
+  expect_error(std::string(kScene) + "[ccm]\nspline_frame = \"local\"\n", 4, "ccm.spline_frame",
+               "must be \"bone\" or \"world\"");
+  expect_error(std::string(kScene) + "[ccm]\nknot_rule = \"rings\"\n", 4, "ccm.knot_rule",
+               "must be \"rigid\" or \"blend_rings\"");
+  expect_error(std::string(kScene) + "[ccm]\nknot_min_weight = 0.4\n", 4, "ccm.knot_min_weight",
+               "must lie in (0.5, 1]");
+  expect_error(std::string(kScene) + "[ccm]\nring_chain_reach = -1\n", 4, "ccm.ring_chain_reach",
+               "must be >= 0");
+  expect_error(std::string(kScene) + "blend_half_width = -0.1\n", 3, "scene[0].blend_half_width",
+               "must be >= 0");
   expect_error(std::string(kScene) + "[samples]\nsource = \"artist\"\n", 4, "samples.source",
                "must be \"dqs\" or \"reference\"");
   expect_error(

@@ -2,13 +2,15 @@
 // The Control Cluster Method (the paper; DESIGN.md section 3). Cluster vertices are moved by
 // their group's deformer (LBS, a PSD-style sample restricted to the group, or the procedural
 // bulge); free vertices are placed on cardinal splines through the cluster vertices of their
-// chains, plus a detail offset carried by the rotation of their blended DQS transform.
+// chains plus a detail offset, either in the bones' frame (SplineFrame::kBone, the default)
+// or in world space with the offset carried by their blended DQS rotation (kWorld).
 //
 // Binding (once): per chain segment its four knot indices; per free vertex and chain the
 // nearest parameter u on the bind spline, stored as its four Hermite basis weights, and the
 // offset v0 - C_bind(u). A frame: one pass over the cluster vertices, one over the chain
-// segments (a few per chain) and one over the free vertices. Knot parameters t are
-// recomputed every frame from the deformed knots (the paper's intent: with chord length the
+// segments (a few per chain) and one over the free vertices, the last two once more for the
+// chains whose end knots are free vertices (SplineChain::derived_end_knots). Knot parameters
+// t are recomputed every frame from the knots (the paper's intent: with chord length the
 // parameterisation follows the deformed shape); u stays fixed, which is what lets the basis
 // weights be precomputed.
 #include <array>
@@ -43,7 +45,9 @@ enum class SampleBlend { kCollapse, kPoseSpaceRbf };
 //  kBone: each knot is taken back to rest space by the inverse of its own blended DQS
 //    transform, the chain's spline is built there, and each free vertex is placed by its own
 //    blended DQS transform. The frame follows the bones, so a twist does not pull a chain
-//    through the limb's axis, and a bend leaves nothing for the spline to cut.
+//    through the limb's axis, and a bend leaves nothing for the spline to cut. The sample
+//    cluster's correction is stored over the same frame: what the sculpt adds to DQS's
+//    shape, so a DQS-shaped sculpt adds nothing (docs/ccm.md).
 //  kWorld: the paper's literal construction, the spline through the deformed knots in world
 //    space, the free vertex's bind offset carried by its blended DQS rotation.
 enum class SplineFrame { kBone, kWorld };
@@ -61,10 +65,10 @@ struct CcmParams {
   // (the knot rings around a joint are one stride apart, the last ones before the blend zone
   // closer) that tilts the tangent across the corner and the spline cuts it. The non-uniform
   // Catmull-Rom tangent (Yuksel et al. 2009, the paper's ref. 14), scaled by the same
-  // (1 - q), equals eq. 1 on evenly spaced knots and follows the limb on uneven ones; on the
-  // default cylinder it keeps more volume (0.982 / 0.974 at 90 / 120 degrees against eq. 1's
-  // 0.978 / 0.966 and LBS's 0.977 / 0.965). It is the default; kPaper stays selectable
-  // (tangent_rule = "paper" in a scenario) so a report can show the difference.
+  // (1 - q), equals eq. 1 on evenly spaced knots and follows the limb on uneven ones: with
+  // world-space splines through knot rings in the blend zone it keeps more volume than
+  // eq. 1 (docs/ccm.md). It is the default; kPaper stays selectable (tangent_rule = "paper"
+  // in a scenario) so a report can show the difference.
   TangentRule tangent_rule = TangentRule::kNonUniform;
   double bulge_amplitude = 0.15;        // in units of Rig::limb_radius at full flexion
   double bulge_full_angle_deg = 120.0;  // angle at which the bulge reaches full amplitude

@@ -39,14 +39,27 @@ struct SceneSpec {
   std::vector<std::string> rig_joints;  // kind = rig: joints of the generated sweep (all)
   double rig_scale = 1.0;
   double rig_frame_rate = 30.0;
+  // Generated scenes: the half-width of every joint's weight blend zone; 0 keeps the scene's
+  // own default (cylinder 0.35, arm 0.3).
+  double blend_half_width = 0.0;
 };
 
 struct CcmSettings {
   double alpha = 1.0;
   double tension = -0.5;
   std::string tangent_rule = "non_uniform";  // or "paper": eq. 1 as printed (see ccm.hpp)
-  double bulge_amplitude = 0.15;
+  // 0: the paper's Fig. 2 comparison is without bulging; method "ccm_bulge" (the Fig. 3
+  // sheet) uses fig3_bulge_amplitude.
+  double bulge_amplitude = 0.0;
+  double fig3_bulge_amplitude = 0.15;
   double sample_bend_deg = 90.0;
+  std::string spline_frame = "bone";  // or "world": the paper's literal construction
+  // The generated limbs' layout (limb_layout_options.hpp): knot rule "rigid" (LBS knots where
+  // the largest weight is >= knot_min_weight, the joint free) or "blend_rings".
+  std::string knot_rule = "rigid";
+  double knot_min_weight = 0.99;
+  int lbs_ring_stride = 4;
+  int ring_chain_reach = 6;  // 0: column chains only
   // How the sample cluster's correction follows the pose: "collapse" (scaled by LBS's
   // collapse of each vertex) or "rbf" (PSD's pose-space RBF); see SampleBlend in ccm.hpp.
   std::string sample_blend = "collapse";
