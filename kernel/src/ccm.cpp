@@ -394,6 +394,12 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
                                                std::span<Vec3> out, Vec3* rest) const {
   const SkinWeights& weights = rig_.weights;
   const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
+  // A vertex with one influence moves rigidly with its bone: its frame as a matrix, formed
+  // once per bone, costs 9 multiply-adds instead of a blend and a normalisation (DQS's own
+  // shortcut, so the result is DQS's). Between the knot rings that is most free vertices.
+  std::vector<Mat34> rigid;
+  if (bone_frame)
+    for (const DualQuaternion& b : bone_dqs) rigid.push_back(b.to_matrix());
   tbb::parallel_for(
       tbb::blocked_range<std::size_t>(first_vertex, last_vertex, kGrain), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
@@ -408,7 +414,13 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
             }
             const Vec3 at_rest = last - first == 1 ? sum : Vec3(sum / double(last - first));
             if (rest) rest[v] = at_rest;  // a derived knot of a level-1 chain
-            out[v] = blended_frame(weights.of(v), bone_dqs).apply(at_rest);
+            const auto influences = weights.of(v);
+            if (influences.size() == 1) {
+              const Mat34& m = rigid[influences[0].bone];
+              out[v] = m.leftCols<3>() * at_rest + m.col(3);
+            } else {
+              out[v] = blended_frame(influences, bone_dqs).apply(at_rest);
+            }
             continue;
           }
           Eigen::Vector4d frame(1.0, 0.0, 0.0, 0.0);
@@ -504,11 +516,25 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
     std::vector<Vec3>& buffer = buffer_lock.owns_lock() ? rest_buffer_ : own_rest;
     buffer.resize(n);  // only the knots' entries are read, each after it is written
     rest = buffer.data();
+    // The inverse of each bone's rigid frame, for the knots with one influence (see
+    // place_free_vertices).
+    std::vector<Mat34> inverse(bone_dqs.size());
+    for (std::size_t b = 0; b < bone_dqs.size(); ++b) {
+      const Mat34 m = bone_dqs[b].to_matrix();
+      inverse[b].leftCols<3>() = m.leftCols<3>().transpose();
+      inverse[b].col(3) = -(m.leftCols<3>().transpose() * m.col(3));
+    }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rest_knots_.size(), kGrain),
                       [&](const auto& r) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
                           const std::uint32_t v = rest_knots_[i];
-                          rest[v] = blended_frame(weights.of(v), bone_dqs).unapply(out[v]);
+                          const auto influences = weights.of(v);
+                          if (influences.size() == 1) {
+                            const Mat34& m = inverse[influences[0].bone];
+                            rest[v] = m.leftCols<3>() * out[v] + m.col(3);
+                          } else {
+                            rest[v] = blended_frame(influences, bone_dqs).unapply(out[v]);
+                          }
                         }
                       });
   }
