@@ -88,7 +88,11 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     instance.deformer = std::move(psd);
   } else if (method == "ccm" || method.rfind("ccm_", 0) == 0) {
     CcmParams params;
-    params.alpha = scenario.ccm.alpha;
+    // The paper's parameterisation comparison: the scenario's CCM with centripetal or
+    // uniform knot intervals in place of its alpha.
+    params.alpha = method == "ccm_centripetal" ? 0.5
+                   : method == "ccm_uniform"   ? 0.0
+                                               : scenario.ccm.alpha;
     params.tension = scenario.ccm.tension;
     params.tangent_rule = *tangent_rule_from_string(scenario.ccm.tangent_rule);
     params.bulge_amplitude =

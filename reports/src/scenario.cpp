@@ -395,8 +395,10 @@ const char* to_string(Better better) {
 
 const std::vector<std::string>& known_methods() {
   // The ccm_* methods are CCM ablations and variants (method_factory.hpp).
-  static const std::vector<std::string> methods{
-      "lbs", "dqs", "psd", "ccm", "ccm_no_sample", "ccm_no_free_joint", "ccm_world", "ccm_bulge"};
+  static const std::vector<std::string> methods{"lbs",        "dqs",           "psd",
+                                                "ccm",        "ccm_no_sample", "ccm_no_free_joint",
+                                                "ccm_world",  "ccm_bulge",     "ccm_centripetal",
+                                                "ccm_uniform"};
   return methods;
 }
 

@@ -1,6 +1,7 @@
 // Scenario files: the built-in default matches the issue, and bad input names file, line, key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <ccm/reports/scenario.hpp>
 
 #include "report_test_support.hpp"
@@ -54,6 +55,20 @@ TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   EXPECT_DOUBLE_EQ(scenario.scenes[1].blend_half_width, 0.3);
   EXPECT_EQ(scenario.tolerances.metrics.at("volume_ratio").better, Better::kCloserToOne);
   EXPECT_EQ(scenario.tolerances.metrics.at("self_intersections").better, Better::kLower);
+}
+
+// The shipped parameterisation comparison (docs/ccm.md) names the three knot
+// parameterisations on the paper's world-space splines.
+TEST(Scenario, ParameterisationComparisonIsShippedAndValid) {
+  const Scenario scenario =
+      load_scenario(std::filesystem::path(CCM_SOURCE_DIR) / "scenarios/parameterisation.toml");
+  for (const char* method : {"ccm", "ccm_centripetal", "ccm_uniform"})
+    EXPECT_NE(std::find(scenario.methods.begin(), scenario.methods.end(), method),
+              scenario.methods.end())
+        << method;
+  EXPECT_EQ(scenario.ccm.spline_frame, "world");
+  EXPECT_DOUBLE_EQ(scenario.ccm.alpha, 1.0);
+  EXPECT_DOUBLE_EQ(scenario.ccm.bulge_amplitude, 0.0);
 }
 
 // Writes `text` to a file and expects load_scenario to fail naming "file:line" and the key.

@@ -26,8 +26,8 @@ struct JointRatios {
   double lbs = 0.0, ccm = 0.0, lbs_volume = 0.0, ccm_volume = 0.0;
 };
 
-JointRatios at_120_degrees(const Rig& rig, const ShapeSample& elbow) {
-  const ControlClusterMethod ccm(rig, CcmParams{}, {elbow});
+JointRatios at_120_degrees(const Rig& rig, const ShapeSample& elbow, const CcmParams& params = {}) {
+  const ControlClusterMethod ccm(rig, params, {elbow});
   const LinearBlendSkinning lbs(rig);
   const FrameValidator validator(rig);
   const Pose pose = ccm::testing::bend_pose(rig, 120.0);
@@ -43,7 +43,8 @@ JointRatios at_120_degrees(const Rig& rig, const ShapeSample& elbow) {
 
 // Issue 4's comparison with the reports' default elbow sample (the DQS pose at 90 degrees,
 // `[samples] source = "dqs"`): LBS's elbow collapses further than CCM's at 120 degrees
-// (measured: LBS 0.493, CCM 0.509), and CCM keeps more volume.
+// (measured: LBS 0.493, CCM 0.978 with the free joint and bone-frame chains of issue 15),
+// and CCM keeps more volume.
 TEST(MethodComparison, LbsJointCollapsesFurtherThanCcmAt120DegreesOnTheDefaultCylinder) {
   const Rig& rig = ccm::testing::default_cylinder().rig;
   const DualQuaternionSkinning dqs(rig);
@@ -60,7 +61,8 @@ TEST(MethodComparison, LbsJointCollapsesFurtherThanCcmAt120DegreesOnTheDefaultCy
 // sample 0.36 of its correction at 30 degrees, where LBS has lost 0.12 of what it loses at 90,
 // so the four sample vertices stand proud of their neighbours (measured on the default
 // cylinder: max_dihedral_deg 85 at 30 degrees, 135 self-intersecting pairs at 60 against
-// LBS's 66; with the collapse blend 33 and 72).
+// LBS's 66; with the collapse blend 33 and 72. With the free joint and bone-frame chains of
+// issue 15: 55 and 112 against 13 and 56).
 TEST(MethodComparison, TheCollapseBlendKeepsCcmsElbowSampleFlushAtSmallBends) {
   const Rig& rig = ccm::testing::default_cylinder().rig;
   const DualQuaternionSkinning dqs(rig);
@@ -92,14 +94,24 @@ TEST(MethodComparison, TheCollapseBlendKeepsCcmsElbowSampleFlushAtSmallBends) {
 }
 
 // Why the default sample is not the ARAP reference: ARAP with rigid limbs folds the inner
-// elbow inwards (its own joint_min_distance_ratio at 120 degrees is ~0.04), and a sample cut
-// from it puts CCM's inner-elbow knots where LBS puts them (measured 120 degrees: LBS 0.4925,
-// CCM 0.4888). If the reference changes so that this stops holding, revisit the default.
+// elbow inwards (its own joint_min_distance_ratio at 120 degrees is ~0.04). With the paper's
+// world-space splines a sample cut from it puts CCM's inner-elbow knots where LBS puts them
+// (measured 120 degrees: LBS 0.493, CCM 0.484); in the bones' frame (the default) it drags
+// the inner elbow in from the DQS sample's 0.978 to 0.687. If the reference changes so that
+// this stops holding, revisit the default.
 TEST(MethodComparison, AnArapElbowSampleGivesCcmNoJointAdvantageOverLbs) {
   const Rig& rig = ccm::testing::default_cylinder().rig;
   const ArapReference arap(rig);
   const Pose pose90 = ccm::testing::bend_pose(rig, 90.0);
-  const JointRatios r = at_120_degrees(rig, elbow_sample(rig, arap.solve(pose90).positions));
+  const ShapeSample folded = elbow_sample(rig, arap.solve(pose90).positions);
+  CcmParams world;
+  world.spline_frame = SplineFrame::kWorld;
+  const JointRatios r = at_120_degrees(rig, folded, world);
+  const DualQuaternionSkinning dqs(rig);
+  const JointRatios bone_folded = at_120_degrees(rig, folded),
+                    bone_dqs = at_120_degrees(
+                        rig, elbow_sample(rig, ccm::testing::deformed(dqs, rig, pose90)));
+  EXPECT_LT(bone_folded.ccm, bone_dqs.ccm - 0.2) << "the folded sculpt is carried in";
   const FrameValidator validator(rig);
   const Pose pose120 = ccm::testing::bend_pose(rig, 120.0);
   const FrameMetrics with_arap = validator.measure(pose120, arap.solve(pose120).positions);

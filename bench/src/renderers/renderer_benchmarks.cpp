@@ -53,7 +53,11 @@ std::optional<std::string> check_built(const render::MeshRenderer& r, const Scen
   const double radius = scene.rig.limb_radius;
   const double start = 10.0;
   const auto hit = r.intersect(Vec3(0.5, 0.0, start), Vec3(0.0, 0.0, -1.0));
-  const double segments = static_cast<double>(scene.rig.layout.chains.size());
+  // The segments round the tube: the vertices of its first ring (x = 0, off the axis; the
+  // CCM layout also has chains round rings, so its chain count is not the segment count).
+  double segments = 0.0;
+  for (const Vec3& p : scene.rig.bind_mesh.positions)
+    if (p.x() == 0.0 && (p.y() != 0.0 || p.z() != 0.0)) segments += 1.0;
   const double inner = radius * std::cos(M_PI / segments);
   if (!hit || hit->distance < start - radius - 1e-6 || hit->distance > start - inner + 1e-6)
     return fmt::format("render_bvh_build: the test ray {} the tube where expected",

@@ -3,7 +3,8 @@
 // taken from the reference shapes. Besides "lbs", "dqs", "psd" and "ccm", the CCM variants:
 // "ccm_no_sample" (the sample cluster's vertices free), "ccm_no_free_joint" (knot rings
 // through the blend zone), "ccm_world" (the paper's world-space splines) and "ccm_bulge"
-// (the Fig. 3 biceps bulge, [ccm] fig3_bulge_amplitude).
+// (the Fig. 3 biceps bulge, [ccm] fig3_bulge_amplitude), "ccm_centripetal" and
+// "ccm_uniform" (alpha 0.5 and 0: the paper's parameterisation comparison).
 #include <ccm/kernel/deformer.hpp>
 #include <ccm/kernel/scene.hpp>
 #include <ccm/reports/scenario.hpp>
