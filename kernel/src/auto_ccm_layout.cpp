@@ -1,9 +1,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <ccm/kernel/auto_ccm_layout.hpp>
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/geodesic_distance.hpp>
+#include <ccm/kernel/vertex_normals.hpp>
 #include <map>
 #include <optional>
 
@@ -173,6 +175,86 @@ class ChainBuilder {
   GeodesicField any_cluster_;
 };
 
+// Steps from `from` to the unvisited neighbour most aligned with `direction` (within 60
+// degrees); nullopt when there is none.
+std::optional<std::uint32_t> straight_step(const Mesh& mesh, const MeshEdgeGraph& graph,
+                                           std::uint32_t from, const Vec3& direction,
+                                           const std::vector<std::uint32_t>& visited) {
+  double best_cos = 0.5;
+  std::optional<std::uint32_t> best;
+  for (const EdgeTo& e : graph.neighbours(from)) {
+    if (e.length <= 0.0 || std::find(visited.begin(), visited.end(), e.vertex) != visited.end())
+      continue;
+    const double c = (mesh.positions[e.vertex] - mesh.positions[from]).dot(direction) / e.length;
+    if (c > best_cos) best_cos = c, best = e.vertex;
+  }
+  return best;
+}
+
+// The chains round the limb through the sample clusters (AutoLayoutOptions::ring_chain_reach):
+// for each sample vertex not yet on one, a straight walk each way across the chain through
+// it (along normal x chain direction), over the sample cluster and then `reach + 1` free
+// vertices. Walks that meet another cluster kind, dead-end, or end on a vertex no chain
+// places, give no chain.
+std::vector<SplineChain> ring_chains_through_samples(const Mesh& mesh, const CcmLayout& layout,
+                                                     const std::vector<bool>& covered, int reach) {
+  std::vector<SplineChain> out;
+  if (reach <= 0) return out;
+  const MeshEdgeGraph graph(mesh);
+  const std::vector<Vec3> normals = vertex_normals(mesh);
+  std::vector<bool> on_ring(mesh.vertex_count(), false);
+  for (std::uint32_t s = 0; s < mesh.vertex_count(); ++s) {
+    if (layout.kind[s] != ClusterKind::kSample || on_ring[s]) continue;
+    // The limb's direction at s: its neighbours on a chain along the limb.
+    std::optional<Vec3> along;
+    for (const SplineChain& chain : layout.chains) {
+      const auto it = std::find(chain.vertices.begin(), chain.vertices.end(), s);
+      if (it == chain.vertices.end() || it == chain.vertices.begin() ||
+          it + 1 == chain.vertices.end())
+        continue;
+      along = mesh.positions[*(it + 1)] - mesh.positions[*(it - 1)];
+      break;
+    }
+    if (!along) continue;
+    const Vec3 across = normals[s].cross(*along);
+    if (!(across.norm() > 0.0)) continue;
+    std::vector<std::uint32_t> visited{s};
+    std::array<std::vector<std::uint32_t>, 2> sides;
+    bool ok = true;
+    for (int side = 0; side < 2 && ok; ++side) {
+      Vec3 direction = (side == 0 ? -1.0 : 1.0) * across.normalized();
+      std::uint32_t at = s;
+      int free_steps = 0;
+      while (ok && free_steps < reach + 1) {
+        const auto next = straight_step(mesh, graph, at, direction, visited);
+        if (!next || (layout.kind[*next] != ClusterKind::kFree &&
+                      layout.kind[*next] != ClusterKind::kSample)) {
+          ok = false;
+          break;
+        }
+        direction = (mesh.positions[*next] - mesh.positions[at]).normalized();
+        at = *next;
+        visited.push_back(at);
+        sides[side].push_back(at);
+        if (layout.kind[at] == ClusterKind::kFree) ++free_steps;
+      }
+      // The two end vertices are derived knots: chains along the limb must place them.
+      const auto& walked = sides[side];
+      ok = ok && walked.size() >= 2 && covered[walked.back()] && covered[walked[walked.size() - 2]];
+    }
+    if (!ok) continue;
+    SplineChain chain;
+    chain.derived_end_knots = 2;
+    chain.vertices.assign(sides[0].rbegin(), sides[0].rend());
+    chain.vertices.push_back(s);
+    chain.vertices.insert(chain.vertices.end(), sides[1].begin(), sides[1].end());
+    for (const std::uint32_t v : chain.vertices)
+      if (layout.kind[v] == ClusterKind::kSample) on_ring[v] = true;
+    out.push_back(std::move(chain));
+  }
+  return out;
+}
+
 }  // namespace
 
 CcmLayout build_auto_ccm_layout(const Mesh& mesh, const SkinWeights& weights,
@@ -252,11 +334,20 @@ CcmLayout build_auto_ccm_layout(const Mesh& mesh, const SkinWeights& weights,
       layout.chains.push_back(SplineChain{std::move(chain)});
     }
   }
+  // Round the limb through the sample clusters, before the interior knots so that those (on
+  // the chains along the limb) are not taken for ring-chain vertices.
+  {
+    std::vector<SplineChain> rings =
+        ring_chains_through_samples(mesh, layout, covered, options.ring_chain_reach);
+    s.ring_chains = rings.size();
+    for (SplineChain& chain : rings) layout.chains.push_back(std::move(chain));
+  }
   // Interior knots: evenly by arc length along each chain's run from its first to its last
   // knot, on free vertices only, after all chains exist so that every chain sees the same.
   std::vector<std::uint32_t> interior;
   if (options.interior_knots > 0) {
     for (const SplineChain& chain : layout.chains) {
+      if (chain.derived_end_knots > 0) continue;  // round the limb, not through a blend run
       const auto& c = chain.vertices;
       std::vector<double> arc(c.size(), 0.0);
       for (std::size_t k = 1; k < c.size(); ++k)

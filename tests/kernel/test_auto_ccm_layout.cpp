@@ -177,11 +177,8 @@ AutoLayoutOptions generator_groups(const Rig& labelled) {
 }
 
 TEST(AutoCcmLayout, GeneratorGroupsAsUserGroupsMatchTheHandLabelledCcm) {
-  // The automatic layout builds column chains only: compare with the generator's layout
-  // without its chains round the sample rings.
-  CylinderParams columns_only = small_cylinder();
-  columns_only.layout.ring_chain_reach = 0;
-  const Rig labelled = make_cylinder_scene(columns_only).rig;
+  // With its chains round the sample rings: the automatic layout walks the same ones.
+  const Rig labelled = make_cylinder_scene(small_cylinder()).rig;
   Rig automatic = labelled;
   AutoLayoutSummary summary;
   automatic.layout =
@@ -190,6 +187,17 @@ TEST(AutoCcmLayout, GeneratorGroupsAsUserGroupsMatchTheHandLabelledCcm) {
   EXPECT_EQ(automatic.layout.kind, labelled.layout.kind);
   EXPECT_EQ(automatic.layout.procedural_weight, labelled.layout.procedural_weight);
   EXPECT_EQ(summary.lbs_fallback, 0u);
+  EXPECT_EQ(summary.ring_chains, 2u);
+  std::size_t ring_chains = 0;
+  for (const SplineChain& chain : automatic.layout.chains)
+    if (chain.derived_end_knots > 0) {
+      ++ring_chains;
+      // Round one ring: every vertex on the ring of the sample vertex it passes through.
+      const std::uint32_t ring = chain.vertices.front() / small_cylinder().segments;
+      for (const std::uint32_t v : chain.vertices)
+        EXPECT_EQ(v / small_cylinder().segments, ring) << v;
+    }
+  EXPECT_EQ(ring_chains, 2u);
   const DualQuaternionSkinning dqs(labelled);
   const std::vector<ShapeSample> samples{
       {bend(labelled, 90), run(dqs, labelled, bend(labelled, 90))}};

@@ -48,6 +48,11 @@ struct AutoLayoutOptions {
   double outer_knot_reach = 0.0;
   // A walk for an outer knot or a missing side stops after this many edges.
   int max_walk_edges = 256;
+  // Chains round the limb through each sample cluster vertex (as the generated limbs have,
+  // docs/ccm.md): a straight surface walk across the chain through it, on each side over the
+  // sample cluster and then this many free vertices plus one, whose two end vertices are
+  // derived knots. 0: chains along the limb only.
+  int ring_chain_reach = 6;
 };
 
 struct AutoLayoutSummary {
@@ -56,6 +61,7 @@ struct AutoLayoutSummary {
   std::size_t free_vertices = 0;   // bound on chains
   std::size_t chains = 0;
   std::size_t lbs_fallback = 0;  // free vertices with no reachable cluster region
+  std::size_t ring_chains = 0;   // chains round the limb through the sample clusters
 };
 
 // Throws InputError naming `source` when a user group lists a vertex or bone that does not
