@@ -339,9 +339,38 @@ void ControlClusterMethod::bind_free_vertices() {
     const bool la = on_level1[a.first], lb = on_level1[b.first];
     return la != lb ? lb : a.first < b.first;
   });
+  // SplineFrame::kBone: a free vertex with one influence whose segments' knots (with the
+  // outer ones their tangents read) are all LBS vertices with one influence lies, in rest
+  // space, on its bind spline, since each such knot is at its bind position there. It then
+  // lands where its bone's rigid motion puts its bind position, which the LBS pass gives it
+  // without the spline. Between the knot rings of a limb that is most free vertices.
+  std::vector<bool> rigid_free(n, false);
+  if (params_.spline_frame == SplineFrame::kBone) {
+    const auto rigid_knot = [&](std::uint32_t v) {
+      return layout.kind[v] == ClusterKind::kLbs && rig.weights.of(v).size() == 1;
+    };
+    std::vector<bool> rigid_segment(segment_count_, false);
+    for (std::size_t c = 0; c + 1 < chain_knot_offsets_.size(); ++c) {
+      const std::uint32_t first = chain_knot_offsets_[c];
+      const std::uint32_t m = chain_knot_offsets_[c + 1] - first;
+      for (std::uint32_t k = 0; k + 1 < m; ++k) {
+        bool rigid = true;
+        for (std::uint32_t j = k == 0 ? 0 : k - 1; j <= std::min(k + 2, m - 1); ++j)
+          rigid = rigid && rigid_knot(chain_knots_[first + j]);
+        rigid_segment[first - c + k] = rigid;
+      }
+    }
+    for (const auto& [v, b] : pairs) rigid_free[v] = rig.weights.of(v).size() == 1;
+    for (const auto& [v, b] : pairs)
+      if (!rigid_segment[b.segment]) rigid_free[v] = false;
+  }
   std::vector<bool> bound(n, false);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const std::uint32_t v = pairs[i].first;
+    if (rigid_free[v]) {
+      if (i == 0 || pairs[i - 1].first != v) lbs_vertices_.push_back(v);
+      continue;
+    }
     if (i == 0 || pairs[i - 1].first != v) {
       free_vertices_.push_back(v);
       binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
@@ -368,7 +397,7 @@ void ControlClusterMethod::bind_free_vertices() {
   any_frame_ = std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
 
   for (std::size_t v = 0; v < n; ++v) {
-    if (layout.kind[v] != ClusterKind::kFree || bound[v]) continue;
+    if (layout.kind[v] != ClusterKind::kFree || bound[v] || rigid_free[v]) continue;
     warnings_.add(
         "ccm_free_vertex_lbs_fallback",
         fmt::format("free vertex {} is {}; it uses LBS", v,

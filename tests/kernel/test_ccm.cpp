@@ -308,7 +308,10 @@ TEST(Ccm, TheLastFreeVertexGetsItsOffsetFrame) {
                                         WeightPolicy::kStrict, "strip");
   rig.layout.kind = {ClusterKind::kLbs, ClusterKind::kFree, ClusterKind::kLbs, ClusterKind::kFree};
   rig.layout.chains = {SplineChain{{0, 1, 3, 2}}};
-  const ControlClusterMethod ccm(rig, {}, {});
+  // World-space splines: in the bones' frame these rigid-knot chains need no frame at all.
+  CcmParams world;
+  world.spline_frame = SplineFrame::kWorld;
+  const ControlClusterMethod ccm(rig, world, {});
   ASSERT_EQ(ccm.spline_vertices(), 2u);
   Pose pose = Pose::identity(1);
   const Affine motion =

@@ -99,7 +99,9 @@ class ControlClusterMethod final : public Deformer {
 
   // Vertices a user must sculpt: the size of the sample clusters.
   std::size_t sample_vertices() const { return sample_cluster_size_; }
-  // Free vertices placed on splines (excludes those that fell back to LBS).
+  // Free vertices placed on splines (excludes those that fell back to LBS, and under
+  // SplineFrame::kBone those whose splines run through rigid knots only: they move with
+  // their bone, which is where their spline would put them).
   std::size_t spline_vertices() const { return free_vertices_.size(); }
   std::size_t segment_count() const { return segment_count_; }
   const CcmParams& params() const { return params_; }
