@@ -97,18 +97,18 @@ TEST(AutoCcmLayout, FindsClusterRegionsAndChainsOnTheUnlabelledCylinder) {
   EXPECT_EQ(warnings.count("ccm_lbs_fallback"), 0u);
   EXPECT_GT(summary.free_vertices, 0u);
   EXPECT_EQ(summary.cluster_vertices + summary.free_vertices, rig.bind_mesh.vertex_count());
-  // Clusters where one bone reaches 0.95, plus the interior knot rings; free vertices only
-  // inside the blend zone.
+  // Clusters where one bone reaches 0.99 (LBS only where LBS is right); the joint region
+  // free, with no interior knots by default.
   std::size_t blend_knots = 0;
   for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) {
-    const bool dominated = rig.weights.dominant(v).weight >= 0.95;
+    const bool dominated = rig.weights.dominant(v).weight >= 0.99;
     if (dominated) {
       EXPECT_EQ(layout.kind[v], ClusterKind::kLbs) << v;
     }
     if (!dominated && layout.kind[v] != ClusterKind::kFree) ++blend_knots;
   }
   EXPECT_EQ(blend_knots, summary.interior_knots);
-  EXPECT_EQ(summary.interior_knots, 2u * p.segments);  // two knot rings, one vertex per column
+  EXPECT_EQ(summary.interior_knots, 0u);
   // One chain per column, along the column, from a knot to a knot, with outer knots.
   EXPECT_EQ(layout.chains.size(), static_cast<std::size_t>(p.segments));
   std::set<std::uint32_t> on_chain;
@@ -177,6 +177,7 @@ AutoLayoutOptions generator_groups(const Rig& labelled) {
 }
 
 TEST(AutoCcmLayout, GeneratorGroupsAsUserGroupsMatchTheHandLabelledCcm) {
+  // With its chains round the sample rings: the automatic layout walks the same ones.
   const Rig labelled = make_cylinder_scene(small_cylinder()).rig;
   Rig automatic = labelled;
   AutoLayoutSummary summary;
@@ -186,6 +187,17 @@ TEST(AutoCcmLayout, GeneratorGroupsAsUserGroupsMatchTheHandLabelledCcm) {
   EXPECT_EQ(automatic.layout.kind, labelled.layout.kind);
   EXPECT_EQ(automatic.layout.procedural_weight, labelled.layout.procedural_weight);
   EXPECT_EQ(summary.lbs_fallback, 0u);
+  EXPECT_EQ(summary.ring_chains, 2u);
+  std::size_t ring_chains = 0;
+  for (const SplineChain& chain : automatic.layout.chains)
+    if (chain.derived_end_knots > 0) {
+      ++ring_chains;
+      // Round one ring: every vertex on the ring of the sample vertex it passes through.
+      const std::uint32_t ring = chain.vertices.front() / small_cylinder().segments;
+      for (const std::uint32_t v : chain.vertices)
+        EXPECT_EQ(v / small_cylinder().segments, ring) << v;
+    }
+  EXPECT_EQ(ring_chains, 2u);
   const DualQuaternionSkinning dqs(labelled);
   const std::vector<ShapeSample> samples{
       {bend(labelled, 90), run(dqs, labelled, bend(labelled, 90))}};

@@ -28,26 +28,31 @@ struct UserClusterGroup {
 };
 
 struct AutoLayoutOptions {
-  // A vertex whose largest weight is at least this is an LBS cluster vertex. Above 1 turns
-  // the rule off, so that only user groups are clusters.
-  double dominance_threshold = 0.95;
+  // A vertex whose largest weight is at least this is an LBS cluster vertex: LBS only where
+  // LBS is right, the joint region free (a knot inside the blend zone collapses exactly like
+  // LBS). Above 1 turns the rule off, so that only user groups are clusters.
+  double dominance_threshold = 0.99;
   // Soft-weighted rigs (game exports often never give a vertex more than 0.7): a bone that
   // dominates vertices but none up to dominance_threshold takes those within this fraction of
   // its own largest dominant weight instead, so every such bone has a cluster region.
   double relative_dominance = 0.95;
   std::vector<UserClusterGroup> groups;
   // LBS knots added inside each chain's blend run, evenly by arc length (the free vertex
-  // nearest each split point). Knot rings through the blend zone, as in the paper's Fig. 1,
-  // let the splines round the collapsing LBS rings outwards; without them a spline between
-  // the two rigid regions cuts the elbow's corner and loses more volume than LBS. Two is the
-  // best of 0..6 on the generated cylinder (docs/rigs.md); 0 keeps exactly the user's groups.
-  int interior_knots = 2;
+  // nearest each split point). They helped the world-space splines (SplineFrame::kWorld),
+  // which otherwise cut the elbow's corner; they collapse like LBS, so with the bone-frame
+  // splines (the default) the joint stays free: 0, exactly the user's groups.
+  int interior_knots = 0;
   // The outer knot beyond each end of a chain is the first cluster vertex met at least this
   // many times the chain's knot-to-knot length beyond the end (0: the very next cluster
   // vertex, as DESIGN.md words it). Farther outer knots turn the end tangents along the limb.
   double outer_knot_reach = 0.0;
   // A walk for an outer knot or a missing side stops after this many edges.
   int max_walk_edges = 256;
+  // Chains round the limb through each sample cluster vertex (as the generated limbs have,
+  // docs/ccm.md): a straight surface walk across the chain through it, on each side over the
+  // sample cluster and then this many free vertices plus one, whose two end vertices are
+  // derived knots. 0: chains along the limb only.
+  int ring_chain_reach = 6;
 };
 
 struct AutoLayoutSummary {
@@ -56,6 +61,7 @@ struct AutoLayoutSummary {
   std::size_t free_vertices = 0;   // bound on chains
   std::size_t chains = 0;
   std::size_t lbs_fallback = 0;  // free vertices with no reachable cluster region
+  std::size_t ring_chains = 0;   // chains round the limb through the sample clusters
 };
 
 // Throws InputError naming `source` when a user group lists a vertex or bone that does not

@@ -2,18 +2,21 @@
 // The Control Cluster Method (the paper; DESIGN.md section 3). Cluster vertices are moved by
 // their group's deformer (LBS, a PSD-style sample restricted to the group, or the procedural
 // bulge); free vertices are placed on cardinal splines through the cluster vertices of their
-// chains, plus a detail offset carried by the rotation of their blended DQS transform.
+// chains plus a detail offset, either in the bones' frame (SplineFrame::kBone, the default)
+// or in world space with the offset carried by their blended DQS rotation (kWorld).
 //
 // Binding (once): per chain segment its four knot indices; per free vertex and chain the
 // nearest parameter u on the bind spline, stored as its four Hermite basis weights, and the
 // offset v0 - C_bind(u). A frame: one pass over the cluster vertices, one over the chain
-// segments (a few per chain) and one over the free vertices. Knot parameters t are
-// recomputed every frame from the deformed knots (the paper's intent: with chord length the
+// segments (a few per chain) and one over the free vertices, the last two once more for the
+// chains whose end knots are free vertices (SplineChain::derived_end_knots). Knot parameters
+// t are recomputed every frame from the knots (the paper's intent: with chord length the
 // parameterisation follows the deformed shape); u stays fixed, which is what lets the basis
 // weights be precomputed.
 #include <array>
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/deformer.hpp>
+#include <ccm/kernel/dual_quaternion.hpp>
 #include <ccm/kernel/pose_space_samples.hpp>
 #include <ccm/kernel/procedural_bulge.hpp>
 #include <ccm/kernel/shape_sample.hpp>
@@ -37,6 +40,20 @@ namespace ccm {
 //    150, where it has lost 2.5 times as much: the sample stands proud at small bends and
 //    fades when the elbow collapses most.
 enum class SampleBlend { kCollapse, kPoseSpaceRbf };
+
+// The space the chains are interpolated in.
+//  kBone: each knot is taken back to rest space by the inverse of its own blended DQS
+//    transform, the chain's spline is built there, and each free vertex is placed by its own
+//    blended DQS transform. The frame follows the bones, so a twist does not pull a chain
+//    through the limb's axis, and a bend leaves nothing for the spline to cut. The sample
+//    cluster's correction is stored over the same frame: what the sculpt adds to DQS's
+//    shape, so a DQS-shaped sculpt adds nothing (docs/ccm.md).
+//  kWorld: the paper's literal construction, the spline through the deformed knots in world
+//    space, the free vertex's bind offset carried by its blended DQS rotation.
+enum class SplineFrame { kBone, kWorld };
+const char* to_string(SplineFrame frame);
+// "bone" or "world"; nullopt for anything else.
+std::optional<SplineFrame> spline_frame_from_string(std::string_view name);
 const char* to_string(SampleBlend blend);
 // "collapse" or "rbf" (the names to_string gives); nullopt for anything else.
 std::optional<SampleBlend> sample_blend_from_string(std::string_view name);
@@ -48,10 +65,10 @@ struct CcmParams {
   // (the knot rings around a joint are one stride apart, the last ones before the blend zone
   // closer) that tilts the tangent across the corner and the spline cuts it. The non-uniform
   // Catmull-Rom tangent (Yuksel et al. 2009, the paper's ref. 14), scaled by the same
-  // (1 - q), equals eq. 1 on evenly spaced knots and follows the limb on uneven ones; on the
-  // default cylinder it keeps more volume (0.982 / 0.974 at 90 / 120 degrees against eq. 1's
-  // 0.978 / 0.966 and LBS's 0.977 / 0.965). It is the default; kPaper stays selectable
-  // (tangent_rule = "paper" in a scenario) so a report can show the difference.
+  // (1 - q), equals eq. 1 on evenly spaced knots and follows the limb on uneven ones: with
+  // world-space splines through knot rings in the blend zone it keeps more volume than
+  // eq. 1 (docs/ccm.md). It is the default; kPaper stays selectable (tangent_rule = "paper"
+  // in a scenario) so a report can show the difference.
   TangentRule tangent_rule = TangentRule::kNonUniform;
   double bulge_amplitude = 0.15;        // in units of Rig::limb_radius at full flexion
   double bulge_full_angle_deg = 120.0;  // angle at which the bulge reaches full amplitude
@@ -60,6 +77,7 @@ struct CcmParams {
   // through full flexion instead of fading past the sample.
   double sample_rbf_width_deg = 90.0;
   SampleBlend sample_blend = SampleBlend::kCollapse;
+  SplineFrame spline_frame = SplineFrame::kBone;
 };
 
 class ControlClusterMethod final : public Deformer {
@@ -71,13 +89,19 @@ class ControlClusterMethod final : public Deformer {
   // fallback and a counted warning.
   ControlClusterMethod(const Rig& rig, const CcmParams& params,
                        std::vector<ShapeSample> cluster_samples);
+  // The same with `layout` in place of rig.layout (an ablation on the same rig: without the
+  // sample, without the free joint). It must have one kind per vertex of the rig.
+  ControlClusterMethod(const Rig& rig, const CcmParams& params,
+                       std::vector<ShapeSample> cluster_samples, CcmLayout layout);
   std::string_view name() const override { return "ccm"; }
   void deform(const Pose& pose, std::span<Vec3> out) const override;
   double bytes_per_vertex() const override;
 
   // Vertices a user must sculpt: the size of the sample clusters.
   std::size_t sample_vertices() const { return sample_cluster_size_; }
-  // Free vertices placed on splines (excludes those that fell back to LBS).
+  // Free vertices placed on splines (excludes those that fell back to LBS, and under
+  // SplineFrame::kBone those whose splines run through rigid knots only: they move with
+  // their bone, which is where their spline would put them).
   std::size_t spline_vertices() const { return free_vertices_.size(); }
   std::size_t segment_count() const { return segment_count_; }
   const CcmParams& params() const { return params_; }
@@ -103,8 +127,15 @@ class ControlClusterMethod final : public Deformer {
                             const std::uint32_t* slots, ChainScratch& scratch) const;
   void bind_free_vertices();
   void bind_collapse_blend(const ShapeSample& sample);
+  // Pass 3 of a frame for free_vertices_[first, last): each placed by its chains, in world
+  // space or (SplineFrame::kBone) in rest space then by its own blended DQS transform.
+  void place_free_vertices(std::size_t first, std::size_t last,
+                           std::span<const HermiteSegment> segments,
+                           std::span<const DualQuaternion> bone_dqs, std::span<Vec3> out,
+                           Vec3* rest) const;
 
   const Rig& rig_;
+  CcmLayout layout_;  // rig_.layout, or the ablation's layout
   CcmParams params_;
   std::size_t sample_cluster_size_ = 0;
 
@@ -128,6 +159,15 @@ class ControlClusterMethod final : public Deformer {
   // segment chain_knot_offsets_[c] - c + s.
   std::vector<std::uint32_t> chain_knots_;
   std::vector<std::uint32_t> chain_knot_offsets_{0};
+  // Spline chains whose knots are all cluster vertices (level 0) and those with derived end
+  // knots (level 1, SplineChain::derived_end_knots), built after the level-0 free vertices.
+  std::vector<std::uint32_t> level0_chains_, level1_chains_;
+  // free_vertices_[0, level1_begin_) have every binding on level-0 chains; the rest have at
+  // least one on a level-1 chain and are placed after.
+  std::size_t level1_begin_ = 0;
+  // SplineFrame::kBone: cluster vertices (and LBS fallbacks) that are knots of some chain,
+  // taken back to rest space each frame.
+  std::vector<std::uint32_t> rest_knots_;
   std::size_t segment_count_ = 0;
   std::vector<std::uint32_t> free_vertices_;
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
@@ -138,13 +178,14 @@ class ControlClusterMethod final : public Deformer {
   // vertex read a segment far from the last one; in this order they are read one after the
   // other and the chain pass scatters its writes instead, once per segment.
   std::vector<std::uint32_t> segment_slot_;
-  std::vector<std::uint8_t> needs_frame_;
+  std::vector<std::uint8_t> needs_frame_;  // per free vertex: any offset non-zero
   // The per-frame chain segments, kept between frames so a frame does not allocate and zero
   // them again (at 1M vertices that single-threaded fill was a third of the frame). A
   // concurrent deform() that finds the buffer taken uses its own.
   mutable std::mutex segment_buffer_mutex_;
-  mutable std::vector<HermiteSegment> segment_buffer_;  // per free vertex: any offset non-zero
-  bool any_frame_ = false;                              // some needs_frame_ entry is set
+  mutable std::vector<HermiteSegment> segment_buffer_;
+  mutable std::vector<Vec3> rest_buffer_;  // kBone: rest-space knots, indexed by vertex
+  bool any_frame_ = false;                 // some needs_frame_ entry is set
 };
 
 }  // namespace ccm
