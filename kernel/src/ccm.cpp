@@ -487,34 +487,34 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   const bool collapse_blend = !collapse_at_sample_.empty();
   const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
   const std::vector<DualQuaternion> bone_dqs =
-      any_frame_ || collapse_blend || params_.spline_frame == SplineFrame::kBone
+      any_frame_ || collapse_blend || bone_frame
           ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
           : std::vector<DualQuaternion>{};
   if (!sampled.empty()) {
     const std::vector<double> blend = sample_cluster_.blend_weights(pose);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain), [&](const auto&
-                                                                                          r) {
-      for (std::size_t i = r.begin(); i != r.end(); ++i) {
-        const std::uint32_t v = sampled[i];
-        const Mat34 m = lbs_matrix(v);
-        if (collapse_blend && collapse_at_sample_[i] > 0.0) {
-          const auto influences = weights.of(v);
-          const double scale =
-              std::min(1.0, blend_collapse(influences, skinning) / collapse_at_sample_[i]);
-          if (bone_frame) {
-            // The correction over the bones' frame, in rest space (bind_collapse_blend).
-            out[v] =
-                blended_frame(influences, bone_dqs).apply(bind[v] + scale * collapse_offsets_[i]);
-            continue;
-          }
-          out[v] = m.leftCols<3>() * bind[v] + m.col(3);
-          if (scale > 0.0)
-            out[v] += scale * rotate(blended_rotation(influences, bone_dqs), collapse_offsets_[i]);
-        } else {
-          out[v] = m.leftCols<3>() * (bind[v] + sample_cluster_.displacement(i, blend)) + m.col(3);
-        }
+    const auto place_sample = [&](std::size_t i) {
+      const std::uint32_t v = sampled[i];
+      const Mat34 m = lbs_matrix(v);
+      if (!collapse_blend || !(collapse_at_sample_[i] > 0.0)) {
+        out[v] = m.leftCols<3>() * (bind[v] + sample_cluster_.displacement(i, blend)) + m.col(3);
+        return;
       }
-    });
+      const auto influences = weights.of(v);
+      const double scale =
+          std::min(1.0, blend_collapse(influences, skinning) / collapse_at_sample_[i]);
+      if (bone_frame) {
+        // The correction over the bones' frame, in rest space (bind_collapse_blend).
+        out[v] = blended_frame(influences, bone_dqs).apply(bind[v] + scale * collapse_offsets_[i]);
+        return;
+      }
+      out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+      if (scale > 0.0)
+        out[v] += scale * rotate(blended_rotation(influences, bone_dqs), collapse_offsets_[i]);
+    };
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain),
+                      [&](const auto& r) {
+                        for (std::size_t i = r.begin(); i != r.end(); ++i) place_sample(i);
+                      });
   }
   if (!procedural_vertices_.empty()) {
     const double push = bulge_.push(joint_bend_angle(rig_.joints[bulge_joint_], skinning));
