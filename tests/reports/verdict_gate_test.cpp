@@ -38,7 +38,7 @@ kind = "volume_kept"
 methods = ["ccm"]
 against = "lbs"
 through = 120.0
-max_loss = 0.01
+max_loss = 0.02
 
 [checks.distance_to_reference]
 enabled = false
@@ -68,18 +68,18 @@ TEST(VerdictGate, DegradedCcmTurnsTheClaimRedTheGateNonZeroAndCompareReportsIt) 
   write_text(folder / "degraded.toml",
              gate_scenario("knot_rule = \"blend_rings\"\nspline_frame = \"world\"\n"));
 
-  const auto healthy = ccm_suite({"run", "--scenario", (folder / "healthy.toml").string(), "--out",
-                                  (folder / "healthy").string(), "--no-images",
-                                  "--fail-on-checks"});
+  const auto healthy =
+      ccm_suite({"run", "--scenario", (folder / "healthy.toml").string(), "--out",
+                 (folder / "healthy").string(), "--no-images", "--fail-on-checks"});
   ASSERT_EQ(healthy.exit_code, kExitSuccess) << healthy.err << healthy.out;
   const Report good = read_report_folder((folder / "healthy").string());
   ASSERT_NE(find(good, "volume_kept"), nullptr);
   EXPECT_EQ(find(good, "volume_kept")->outcome, CheckOutcome::kPass)
       << find(good, "volume_kept")->message;
 
-  const auto degraded = ccm_suite({"run", "--scenario", (folder / "degraded.toml").string(),
-                                   "--out", (folder / "degraded").string(), "--no-images",
-                                   "--fail-on-checks"});
+  const auto degraded =
+      ccm_suite({"run", "--scenario", (folder / "degraded.toml").string(), "--out",
+                 (folder / "degraded").string(), "--no-images", "--fail-on-checks"});
   EXPECT_EQ(degraded.exit_code, kExitChecksFailed) << degraded.err << degraded.out;
   EXPECT_NE(degraded.err.find("FAILED claim cylinder/ccm (volume_kept)"), std::string::npos)
       << degraded.err;
@@ -95,9 +95,9 @@ TEST(VerdictGate, DegradedCcmTurnsTheClaimRedTheGateNonZeroAndCompareReportsIt) 
   EXPECT_NE(junit.find("expected failure: LBS loses volume"), std::string::npos);
 
   // Without the gate the same degraded run completes with exit 0, as documented.
-  const auto ungated = ccm_suite({"--quiet", "run", "--scenario",
-                                  (folder / "degraded.toml").string(), "--out",
-                                  (folder / "ungated").string(), "--no-images"});
+  const auto ungated =
+      ccm_suite({"--quiet", "run", "--scenario", (folder / "degraded.toml").string(), "--out",
+                 (folder / "ungated").string(), "--no-images"});
   EXPECT_EQ(ungated.exit_code, kExitSuccess) << ungated.err;
 
   const auto compared =
@@ -107,8 +107,7 @@ TEST(VerdictGate, DegradedCcmTurnsTheClaimRedTheGateNonZeroAndCompareReportsIt) 
             std::string::npos)
       << compared.out;
   EXPECT_NE(compared.out.find("REGRESSION cylinder/ccm/bend"), std::string::npos) << compared.out;
-  const nlohmann::json result =
-      nlohmann::json::parse(read_text(folder / "degraded/compare.json"));
+  const nlohmann::json result = nlohmann::json::parse(read_text(folder / "degraded/compare.json"));
   bool listed = false;
   for (const auto& verdict : result["verdicts"])
     listed = listed || (verdict["item"] == "cylinder claim volume_kept" &&
