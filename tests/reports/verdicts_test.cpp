@@ -364,7 +364,8 @@ TEST(VerdictScenario, DefaultScenarioHasTheClaimsAndRelativeChecks) {
   std::set<std::string> ids;
   for (const ClaimSpec& claim : scenario.claims) ids.insert(claim.id);
   EXPECT_EQ(ids, (std::set<std::string>{"volume_kept", "four_vertex_sample", "lbs_collapses",
-                                        "cusp", "dqs_twist_volume"}));
+                                        "lbs_collapses_arm", "cusp", "ccm_twist_volume",
+                                        "dqs_twist_volume"}));
   EXPECT_TRUE(scenario.checks.volume_loss_vs_lbs.max.has_value());
   EXPECT_TRUE(scenario.checks.self_intersections_vs_reference.max.has_value());
   EXPECT_FALSE(scenario.checks.self_intersection_frames.max.has_value());
