@@ -237,6 +237,9 @@ std::vector<VerdictChange> compare_verdicts(const Report& baseline, const Report
   for (const CheckRecord& check : baseline.checks) before[verdict_item(check)] = &check;
   std::vector<VerdictChange> changes;
   for (const CheckRecord& check : current.checks) {
+    // Failed frames are compared frame by frame (FailedFrameChange): their check would count
+    // the same failure twice.
+    if (check.kind == CheckKind::kIntegrity && check.check == "frames") continue;
     const auto it = before.find(verdict_item(check));
     // One that vanished is not listed: the runs it covered are, as presence changes.
     const std::optional<CheckOutcome> was =
