@@ -11,7 +11,10 @@ function(ccm_test_suite name folder)
   target_compile_definitions(${name} PRIVATE
     CCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CCM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ccm_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+  # Tests never touch the user's cache: the elastic reference's default cache folder is
+  # $XDG_CACHE_HOME/ccm-suite/reference, here a folder of the build tree.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900
+    ENVIRONMENT "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache")
 endfunction()
 
 ccm_test_suite(ccm-kernel-tests kernel ccm_kernel)

@@ -23,7 +23,9 @@
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm/reports/scene_factory.hpp>
-#include <ccm/validators/arap_reference.hpp>
+#include <ccm/validators/reference_cache.hpp>
+
+#include "reference_provider.hpp"
 #include <ccm/validators/frame_validator.hpp>
 #include <chrono>
 #include <cmath>
@@ -54,6 +56,8 @@ struct RunArguments {
   bool force = false;
   bool print_default = false;
   bool no_images = false;
+  std::string cache_dir;
+  bool no_cache = false;
 };
 
 struct SingleJobArguments {
@@ -138,6 +142,10 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     options.methods = args.methods;
     options.scenes = args.scenes;
     options.render = !args.no_images;
+    if (!args.no_cache)
+      options.reference_cache = args.cache_dir.empty()
+                                    ? validators::ReferenceCache::default_folder()
+                                    : std::filesystem::path(args.cache_dir);
     options.before_frame_stage = hooks.before_frame_stage;
     Report run = run_matrix(scenario, options, progress);
     run.suite_version = report.suite_version;
@@ -212,6 +220,13 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
         folder.target().string(), report.runs.size(), frames, failed_frames, failed_checks,
         report.checks.size());
     out << "ccm-suite run: " << timing_text(report.times) << "\n";
+    const ReferenceCacheRecord& cache = report.reference_cache;
+    out << fmt::format(
+        "ccm-suite run: reference {:.2f} s: mesh {:.2f} s, solve {:.2f} s; cache {}\n",
+        report.times.reference_s, report.times.reference_mesh_s, report.times.reference_solve_s,
+        cache.folder.empty()
+            ? std::string("off")
+            : fmt::format("{} ({} hits, {} misses)", cache.folder, cache.hits, cache.misses));
   }
   return failed_frames ? kExitFramesFailed : kExitSuccess;
 }
@@ -286,7 +301,8 @@ struct SingleJob {
   std::size_t frame = 0;
   MethodInstance method;
   std::vector<Vec3> positions;
-  std::unique_ptr<validators::ArapReference> reference;
+  validators::ReferenceCache cache{validators::ReferenceCache::default_folder()};
+  std::unique_ptr<detail::ReferenceProvider> reference;
 };
 
 std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
@@ -331,8 +347,9 @@ std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
     job->frame = frames.size() - 1;
   }
   ReferenceShapeFunction reference;
-  job->reference = std::make_unique<validators::ArapReference>(job->scene.rig);
-  reference = [&job](const Pose& pose) { return job->reference->solve(pose).positions; };
+  job->reference =
+      std::make_unique<detail::ReferenceProvider>(job->scene, job->scenario, job->cache);
+  reference = [&job](const Pose& pose) { return job->reference->shape(pose); };
   job->method = make_method(args.method, job->scene, job->scenario, reference);
   job->positions.resize(job->scene.rig.bind_mesh.vertex_count());
   job->method.deformer->deform(job->animation->frames[job->frame].pose, job->positions);
@@ -385,8 +402,11 @@ int command_validate(const SingleJobArguments& args, const GlobalOptions& global
   const auto job = prepare_single_job(args);
   const Pose& pose = job->animation->frames[job->frame].pose;
   validators::FrameValidator validator(job->scene.rig);
-  const validators::FrameMetrics metrics =
-      validator.measure(pose, job->positions, job->reference->solve(pose).positions);
+  // The animation up to this frame: the elastic reference warm-starts from the frames before.
+  Animation prefix = *job->animation;
+  prefix.frames.resize(job->frame + 1);
+  const std::vector<Vec3> reference = job->reference->frames(prefix).back().positions;
+  const validators::FrameMetrics metrics = validator.measure(pose, job->positions, reference);
   auto put = [](json& j, const validators::Metric& m) { j = m.value ? json(*m.value) : json(); };
   json table;
   put(table["volume"], metrics.volume);
@@ -479,6 +499,11 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       ->check(CLI::ExistingFile);
   run->add_flag("--force", run_args.force, "Replace an existing report folder");
   run->add_flag("--no-images", run_args.no_images, "Skip rendering (metrics and plots only)");
+  run->add_option("--cache-dir", run_args.cache_dir,
+                  "Folder of the elastic reference's cached frames (default "
+                  "$XDG_CACHE_HOME/ccm-suite/reference or ~/.cache/ccm-suite/reference)");
+  run->add_flag("--no-cache", run_args.no_cache,
+                "Solve every reference frame, neither reading nor writing the cache");
   run->add_flag("--print-default", run_args.print_default,
                 "Print the built-in default scenario and exit");
 

@@ -18,8 +18,8 @@
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
-#include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
+#include <ccm/validators/reference_cache.hpp>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -27,6 +27,7 @@
 
 #include "contact_sheet_builder.hpp"
 #include "frame_record_from_metrics.hpp"
+#include "reference_provider.hpp"
 
 namespace ccm::reports {
 namespace {
@@ -37,6 +38,12 @@ using Clock = std::chrono::steady_clock;
 constexpr int kThumbnailSize = 160;
 // Room around the reference shapes for methods that bulge or fold outside them.
 constexpr double kFramingMargin = 0.12;
+
+// The reference's own figures in every frame (null with a reason when undefined).
+constexpr const char* kReferenceMetrics[] = {
+    "reference_volume_ratio",       "reference_self_intersections",
+    "reference_joint_min_distance_ratio", "reference_iterations",
+    "reference_residual",           "reference_inverted_tets"};
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -122,7 +129,8 @@ bool guard_stage(FrameRecord& frame, FrameStage stage, Body&& body) {
 void null_failed_frames(RunRecord& record) {
   FrameRecord standard;
   detail::add_frame_metrics(validators::FrameMetrics{}, standard);
-  std::set<std::string> names = {"non_finite_vertices", "reference_volume_ratio"};
+  std::set<std::string> names = {"non_finite_vertices"};
+  for (const char* name : kReferenceMetrics) names.insert(name);
   for (const auto& [name, value] : standard.metrics) names.insert(name);
   for (const FrameRecord& frame : record.frames)
     if (!frame.failed())
@@ -146,6 +154,29 @@ std::string image_path(const std::string& scene, const std::string& animation,
   return fmt::format("images/{}/{}/{}/{}_{:03d}.png", scene, animation, method, view, frame);
 }
 
+// The reference's own figures, beside every method's metrics in every frame.
+void add_reference_metrics(const detail::ReferenceFrame& reference,
+                           const validators::FrameMetrics* own, FrameRecord& record) {
+  auto put = [&](const char* name, std::optional<double> value, const std::string& reason) {
+    record.metrics[name] = value;
+    if (!value) record.null_reasons[name] = reason.empty() ? "undefined" : reason;
+  };
+  auto measured = [&](const char* name, const validators::Metric* metric) {
+    if (!own) return put(name, std::nullopt, reference.reason);
+    put(name, metric->value, metric->reason);
+  };
+  measured("reference_volume_ratio", own ? &own->volume_ratio : nullptr);
+  measured("reference_self_intersections", own ? &own->self_intersections : nullptr);
+  measured("reference_joint_min_distance_ratio", own ? &own->joint_min_distance_ratio : nullptr);
+  const std::string not_solved =
+      reference.reason.empty() ? "this kind of reference is not solved (no solver figures)"
+                               : reference.reason;
+  put("reference_iterations", reference.iterations, not_solved);
+  put("reference_residual", reference.residual, not_solved);
+  put("reference_inverted_tets", reference.inverted_tets,
+      reference.reason.empty() ? "this kind of reference has no volume mesh" : reference.reason);
+}
+
 }  // namespace
 
 Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress& progress) {
@@ -157,6 +188,9 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
   report.scenario_source = scenario.source;
   report.scenario_text = scenario.text;
   StageTimes& times = report.times;
+  const validators::ReferenceCache cache(
+      scenario.reference.kind == "elastic" ? options.reference_cache : std::filesystem::path());
+  report.reference_cache.folder = cache.folder().string();
 
   // Build the scenes first: bad input fails before any long computation, and the progress
   // total is known.
@@ -180,13 +214,11 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     const SceneSpec& spec = *specs[s];
     const Scene& scene = scenes[s];
     const Rig& rig = scene.rig;
-    std::unique_ptr<validators::ArapReference> arap;
     std::unique_ptr<validators::FrameValidator> validator;
     throw_if_interrupted();
-    {
-      StageTimer timer(times.reference_s);
-      arap = std::make_unique<validators::ArapReference>(rig);
-    }
+    // Builds nothing yet (the solver is set up on the first cache miss); "meshes" are read
+    // here, so a bad file fails before any long computation.
+    detail::ReferenceProvider provider(scene, scenario, cache);
     {
       StageTimer timer(times.validate_s);
       validator = std::make_unique<validators::FrameValidator>(rig);
@@ -195,7 +227,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     }
     const ReferenceShapeFunction reference = [&](const Pose& pose) {
       StageTimer timer(times.reference_s);
-      return arap->solve(pose).positions;
+      return provider.shape(pose);
     };
 
     // Methods bind once per scene (binding is part of the deform stage).
@@ -214,36 +246,37 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       const std::size_t frame_count = animation.frames.size();
       const std::string where = fmt::format("{}/{}", scene.name, animation_name);
 
-      // Reference shapes of every frame (cached inside ArapReference for repeated poses).
+      // Reference shapes of every frame, in order (the elastic solve warm-starts each frame
+      // from the previous one; the disk cache keys on the whole sequence).
       std::vector<std::vector<Vec3>> references(frame_count);
       std::vector<FrameRecord> reference_records(frame_count);
+      std::vector<detail::ReferenceFrame> solved;
       {
         StageTimer timer(times.reference_s);
-        tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
+        // Solved as one sequence (not frame by frame): a fault a test injects into a frame's
+        // reference stage fails that frame only, after the sequence is solved.
+        solved = provider.frames(animation);
+        for (std::size_t f = 0; f < frame_count; ++f)
           guard_stage(reference_records[f], FrameStage::kReference, [&] {
             enter_stage(options, {scene.name, animation_name, "", f, FrameStage::kReference});
-            // A fresh solver per frame: a reused CGAL deformation object carries state from
-            // its previous solve (differences of 1e-13 at the 180 degree twist), which would
-            // make the shapes depend on how frames were spread over threads.
-            const validators::ArapReference solver(rig);
-            references[f] = solver.solve(animation.frames[f].pose).positions;
           });
+        for (std::size_t f = 0; f < frame_count; ++f) {
+          references[f] = solved[f].positions;
           progress.step(fmt::format("{} frame {}/{} reference", where, f + 1, frame_count));
-        });
+        }
       }
       {
-        // The reference's own volume ratio is reported beside the methods'.
+        // The reference's own figures are reported beside the methods'.
         StageTimer timer(times.validate_s);
         // Measuring the reference belongs to its stage: a frame whose reference cannot be
-        // measured fails for every method, as one whose reference cannot be solved.
+        // measured fails for every method.
         tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
           FrameRecord& record = reference_records[f];
           guard_stage(record, FrameStage::kReference, [&] {
+            if (references[f].empty()) return add_reference_metrics(solved[f], nullptr, record);
             const validators::FrameMetrics own =
                 validator->measure(animation.frames[f].pose, references[f]);
-            record.metrics["reference_volume_ratio"] = own.volume_ratio.value;
-            if (!own.volume_ratio.reason.empty())
-              record.null_reasons["reference_volume_ratio"] = own.volume_ratio.reason;
+            add_reference_metrics(solved[f], &own, record);
           });
         });
       }
@@ -260,6 +293,8 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         record.triangle_count = rig.bind_mesh.triangle_count();
         record.sample_vertices = instances[m].sample_vertices;
         for (const auto& [kind, count] : instances[m].deformer->warnings().counts())
+          record.warnings[kind] += count;
+        for (const auto& [kind, count] : instances[m].warnings.counts())
           record.warnings[kind] += count;
         run.positions.assign(frame_count, std::vector<Vec3>(rig.bind_mesh.vertex_count()));
         record.frames.resize(frame_count);
@@ -301,6 +336,10 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           for (std::size_t f = 0; f < frame_count; ++f) {
             if (record.frames[f].failed()) continue;
             detail::add_frame_metrics(run.metrics[f], record.frames[f]);
+            if (references[f].empty() && !solved[f].reason.empty())
+              for (const char* name :
+                   {"rms_to_reference", "max_to_reference", "hausdorff_to_reference"})
+                record.frames[f].null_reasons[name] = solved[f].reason;
             for (const auto& [kind, count] : run.metrics[f].warnings.counts())
               record.warnings[kind] += count;
           }
@@ -440,6 +479,12 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         report.runs.push_back(std::move(run.record));
       }
     }
+    for (const auto& [kind, count] : provider.warnings().counts())
+      report.warnings[fmt::format("{}/{}", scene.name, kind)] += count;
+    times.reference_mesh_s += provider.cost().mesh_s;
+    times.reference_solve_s += provider.cost().solve_s;
+    report.reference_cache.hits += provider.cost().cache_hits;
+    report.reference_cache.misses += provider.cost().cache_misses;
   }
   progress.finish();
   times.total_s = seconds_since(run_start);

@@ -15,7 +15,7 @@ namespace {
 std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<double>& angles,
                                        const Scenario& scenario,
                                        const ReferenceShapeFunction& reference,
-                                       const std::string& method) {
+                                       const std::string& method, WarningLog& warnings) {
   const bool from_reference = scenario.samples.source == "reference";
   if (from_reference && !reference)
     throw InputError(fmt::format("scene '{}': method '{}' needs reference shapes (validators)",
@@ -25,9 +25,13 @@ std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<dou
   for (double angle : angles) {
     ShapeSample sample;
     sample.pose = bend_pose(scene, angle);
-    if (from_reference) {
-      sample.positions = reference(sample.pose);
-    } else {
+    if (from_reference) sample.positions = reference(sample.pose);
+    if (from_reference && sample.positions.empty())
+      warnings.add("sample_from_dqs",
+                   fmt::format("scene '{}': {}: no reference shape at {} degrees; the sample is "
+                               "the DQS pose",
+                               scene.name, method, angle));
+    if (sample.positions.empty()) {
       sample.positions.resize(scene.rig.bind_mesh.vertex_count());
       dqs.deform(sample.pose, sample.positions);
     }
@@ -48,7 +52,8 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
   } else if (method == "psd") {
     auto psd = std::make_unique<PoseSpaceDeformation>(
         scene.rig,
-        sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method));
+        sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method,
+                      instance.warnings));
     instance.sample_vertices = psd->sample_vertices();
     instance.deformer = std::move(psd);
   } else if (method == "ccm") {
@@ -60,7 +65,8 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     params.sample_blend = *sample_blend_from_string(scenario.ccm.sample_blend);
     auto ccm = std::make_unique<ControlClusterMethod>(
         scene.rig, params,
-        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method));
+        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method,
+                      instance.warnings));
     instance.sample_vertices = ccm->sample_vertices();
     instance.deformer = std::move(ccm);
   } else {

@@ -41,7 +41,12 @@ std::string report_to_json_text(const Report& report) {
   root["timing_s"] = {
       {"deform", report.times.deform_s},     {"reference", report.times.reference_s},
       {"validate", report.times.validate_s}, {"render", report.times.render_s},
-      {"write", report.times.write_s},       {"total", report.times.total_s}};
+      {"write", report.times.write_s},       {"total", report.times.total_s},
+      {"reference_mesh", report.times.reference_mesh_s},
+      {"reference_solve", report.times.reference_solve_s}};
+  root["reference_cache"] = {{"folder", report.reference_cache.folder},
+                             {"hits", report.reference_cache.hits},
+                             {"misses", report.reference_cache.misses}};
   json runs = json::array();
   for (const RunRecord& run : report.runs) {
     json frames = json::array();
@@ -143,8 +148,20 @@ Report parse_report(std::string_view text, const std::string& source) {
   report.machine.os = machine["os"];
   report.machine.libraries = machine["libraries"].get<std::map<std::string, std::string>>();
   const json& times = root["timing_s"];
-  report.times = {times["deform"], times["reference"], times["validate"],
-                  times["render"], times["write"],     times["total"]};
+  report.times.deform_s = times["deform"];
+  report.times.reference_s = times["reference"];
+  report.times.validate_s = times["validate"];
+  report.times.render_s = times["render"];
+  report.times.write_s = times["write"];
+  report.times.total_s = times["total"];
+  // Reports written before the elastic reference have neither (read as 0 / empty).
+  report.times.reference_mesh_s = times.value("reference_mesh", 0.0);
+  report.times.reference_solve_s = times.value("reference_solve", 0.0);
+  if (const auto cache = root.find("reference_cache"); cache != root.end()) {
+    report.reference_cache.folder = cache->value("folder", std::string());
+    report.reference_cache.hits = cache->value("hits", std::size_t{0});
+    report.reference_cache.misses = cache->value("misses", std::size_t{0});
+  }
   for (const json& run_json : root["runs"]) {
     RunRecord run;
     run.scene = run_json["scene"];

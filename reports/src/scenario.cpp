@@ -468,6 +468,36 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
             "must be \"dqs\" or \"reference\"");
     r.reject_unknown_keys();
   }
+  if (const toml::table* reference = reader.get_table("reference")) {
+    TableReader r(*reference, "reference", source);
+    r.get_string("kind", scenario.reference.kind);
+    require(r, "kind",
+            scenario.reference.kind == "elastic" || scenario.reference.kind == "surface_arap" ||
+                scenario.reference.kind == "meshes",
+            "must be \"elastic\", \"surface_arap\" or \"meshes\"");
+    std::vector<std::string> meshes;
+    r.get_strings("meshes", meshes);
+    for (const std::string& mesh : meshes) {
+      std::filesystem::path path(mesh);
+      if (path.is_relative() && source != kBuiltInSource)
+        path = std::filesystem::path(source).parent_path() / path;
+      scenario.reference.meshes.push_back(path);
+    }
+    r.get_double("cell_size", scenario.reference.cell_size);
+    require(r, "cell_size",
+            scenario.reference.cell_size >= 0.05 && scenario.reference.cell_size <= 2.0,
+            "must lie in [0.05, 2] limb radii (finer meshes cost cubically more)");
+    if (scenario.reference.kind == "meshes") {
+      require(r, "meshes", !meshes.empty(), "kind = \"meshes\" needs one mesh file per frame");
+      require(r, "kind",
+              scenario.scenes.size() == 1 && scenario.scenes.front().animations.size() <= 1,
+              "\"meshes\" needs a scenario with one scene and one animation (the meshes are "
+              "matched to its frames in order)");
+    } else {
+      require(r, "meshes", meshes.empty(), "only kind = \"meshes\" takes mesh files");
+    }
+    r.reject_unknown_keys();
+  }
   if (const toml::table* psd = reader.get_table("psd")) {
     TableReader r(*psd, "psd", source);
     r.get_doubles("sample_bends_deg", scenario.psd.sample_bends_deg);

@@ -16,6 +16,9 @@ struct RunOptions {
   std::vector<std::string> methods;  // restrict to these (empty: the scenario's)
   std::vector<std::string> scenes;   // restrict to these scene names (empty: all)
   bool render = true;
+  // The elastic reference's disk cache (ccm-suite run: --cache-dir, default
+  // ReferenceCache::default_folder(); --no-cache). Empty: no cache, every run solves.
+  std::filesystem::path reference_cache;
   FrameStageHook before_frame_stage;  // test seam for fault injection (empty: none)
 };
 

@@ -3,6 +3,7 @@
 // sample shapes PSD and CCM need taken from the reference shapes.
 #include <ccm/kernel/deformer.hpp>
 #include <ccm/kernel/scene.hpp>
+#include <ccm/kernel/warnings.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <functional>
 #include <memory>
@@ -12,7 +13,8 @@
 
 namespace ccm::reports {
 
-// The reference (ARAP) shape of a pose: the sculpted samples PSD and CCM learn from.
+// The reference shape of a pose: the sculpted samples PSD and CCM learn from. Empty when the
+// scene has no reference (the sample then comes from DQS, with a counted warning).
 using ReferenceShapeFunction = std::function<std::vector<Vec3>(const Pose&)>;
 
 struct MethodInstance {
@@ -20,6 +22,7 @@ struct MethodInstance {
   // Vertices a user must sculpt: PSD every vertex a sample displaces, CCM its sample
   // clusters; empty for LBS and DQS, which need no sculpting.
   std::optional<std::size_t> sample_vertices;
+  WarningLog warnings;  // binding findings of the factory (a sample taken from DQS instead)
 };
 
 // Throws InputError naming the method and scene when the method is unknown or cannot bind

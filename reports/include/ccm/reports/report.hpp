@@ -59,11 +59,24 @@ struct CheckRecord {
 
 struct StageTimes {
   double deform_s = 0.0;
-  double reference_s = 0.0;  // ARAP reference shapes (shared by all methods)
+  double reference_s = 0.0;  // reference shapes (shared by all methods), everything included
+  // Of reference_s: tetrahedralising and factoring the elastic reference, and solving (every
+  // kind). Both 0 on a warm cache: the reference was read from disk.
+  double reference_mesh_s = 0.0;
+  double reference_solve_s = 0.0;
   double validate_s = 0.0;
   double render_s = 0.0;
   double write_s = 0.0;
   double total_s = 0.0;
+};
+
+// The elastic reference's disk cache in this run: solved pose sequences read (hits) and
+// solved and written (misses). An empty folder: the cache was off (--no-cache, or a
+// reference kind that is not cached).
+struct ReferenceCacheRecord {
+  std::string folder;
+  std::size_t hits = 0;
+  std::size_t misses = 0;
 };
 
 struct MachineInfo {
@@ -92,6 +105,7 @@ struct Report {
   std::string scenario_text;
   MachineInfo machine;
   StageTimes times;
+  ReferenceCacheRecord reference_cache;
   std::vector<RunRecord> runs;
   std::vector<ContactSheetRecord> contact_sheets;
   std::vector<CheckRecord> checks;

@@ -53,11 +53,22 @@ struct CcmSettings {
 };
 
 // Where the sample shapes of PSD and of CCM's sample cluster come from (the shapes an artist
-// would sculpt). "dqs": the dual-quaternion pose, which keeps the elbow's thickness (the
-// corrective shape a sculpt aims at); "reference": the ARAP reference itself, whose rigid
-// limbs fold the inner elbow inwards (README: where this departs).
+// would sculpt). "reference": the reference shape of the sample pose (the default: the
+// elastic reference keeps the elbow's volume and thickness); "dqs": the dual-quaternion pose
+// (the stand-in while the reference was the folding surface ARAP; README: where this departs).
 struct SampleSettings {
-  std::string source = "dqs";
+  std::string source = "reference";
+};
+
+// The ground truth of every distance metric (docs/validators.md). "elastic": the volumetric,
+// near-incompressible solve with rigid bone cores and contact (ElasticReference);
+// "surface_arap": CGAL's surface ARAP with rigid controls (ArapReference; folds the inner
+// elbow, kept for comparison); "meshes": one user-supplied mesh file per frame (sculpts), in
+// frame order, for a scenario with one scene and one animation.
+struct ReferenceSettings {
+  std::string kind = "elastic";
+  std::vector<std::filesystem::path> meshes;  // kind = "meshes", relative to the scenario file
+  double cell_size = 0.3;                     // kind = "elastic": tet size, limb radii
 };
 
 struct PsdSettings {
@@ -108,6 +119,7 @@ struct Scenario {
   CcmSettings ccm;
   PsdSettings psd;
   SampleSettings samples;
+  ReferenceSettings reference;
   ImageSettings images;
   CheckSettings checks;
   Tolerances tolerances;

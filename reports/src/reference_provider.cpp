@@ -1,0 +1,181 @@
+// ReferenceProvider: the three kinds of reference, the disk cache of the elastic one, and
+// the rule that a reference which cannot be built leaves its frames empty with a reason.
+#include "reference_provider.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/reports/interrupt.hpp>
+#include <ccm/validators/arap_reference.hpp>
+#include <ccm/validators/elastic_reference.hpp>
+#include <chrono>
+
+namespace ccm::reports::detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+bool same_pose(const Pose& a, const Pose& b) {
+  if (a.local.size() != b.local.size()) return false;
+  for (std::size_t i = 0; i < a.local.size(); ++i)
+    if (!a.local[i].matrix().isApprox(b.local[i].matrix(), 1e-12)) return false;
+  return true;
+}
+
+validators::ElasticOptions elastic_options(const Scenario& scenario) {
+  validators::ElasticOptions options;
+  options.cell_size = scenario.reference.cell_size;
+  return options;
+}
+
+}  // namespace
+
+ReferenceProvider::ReferenceProvider(const Scene& scene, const Scenario& scenario,
+                                     const validators::ReferenceCache& cache)
+    : scene_(scene), scenario_(scenario), cache_(cache) {
+  if (scenario.reference.kind != "meshes") return;
+  const std::size_t vertices = scene.rig.bind_mesh.vertex_count();
+  for (const std::filesystem::path& path : scenario.reference.meshes) {
+    Mesh mesh = read_mesh(path);
+    if (mesh.vertex_count() != vertices)
+      throw InputError(fmt::format(
+          "{}: reference mesh has {} vertices, scene '{}' has {} (one vertex per bind vertex, "
+          "in the same order)",
+          path.string(), mesh.vertex_count(), scene.name, vertices));
+    meshes_.push_back(std::move(mesh.positions));
+  }
+}
+
+ReferenceProvider::~ReferenceProvider() = default;
+
+std::vector<ReferenceFrame> ReferenceProvider::unavailable(std::size_t count,
+                                                           const std::string& reason) {
+  std::vector<ReferenceFrame> frames(count);
+  for (ReferenceFrame& f : frames) f.reason = reason;
+  return frames;
+}
+
+std::vector<ReferenceFrame> ReferenceProvider::frames(const Animation& animation) {
+  const std::string& kind = scenario_.reference.kind;
+  if (kind == "meshes") {
+    if (meshes_.size() != animation.frames.size())
+      throw InputError(fmt::format(
+          "{}: [reference] meshes lists {} files, scene '{}' animation '{}' has {} frames (one "
+          "mesh per frame, in order)",
+          scenario_.source, meshes_.size(), scene_.name, animation.name, animation.frames.size()));
+    std::vector<ReferenceFrame> frames(meshes_.size());
+    for (std::size_t f = 0; f < frames.size(); ++f) frames[f].positions = meshes_[f];
+    return frames;
+  }
+  std::vector<Pose> poses;
+  for (const Frame& f : animation.frames) poses.push_back(f.pose);
+  return kind == "surface_arap" ? surface_arap(poses) : elastic(poses);
+}
+
+std::vector<Vec3> ReferenceProvider::shape(const Pose& pose) {
+  if (scenario_.reference.kind == "meshes") {
+    for (const Animation& animation : scene_.animations)
+      for (std::size_t f = 0; f < animation.frames.size() && f < meshes_.size(); ++f)
+        if (same_pose(animation.frames[f].pose, pose)) return meshes_[f];
+    return {};
+  }
+  const std::vector<Pose> poses{pose};
+  std::vector<ReferenceFrame> frames =
+      scenario_.reference.kind == "surface_arap" ? surface_arap(poses) : elastic(poses);
+  return std::move(frames.front().positions);
+}
+
+std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& poses) {
+  const validators::ElasticOptions options = elastic_options(scenario_);
+  const Rig& rig = scene_.rig;
+  const std::size_t vertices = rig.bind_mesh.vertex_count();
+  const std::string key = validators::elastic_cache_key(rig, options, poses);
+  std::optional<std::vector<validators::ElasticFrame>> solved =
+      cache_.load(key, poses.size(), vertices);
+  if (solved) {
+    ++cost_.cache_hits;
+  } else {
+    if (cache_.enabled()) ++cost_.cache_misses;
+    if (!built_) {
+      built_ = true;
+      try {
+        const Clock::time_point mesh_start = Clock::now();
+        elastic_ = std::make_unique<validators::ElasticReference>(rig, options);
+        cost_.mesh_s += seconds_since(mesh_start);
+        warnings_.merge(elastic_->warnings());
+      } catch (const InputError& error) {
+        problem_ = fmt::format("no reference: {}", error.what());
+        warnings_.add("reference_unavailable", problem_);
+      }
+    }
+    if (!elastic_) return unavailable(poses.size(), problem_);
+    const Clock::time_point solve_start = Clock::now();
+    solved = elastic_->solve(poses);
+    cost_.solve_s += seconds_since(solve_start);
+    if (const std::string problem = cache_.store(key, *solved); !problem.empty())
+      warnings_.add("reference_cache_unwritable",
+                    fmt::format("reference cache {}: {}", cache_.folder().string(), problem));
+  }
+  std::vector<ReferenceFrame> frames(poses.size());
+  for (std::size_t f = 0; f < poses.size(); ++f) {
+    const validators::ElasticFrame& e = (*solved)[f];
+    ReferenceFrame& out = frames[f];
+    out.iterations = e.iterations;
+    out.residual = e.residual;
+    out.inverted_tets = static_cast<double>(e.inverted_tets);
+    if (!e.converged) {
+      out.reason = fmt::format(
+          "no reference: the elastic solve did not converge ({} iterations, residual {:.3g} limb "
+          "radii against a tolerance of {:.3g})",
+          e.iterations, e.residual, options.tolerance);
+      warnings_.add("reference_not_converged", out.reason);
+      continue;
+    }
+    out.positions = e.positions;
+  }
+  return frames;
+}
+
+std::vector<ReferenceFrame> ReferenceProvider::surface_arap(const std::vector<Pose>& poses) {
+  const Rig& rig = scene_.rig;
+  if (!built_) {
+    built_ = true;
+    try {
+      const validators::ArapReference probe(rig);  // the rig's problems, once
+      warnings_.merge(probe.warnings());
+    } catch (const InputError& error) {
+      problem_ = fmt::format("no reference: {}", error.what());
+      warnings_.add("reference_unavailable", problem_);
+    }
+  }
+  if (!problem_.empty()) return unavailable(poses.size(), problem_);
+  const Clock::time_point start = Clock::now();
+  std::vector<ReferenceFrame> frames(poses.size());
+  tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {
+    throw_if_interrupted();
+    // A fresh solver per frame: a reused CGAL deformation object carries state from its
+    // previous solve (differences of 1e-13 at the 180 degree twist), which would make the
+    // shapes depend on how frames were spread over threads.
+    try {
+      const validators::ArapReference solver(rig);
+      validators::ReferenceShape shape = solver.solve(poses[f]);
+      frames[f].iterations = shape.iterations;
+      frames[f].residual = shape.final_energy_change;
+      frames[f].positions = std::move(shape.positions);
+    } catch (const InputError& error) {
+      frames[f].reason = fmt::format("no reference: {}", error.what());
+    }
+  });
+  for (const ReferenceFrame& f : frames)
+    if (!f.reason.empty()) warnings_.add("reference_unavailable", f.reason);
+  cost_.solve_s += seconds_since(start);
+  return frames;
+}
+
+}  // namespace ccm::reports::detail

@@ -1,0 +1,177 @@
+// The reference stage of `ccm-suite run`: the elastic reference's disk cache (a second run
+// reads the same numbers bit for bit, a changed setting misses), the reference's own figures
+// in every frame, and a reference that cannot be built leaving its metrics null with the
+// reason instead of failing the run.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/kernel/rig_export.hpp>
+#include <ccm/reports/report_json.hpp>
+
+#include "report_test_support.hpp"
+
+namespace ccm::reports {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::ccm_suite;
+using testing::fresh_folder;
+using testing::write_text;
+namespace fs = std::filesystem;
+
+// One small cylinder, two methods, three frames: seconds even under the sanitizers.
+constexpr const char* kTinyScenario = R"(name = "tiny"
+methods = ["lbs", "dqs"]
+[[scene]]
+name = "cylinder"
+kind = "cylinder"
+rings = 16
+segments = 12
+animations = ["bend"]
+bend = { first_deg = 0.0, last_deg = 120.0, step_deg = 60.0 }
+)";
+
+const char* const kReferenceMetrics[] = {
+    "reference_volume_ratio", "reference_self_intersections",
+    "reference_joint_min_distance_ratio", "reference_iterations", "reference_residual",
+    "reference_inverted_tets"};
+
+CommandResult run(const fs::path& scenario, const fs::path& out, const fs::path& cache) {
+  return ccm_suite({"--quiet", "run", "--scenario", scenario.string(), "--out", out.string(),
+                    "--no-images", "--cache-dir", cache.string()});
+}
+
+TEST(ReferenceStage, SecondRunReadsTheCacheBitForBitAndAChangedSettingMisses) {
+  const fs::path folder = fresh_folder();
+  const fs::path scenario = folder / "tiny.toml";
+  write_text(scenario, kTinyScenario);
+  const fs::path cache = folder / "cache";
+  ASSERT_EQ(run(scenario, folder / "cold", cache).exit_code, 0);
+  ASSERT_EQ(run(scenario, folder / "warm", cache).exit_code, 0);
+  const Report cold = read_report_folder(folder / "cold");
+  const Report warm = read_report_folder(folder / "warm");
+  EXPECT_EQ(cold.reference_cache.hits, 0u);
+  EXPECT_EQ(cold.reference_cache.misses, 1u);
+  EXPECT_EQ(warm.reference_cache.hits, 1u);
+  EXPECT_EQ(warm.reference_cache.misses, 0u);
+  EXPECT_GT(cold.times.reference_solve_s, 0.0);
+  EXPECT_EQ(warm.times.reference_solve_s, 0.0);
+  EXPECT_EQ(warm.times.reference_mesh_s, 0.0);
+  ASSERT_EQ(cold.runs.size(), warm.runs.size());
+  for (std::size_t r = 0; r < cold.runs.size(); ++r)
+    for (std::size_t f = 0; f < cold.runs[r].frames.size(); ++f) {
+      const FrameRecord& a = cold.runs[r].frames[f];
+      const FrameRecord& b = warm.runs[r].frames[f];
+      EXPECT_EQ(a.metrics, b.metrics) << cold.runs[r].key() << " frame " << f;
+      for (const char* name : kReferenceMetrics)
+        EXPECT_TRUE(a.metrics.at(name).has_value()) << name << " frame " << f;
+    }
+
+  write_text(scenario, std::string(kTinyScenario) + "[reference]\ncell_size = 0.35\n");
+  ASSERT_EQ(run(scenario, folder / "finer", cache).exit_code, 0);
+  const Report changed = read_report_folder(folder / "finer");
+  EXPECT_EQ(changed.reference_cache.hits, 0u);
+  EXPECT_EQ(changed.reference_cache.misses, 1u);
+}
+
+TEST(ReferenceStage, NoCacheSolvesAndReportsTheCacheOff) {
+  const fs::path folder = fresh_folder();
+  const fs::path scenario = folder / "tiny.toml";
+  write_text(scenario, kTinyScenario);
+  const auto result = ccm_suite({"--quiet", "run", "--scenario", scenario.string(), "--out",
+                                 (folder / "out").string(), "--no-images", "--no-cache"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Report report = read_report_folder(folder / "out");
+  EXPECT_EQ(report.reference_cache.folder, "");
+  EXPECT_EQ(report.reference_cache.hits + report.reference_cache.misses, 0u);
+  EXPECT_GT(report.times.reference_solve_s, 0.0);
+}
+
+// Every vertex soft-weighted (no weight >= 0.99): the surface ARAP has nothing to anchor.
+// The run used to fail in the reference stage; now the methods run and the reference
+// metrics are null with the reason, counted as a warning. The elastic reference places its
+// cores by the bones' geometry, not by weights, so it still builds.
+TEST(ReferenceStage, SoftWeightedRigRunsToCompletionWithNullReferenceMetrics) {
+  const fs::path folder = fresh_folder();
+  CylinderParams params;
+  params.rings = 12;
+  params.segments = 8;
+  params.blend_half_width = 2.5;  // wider than the tube: every weight below 0.99
+  const fs::path rig = folder / "soft.gltf";
+  export_rig_scene(rig, make_cylinder_scene(params));
+  for (const std::string kind : {"surface_arap", "elastic"}) {
+    const fs::path scenario = folder / (kind + ".toml");
+    write_text(scenario, "methods = [\"lbs\", \"psd\"]\n[[scene]]\nname = \"soft\"\nkind = "
+                         "\"rig\"\npath = \"soft.gltf\"\n[reference]\nkind = \"" +
+                             kind + "\"\n");
+    const fs::path out = folder / kind;
+    const auto result = run(scenario, out, folder / "cache");
+    ASSERT_EQ(result.exit_code, 0) << kind << ": " << result.err;
+    const Report report = read_report_folder(out);
+    ASSERT_FALSE(report.runs.empty());
+    const bool expect_reference = kind == "elastic";
+    std::size_t unavailable = 0;
+    for (const auto& [name, count] : report.warnings)
+      if (name.find("reference_unavailable") != std::string::npos) unavailable += count;
+    EXPECT_EQ(unavailable > 0, !expect_reference) << kind;
+    for (const RunRecord& r : report.runs)
+      for (const FrameRecord& frame : r.frames) {
+        EXPECT_FALSE(frame.failed()) << kind << " " << frame.error;
+        EXPECT_TRUE(frame.metrics.at("volume_ratio").has_value()) << kind;
+        EXPECT_EQ(frame.metrics.at("rms_to_reference").has_value(), expect_reference) << kind;
+        EXPECT_EQ(frame.metrics.at("reference_volume_ratio").has_value(), expect_reference)
+            << kind;
+        if (!expect_reference) {
+          EXPECT_THAT(frame.null_reasons.at("rms_to_reference"), HasSubstr("no reference"));
+          EXPECT_THAT(frame.null_reasons.at("reference_volume_ratio"),
+                      HasSubstr("nothing to anchor"));
+        }
+      }
+  }
+}
+
+TEST(ReferenceStage, UserMeshesAreTheReferenceAndAMismatchNamesTheFile) {
+  const fs::path folder = fresh_folder();
+  CylinderParams params;
+  params.rings = 16;
+  params.segments = 12;
+  const Scene scene = make_cylinder_scene(params);
+  Mesh sculpt = scene.rig.bind_mesh;
+  for (Vec3& p : sculpt.positions) p.y() += 0.01;
+  for (const char* name : {"a.obj", "b.obj", "c.obj"}) write_mesh(folder / name, sculpt);
+  const std::string head = R"(methods = ["lbs"]
+[[scene]]
+name = "cylinder"
+kind = "cylinder"
+rings = 16
+segments = 12
+animations = ["bend"]
+bend = { first_deg = 0.0, last_deg = 120.0, step_deg = 60.0 }
+[reference]
+kind = "meshes"
+)";
+  const fs::path scenario = folder / "sculpts.toml";
+  write_text(scenario, head + "meshes = [\"a.obj\", \"b.obj\", \"c.obj\"]\n");
+  ASSERT_EQ(run(scenario, folder / "out", folder / "cache").exit_code, 0);
+  const Report report = read_report_folder(folder / "out");
+  const FrameRecord& rest = report.runs.front().frames.front();
+  EXPECT_NEAR(*rest.metrics.at("rms_to_reference"), 0.01 / scene.rig.limb_radius, 1e-9);
+  EXPECT_FALSE(rest.metrics.at("reference_iterations").has_value());
+
+  CylinderParams smaller = params;
+  smaller.rings = 8;
+  write_mesh(folder / "b.obj", make_cylinder_scene(smaller).rig.bind_mesh, true);
+  const auto bad = run(scenario, folder / "bad", folder / "cache");
+  EXPECT_EQ(bad.exit_code, kExitBadInput);
+  EXPECT_THAT(bad.err, HasSubstr((folder / "b.obj").string() + ": reference mesh has"));
+
+  write_text(scenario, head + "meshes = [\"a.obj\", \"c.obj\"]\n");
+  const auto short_list = run(scenario, folder / "short", folder / "cache");
+  EXPECT_EQ(short_list.exit_code, kExitBadInput);
+  EXPECT_THAT(short_list.err, HasSubstr("lists 2 files"));
+}
+
+}  // namespace
+}  // namespace ccm::reports

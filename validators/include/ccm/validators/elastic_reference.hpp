@@ -1,0 +1,96 @@
+#pragma once
+// The default reference shapes: a quasi-static, near-incompressible volumetric deformation
+// of the bind shape with the bones as rigid cores and contact at bending joints.
+//
+// - Volume: CGAL Mesh_3 tetrahedralises the closed bind surface (open meshes are capped
+//   first). The surface vertices are embedded barycentrically in the nearest tet (slightly
+//   outside ones extrapolate), not made tet vertices: Mesh_3 then meshes freely (well shaped
+//   tets whatever the surface's triangles), and the surface follows the volume exactly as an
+//   affine function of its tet's corners, so a rigid motion stays rigid.
+// - Material: volumetric ARAP with a volume term, solved by projective dynamics (Bouaziz et
+//   al. 2014): per tet, the local step projects the deformation gradient F onto the nearest
+//   rotation and onto the nearest det F = 1 matrix (weighted `volume_weight` against the
+//   rotation's); the global step is one solve with a constant, prefactored sparse matrix.
+// - Bones: tet vertices near a bone's segment (closer to the axis than `core_fraction` of
+//   their depth below the surface) are placed rigidly by that bone's skinning matrix. Cores
+//   reach the joint as cones (radius <= `core_taper` times the distance from the joint), so
+//   the joint turns about its centre (a hinge, not two stubs) and the two cores of a bent
+//   joint do not overlap up to 2 atan(1 / core_taper) degrees of bend.
+// - Contact: at every joint that bends, tet vertices near the joint that start on the child
+//   side of the joint may not cross the plane bisecting the two bones' directions (nor
+//   parent-side ones the other way); violating free vertices are projected back after each
+//   global step, embedded surface vertices after the solve. So the inner elbow creases
+//   instead of passing through itself.
+// - Load steps: poses are solved in sequence, each warm-started from the previous one, in
+//   steps of at most `max_step_deg` of any bone's rotation.
+// CGAL stays behind this header.
+#include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/rig.hpp>
+#include <ccm/kernel/warnings.hpp>
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace ccm::validators {
+
+// A reference that cannot be built for this rig (open surface that cannot be capped, no tet
+// vertex in any bone's core, ...): the run leaves the reference metrics null with this
+// message as the reason.
+struct ReferenceError : InputError {
+  using InputError::InputError;
+};
+
+struct ElasticOptions {
+  double cell_size = 0.3;        // Mesh_3 tet and facet size, limb radii
+  double facet_distance = 0.03;  // how far the tet boundary may stray from the surface, radii
+  double core_fraction = 0.5;    // core: distance to the axis < this x (axis to surface)
+  double core_taper = 0.25;      // core radius <= this x distance along the bone from a joint
+  double joint_core_fraction = 0.5;  // joint core: within this x the joint's bind radius
+  double volume_weight = 50.0;   // the det F = 1 projection's weight against the rotation's
+  double contact_gap = 0.01;     // limb radii each side keeps from a bisector plane
+  double contact_reach = 2.0;    // contact applies within this x (bind radius + region)
+  double max_step_deg = 10.0;    // load step: any bone's rotation grows at most this much
+  unsigned max_iterations = 3000;  // local/global iterations per load step at most
+  // Converged when no tet vertex moved more than `tolerance` limb radii in an iteration.
+  double tolerance = 1e-6;
+  // Intermediate load steps (not a requested pose) stop at this looser tolerance.
+  double step_tolerance = 1e-4;
+};
+
+struct ElasticFrame {
+  std::vector<Vec3> positions;    // one per bind-mesh vertex
+  unsigned iterations = 0;        // local/global iterations, all load steps of this pose
+  double residual = 0.0;          // largest tet-vertex move of the last iteration, radii
+  std::size_t inverted_tets = 0;  // tets with det F <= 0
+  bool converged = false;         // residual < tolerance within max_iterations
+};
+
+class ElasticReference {
+ public:
+  // Keeps a reference to `rig`. Tetrahedralises and factors. Throws ReferenceError naming
+  // the rig when the surface is open and cannot be capped, is non-manifold, or no tet vertex
+  // lies in any bone's core.
+  explicit ElasticReference(const Rig& rig, ElasticOptions options = {});
+  ~ElasticReference();
+
+  // Solves `poses` in order from the bind pose, each warm-started from the previous one's
+  // solution: a pose's shape depends on the poses before it, so callers pass a whole
+  // animation. Deterministic whatever the thread count. Thread-safe (no shared state).
+  std::vector<ElasticFrame> solve(std::span<const Pose> poses) const;
+
+  std::size_t tet_count() const;
+  std::size_t tet_vertex_count() const;
+  std::size_t core_vertex_count() const;
+  const WarningLog& warnings() const;
+
+  // Bumped whenever a change to the solver changes its results: part of the cache key.
+  static constexpr int kSolverVersion = 1;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace ccm::validators
