@@ -8,6 +8,7 @@
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/mesh_io.hpp>
 #include <ccm/kernel/rig_export.hpp>
+#include <ccm/kernel/skin_weights.hpp>
 #include <ccm/reports/report_json.hpp>
 
 #include "report_test_support.hpp"
@@ -16,6 +17,7 @@ namespace ccm::reports {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::CommandResult;
 using testing::ccm_suite;
 using testing::fresh_folder;
 using testing::write_text;
@@ -37,6 +39,20 @@ const char* const kReferenceMetrics[] = {
     "reference_volume_ratio", "reference_self_intersections",
     "reference_joint_min_distance_ratio", "reference_iterations", "reference_residual",
     "reference_inverted_tets"};
+
+// The two-bone cylinder with every weight mixed 95 / 5 with the other bone: no vertex has a
+// weight >= 0.99 (what the surface ARAP anchors on).
+inline Scene soft_weighted_cylinder(CylinderParams params) {
+  Scene scene = make_cylinder_scene(params);
+  std::vector<std::vector<Influence>> lists;
+  for (std::uint32_t v = 0; v < scene.rig.bind_mesh.vertex_count(); ++v) {
+    double w[2] = {0.0, 0.0};
+    for (const Influence& i : scene.rig.weights.of(v)) w[i.bone] += i.weight;
+    lists.push_back({{0, 0.95 * w[0] + 0.05 * w[1]}, {1, 0.95 * w[1] + 0.05 * w[0]}});
+  }
+  scene.rig.weights = SkinWeights::from_lists(lists, 2, WeightPolicy::kStrict, "soft");
+  return scene;
+}
 
 CommandResult run(const fs::path& scenario, const fs::path& out, const fs::path& cache) {
   return ccm_suite({"--quiet", "run", "--scenario", scenario.string(), "--out", out.string(),
@@ -98,9 +114,8 @@ TEST(ReferenceStage, SoftWeightedRigRunsToCompletionWithNullReferenceMetrics) {
   CylinderParams params;
   params.rings = 12;
   params.segments = 8;
-  params.blend_half_width = 2.5;  // wider than the tube: every weight below 0.99
   const fs::path rig = folder / "soft.gltf";
-  export_rig_scene(rig, make_cylinder_scene(params));
+  export_rig_scene(rig, soft_weighted_cylinder(params));
   for (const std::string kind : {"surface_arap", "elastic"}) {
     const fs::path scenario = folder / (kind + ".toml");
     write_text(scenario, "methods = [\"lbs\", \"psd\"]\n[[scene]]\nname = \"soft\"\nkind = "

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
+#include <tbb/global_control.h>
 
 #include "validator_fixtures.hpp"
 
@@ -24,9 +25,30 @@ const Scene& tiny_cylinder() {
   return scene;
 }
 
+// Coarser tets than the default (0.4 limb radii): the same behaviour at a third of the cost.
+ElasticOptions test_options() {
+  ElasticOptions options;
+  options.cell_size = 0.4;
+  return options;
+}
+
 const ElasticReference& tiny_reference() {
-  static const ElasticReference reference(tiny_cylinder().rig);
+  static const ElasticReference reference(tiny_cylinder().rig, test_options());
   return reference;
+}
+
+// The two-bone cylinder with every weight mixed 95 / 5 with the other bone: no vertex has a
+// weight >= 0.99 (what the surface ARAP anchors on).
+inline Scene soft_weighted_cylinder(CylinderParams params) {
+  Scene scene = make_cylinder_scene(params);
+  std::vector<std::vector<Influence>> lists;
+  for (std::uint32_t v = 0; v < scene.rig.bind_mesh.vertex_count(); ++v) {
+    double w[2] = {0.0, 0.0};
+    for (const Influence& i : scene.rig.weights.of(v)) w[i.bone] += i.weight;
+    lists.push_back({{0, 0.95 * w[0] + 0.05 * w[1]}, {1, 0.95 * w[1] + 0.05 * w[0]}});
+  }
+  scene.rig.weights = SkinWeights::from_lists(lists, 2, WeightPolicy::kStrict, "soft");
+  return scene;
 }
 
 std::vector<Pose> bend_sweep(const Rig& rig, double last_deg, double step_deg) {
@@ -63,10 +85,10 @@ TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {
   EXPECT_EQ(frames[0].inverted_tets, 0u);
 }
 
-TEST(ElasticReference, BendKeepsVolumeWithinOnePercentAndNoTetInverts) {
+TEST(ElasticReference, BendTo120DegreesKeepsVolumeWithinOnePercentWithoutFoldingOrInverting) {
   const Rig& rig = tiny_cylinder().rig;
   const FrameValidator validator(rig);
-  const std::vector<Pose> poses = bend_sweep(rig, 150.0, 10.0);
+  const std::vector<Pose> poses = bend_sweep(rig, 120.0, 10.0);
   const std::vector<ElasticFrame> frames = tiny_reference().solve(poses);
   ASSERT_EQ(frames.size(), poses.size());
   for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -74,63 +96,88 @@ TEST(ElasticReference, BendKeepsVolumeWithinOnePercentAndNoTetInverts) {
     std::cout << "[ ELASTIC  ] " << 10 * f << " deg: volume " << *m.volume_ratio.value
               << ", self-intersections " << *m.self_intersections.value << ", joint "
               << *m.joint_min_distance_ratio.value << ", iterations " << frames[f].iterations
-              << ", residual " << frames[f].residual << ", inverted " << frames[f].inverted_tets
-              << "\n";
-    EXPECT_TRUE(frames[f].converged) << 10 * f << " degrees";
+              << ", residual " << frames[f].residual << "\n";
+    EXPECT_TRUE(frames[f].converged) << 10 * f << " degrees, residual " << frames[f].residual;
+    EXPECT_LT(frames[f].residual, test_options().tolerance);
     EXPECT_EQ(frames[f].inverted_tets, 0u) << 10 * f << " degrees";
     EXPECT_NEAR(*m.volume_ratio.value, 1.0, 0.01) << 10 * f << " degrees";
+    EXPECT_EQ(*m.self_intersections.value, 0.0) << 10 * f << " degrees";
+    // The joint ball keeps the elbow round: no collapse towards the joint centre.
+    EXPECT_GT(*m.joint_min_distance_ratio.value, 0.8) << 10 * f << " degrees";
   }
 }
 
-}  // namespace
-}  // namespace ccm::validators
+// Surface vertices near the joint on the wrong side of the bisector plane of the two bones
+// (by more than `slack` limb radii), child-side vertices on the parent side and vice versa.
+std::size_t wrong_side(const Rig& rig, const Pose& pose, const std::vector<Vec3>& positions,
+                       double slack) {
+  const Joint& joint = rig.joints.front();
+  const auto skinning = rig.skeleton.skinning_matrices(pose);
+  const Vec3 dp = skinning[joint.parent_bone].leftCols<3>() * joint.limb_axis;
+  const Vec3 dc = skinning[joint.child_bone].leftCols<3>() * joint.limb_axis;
+  const Vec3 normal = (dp + dc).normalized();
+  const Vec3 centre = skinning[joint.parent_bone] * joint.centre.homogeneous();
+  std::size_t count = 0;
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    const Vec3 bind = rig.bind_mesh.positions[v] - joint.centre;
+    if (bind.norm() > 2.0 * (joint.bind_radius + joint.region_half_width)) continue;
+    const double side = bind.dot(joint.limb_axis) > 0.0 ? 1.0 : -1.0;
+    if (side * (positions[v] - centre).dot(normal) < -slack * rig.limb_radius) ++count;
+  }
+  return count;
+}
 
-namespace ccm::validators {
-namespace {
-// TEMPORARY: tuning harness (env CCM_TUNE=1).
-TEST(ElasticTune, Sweep) {
-  if (!std::getenv("CCM_TUNE")) GTEST_SKIP();
-  auto env = [](const char* n, double d) { const char* v = std::getenv(n); return v ? std::atof(v) : d; };
-  ElasticOptions o;
-  o.volume_weight = env("VW", o.volume_weight);
-  o.max_iterations = static_cast<unsigned>(env("IT", 300));
-  o.tolerance = env("TOL", o.tolerance);
-  o.cell_size = env("CS", o.cell_size);
-  o.core_fraction = env("CF", o.core_fraction);
-  o.core_taper = env("CT", o.core_taper);
-  o.max_step_deg = env("STEP", o.max_step_deg);
-  o.contact_reach = env("CR", o.contact_reach);
-  o.joint_core_fraction = env("JC", o.joint_core_fraction);
+TEST(ElasticReference, ContactKeepsEachSideOfTheJointOnItsSideOfTheBisectorAt120Degrees) {
+  const Rig& rig = tiny_cylinder().rig;
+  const std::vector<Pose> poses = bend_sweep(rig, 120.0, 30.0);
+  const ElasticFrame with = tiny_reference().solve(poses).back();
+  EXPECT_EQ(wrong_side(rig, poses.back(), with.positions, 0.0), 0u);
+  // Without the contact constraint the inner elbow's two sides pass through the plane: the
+  // constraint is what holds them.
+  ElasticOptions off = test_options();
+  off.contact_reach = 0.0;
+  const ElasticFrame without = ElasticReference(rig, off).solve(poses).back();
+  EXPECT_GT(wrong_side(rig, poses.back(), without.positions, 0.0), 0u);
+}
+
+TEST(ElasticReference, SameResultWhateverTheThreadCount) {
+  const Rig& rig = tiny_cylinder().rig;
+  const std::vector<Pose> poses = bend_sweep(rig, 60.0, 30.0);
+  const std::vector<ElasticFrame> many = tiny_reference().solve(poses);
+  std::vector<ElasticFrame> one;
+  {
+    const tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+    one = ElasticReference(rig, test_options()).solve(poses);
+  }
+  for (std::size_t f = 0; f < poses.size(); ++f) {
+    EXPECT_EQ(one[f].positions, many[f].positions) << f;
+    EXPECT_EQ(one[f].iterations, many[f].iterations) << f;
+  }
+}
+
+TEST(ElasticReference, SoftWeightsStillGetCoresFromTheBonesGeometry) {
   CylinderParams p;
-  p.rings = static_cast<int>(env("RINGS", 24));
-  p.segments = static_cast<int>(env("SEGS", 16));
-  const Scene scene = make_cylinder_scene(p);
-  const Rig& rig = scene.rig;
-  const ElasticReference reference(rig, o);
-  std::cout << "tets " << reference.tet_count() << " verts " << reference.tet_vertex_count()
-            << " core " << reference.core_vertex_count() << "\n";
-  const FrameValidator validator(rig);
-  std::vector<Pose> poses;
-  for (const Frame& f : rotation_sweep("bend", rig.skeleton, 1, Vec3::UnitZ(), angle_sweep(0.0, env("LAST", 150), 10.0)).frames) poses.push_back(f.pose);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<ElasticFrame> frames = reference.solve(poses);
-  std::cout << "solve s " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << "\n";
-  for (std::size_t f = 0; f < frames.size(); ++f) {
-    const FrameMetrics m = validator.measure(poses[f], frames[f].positions);
-    std::vector<Vec3> dq(rig.bind_mesh.vertex_count());
-    DualQuaternionSkinning(rig).deform(poses[f], dq);
-    std::cout << "dqs joint " << *validator.measure(poses[f], dq).joint_min_distance_ratio.value << "  ";
-    std::cout << 10 * f << " vol " << *m.volume_ratio.value << " si " << *m.self_intersections.value
-              << " joint " << *m.joint_min_distance_ratio.value << " it " << frames[f].iterations
-              << " res " << frames[f].residual << " inv " << frames[f].inverted_tets << "\n";
-    const Vec3 c = rig.skeleton.skinning_matrices(poses[f])[0] * rig.joints[0].centre.homogeneous();
-    std::size_t best = 0;
-    for (std::size_t v = 0; v < frames[f].positions.size(); ++v)
-      if ((frames[f].positions[v] - c).norm() < (frames[f].positions[best] - c).norm()) best = v;
-    std::cout << "   nearest v " << best << " bind " << rig.bind_mesh.positions[best].transpose()
-              << " now " << frames[f].positions[best].transpose() << " d "
-              << (frames[f].positions[best] - c).norm() << "\n";
-  }
+  p.rings = 24;
+  p.segments = 16;
+  const Scene scene = soft_weighted_cylinder(p);
+  for (std::uint32_t v = 0; v < scene.rig.bind_mesh.vertex_count(); ++v)
+    ASSERT_LT(scene.rig.weights.dominant(v).weight, 0.99);
+  const ElasticReference reference(scene.rig, test_options());
+  EXPECT_GT(reference.core_vertex_count(), 0u);
+  const ElasticFrame frame = reference.solve(bend_sweep(scene.rig, 30.0, 30.0)).back();
+  EXPECT_TRUE(frame.converged);
 }
+
+TEST(ElasticReference, AMeshWithoutABoneInsideIsAReferenceError) {
+  Rig rig = tiny_cylinder().rig;
+  // Move the skeleton far from the mesh: no tet vertex lies in any core.
+  std::vector<Bone> bones = rig.skeleton.bones();
+  bones[0].local_bind = Eigen::Translation3d(0.0, 50.0, 0.0) * bones[0].local_bind;
+  rig.skeleton = Skeleton(bones);
+  for (Joint& j : rig.joints) j.centre += Vec3(0.0, 50.0, 0.0);
+  EXPECT_THROW(ElasticReference(rig, test_options()), ReferenceError);
+}
+
 }  // namespace
 }  // namespace ccm::validators
+

@@ -24,6 +24,7 @@ namespace {
 using Tet = std::array<std::uint32_t, 4>;
 using SparseMatrix = Eigen::SparseMatrix<double>;
 constexpr std::uint32_t kFree = 0xffffffffu;
+constexpr std::size_t kHistory = 5;  // Anderson acceleration: iterates remembered
 
 // A uniform grid of boxes for nearest-element queries (tets, surface vertices).
 class BoxGrid {
@@ -305,7 +306,6 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
   const Skeleton& skeleton = rig.skeleton;
   const std::size_t nb = skeleton.bone_count();
   std::vector<Vec3> head(nb), tail(nb);
-  std::vector<bool> joint_at_head(nb, false), joint_at_tail(nb, false);
   for (std::size_t b = 0; b < nb; ++b) head[b] = skeleton.world_bind()[b].translation();
   for (std::size_t b = 0; b < nb; ++b) {
     Vec3 sum = Vec3::Zero();
@@ -343,8 +343,6 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
         j.child_bone >= static_cast<int>(nb))
       throw InputError(fmt::format("{}: joint '{}' names a bone the skeleton lacks", rig.name,
                                    j.name));
-    joint_at_tail[j.parent_bone] = true;
-    joint_at_head[j.child_bone] = true;
   }
 
   // Cores.
@@ -359,9 +357,16 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
                        : 0.0;
       const double axis_distance = (X[i] - (head[b] + t * segment)).norm();
       if (!(axis_distance < options.core_fraction * (axis_distance + depth[i]))) continue;
+      // Distance along the bone beyond the joint's own core, and one tet further: a tet
+      // whose corners are all rigid in two different cores would be sheared by force.
       double from_joint = std::numeric_limits<double>::infinity();
-      if (joint_at_head[b]) from_joint = std::min(from_joint, (X[i] - head[b]).dot(segment) / length);
-      if (joint_at_tail[b]) from_joint = std::min(from_joint, (tail[b] - X[i]).dot(segment) / length);
+      const double clearance = options.cell_size * s.scale;
+      for (const Joint& j : rig.joints) {
+        if (j.child_bone == static_cast<int>(b) || j.parent_bone == static_cast<int>(b))
+          from_joint = std::min(from_joint, std::abs((X[i] - j.centre).dot(segment) / length) -
+                                                options.joint_core_fraction * j.bind_radius -
+                                                clearance);
+      }
       if (!(axis_distance <= options.core_taper * from_joint)) continue;
       if (axis_distance < best) {
         best = axis_distance;
@@ -525,7 +530,8 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses) c
   std::vector<Mat34> previous_skinning = rig.skeleton.skinning_matrices(previous);
   Eigen::MatrixXd targets(3 * nt, 3);
   Eigen::MatrixXd core_positions(nc, 3), free_positions(nf, 3);
-  std::vector<Vec3> before(nf);
+  Eigen::MatrixXd u(nf, 3), g(nf, 3), f_previous(nf, 3), g_previous(nf, 3);
+  Eigen::MatrixXd delta_f(3 * nf, kHistory), delta_g(3 * nf, kHistory);
   std::vector<ElasticFrame> frames;
   frames.reserve(poses.size());
 
@@ -578,6 +584,9 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses) c
       const double tolerance = (last ? s.options.tolerance : s.options.step_tolerance) * s.scale;
       bool converged = nf == 0;
       frame.residual = 0.0;
+      std::size_t history = 0, next_column = 0;
+      bool have_previous = false;
+      double previous_norm = 0.0;
       for (unsigned it = 0; it < s.options.max_iterations && !converged; ++it) {
         // Local step: per tet, the rotation and the volume-preserving projection of F.
         tbb::parallel_for(std::size_t{0}, nt, [&](std::size_t t) {
@@ -603,22 +612,64 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses) c
         // Global step.
         const Eigen::MatrixXd rhs = s.gradient_t_free * targets - core_rhs;
         free_positions = s.solver.solve(rhs);
-        for (std::size_t k = 0; k < nf; ++k)
-          before[k] = x[s.free_vertices[k]];
-        for (std::size_t k = 0; k < nf; ++k)
+        for (std::size_t k = 0; k < nf; ++k) {
+          u.row(static_cast<Eigen::Index>(k)) = x[s.free_vertices[k]].transpose();
           x[s.free_vertices[k]] = free_positions.row(static_cast<Eigen::Index>(k)).transpose();
+        }
         // Contact: a vertex the solve pushed across a bisector goes back to the plane (+gap).
         project_contacts(planes);
-        // The residual is the move of the whole iteration (solve and projection): at a fixed
-        // point the solve may keep pushing a contact vertex that the projection puts back.
-        double moved = 0.0;
         for (std::size_t k = 0; k < nf; ++k)
-          moved = std::max(moved, (x[s.free_vertices[k]] - before[k]).norm());
+          g.row(static_cast<Eigen::Index>(k)) = x[s.free_vertices[k]].transpose();
+        // The residual is the move of a whole plain iteration (solve and projection): at a
+        // fixed point the solve may keep pushing a contact vertex that the projection puts
+        // back, which is no move.
+        const Eigen::MatrixXd f = g - u;
+        const double moved = std::sqrt(f.squaredNorm() / static_cast<double>(nf));
         ++frame.iterations;
         frame.residual = moved / s.scale;
         converged = moved < tolerance;
-        if (!std::isfinite(moved)) break;
+        if (!std::isfinite(moved) || converged) break;  // x holds g: feasible
+        // Anderson acceleration (Walker and Ni 2011; for projective dynamics, Peng et al.
+        // 2018) of the fixed-point map u -> g(u), restarted when the residual grows.
+        const double norm = f.norm();
+        const bool restart = have_previous && norm > previous_norm;
+        if (restart) {
+          // The extrapolation made things worse: forget the history, take the plain step.
+          history = next_column = 0;
+          have_previous = false;
+        }
+        if (have_previous) {
+          const int column = static_cast<int>(next_column);
+          const Eigen::Map<const Eigen::VectorXd> fv(f.data(), f.size()), gv(g.data(), g.size());
+          const Eigen::Map<const Eigen::VectorXd> fp(f_previous.data(), f.size()),
+              gp(g_previous.data(), g.size());
+          delta_f.col(column) = fv - fp;
+          delta_g.col(column) = gv - gp;
+          next_column = (next_column + 1) % kHistory;
+          history = std::min(history + 1, kHistory);
+        }
+        f_previous = f;
+        g_previous = g;
+        have_previous = true;
+        previous_norm = norm;
+        if (history > 0 && !restart) {
+          // Columns in storage order (deterministic), the oldest possibly overwritten.
+          const Eigen::MatrixXd df = delta_f.leftCols(static_cast<Eigen::Index>(history));
+          const Eigen::MatrixXd dg = delta_g.leftCols(static_cast<Eigen::Index>(history));
+          Eigen::MatrixXd normal = df.transpose() * df;
+          normal.diagonal().array() += 1e-8 * normal.diagonal().maxCoeff() + 1e-300;
+          const Eigen::Map<const Eigen::VectorXd> fv(f.data(), f.size());
+          const Eigen::VectorXd gamma = normal.ldlt().solve(df.transpose() * fv);
+          Eigen::MatrixXd accelerated = g;
+          Eigen::Map<Eigen::VectorXd>(accelerated.data(), accelerated.size()) -= dg * gamma;
+          for (std::size_t k = 0; k < nf; ++k)
+            x[s.free_vertices[k]] = accelerated.row(static_cast<Eigen::Index>(k)).transpose();
+        }
       }
+      // End on the plain iterate (contact-feasible), not on an extrapolated one.
+      if (have_previous)
+        for (std::size_t k = 0; k < nf; ++k)
+          x[s.free_vertices[k]] = g.row(static_cast<Eigen::Index>(k)).transpose();
       if (last) frame.converged = converged;
       previous_skinning = skinning;
     }

@@ -53,7 +53,9 @@ TetMesh tetrahedralise(const Mesh& surface, double size, double distance,
     using namespace CGAL::parameters;  // Mesh_3's keyword arguments (boost::parameter)
     const Criteria criteria(facet_angle = 25.0, facet_size = size, facet_distance = distance,
                             cell_radius_edge_ratio = 3.0, cell_size = size);
-    return CGAL::make_mesh_3<Complex>(domain, criteria, no_perturb(), exude());
+    // Exudation's time limit defaults to the refinement's own time: a time-dependent (so
+    // run-dependent) mesh. 0 is no limit: exude until done, the same mesh every run.
+    return CGAL::make_mesh_3<Complex>(domain, criteria, no_perturb(), exude(time_limit = 0.0));
   }();
 
   TetMesh out;

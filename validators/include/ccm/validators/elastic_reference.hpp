@@ -47,14 +47,15 @@ struct ElasticOptions {
   double facet_distance = 0.03;  // how far the tet boundary may stray from the surface, radii
   double core_fraction = 0.5;    // core: distance to the axis < this x (axis to surface)
   double core_taper = 0.25;      // core radius <= this x distance along the bone from a joint
-  double joint_core_fraction = 0.5;  // joint core: within this x the joint's bind radius
-  double volume_weight = 50.0;   // the det F = 1 projection's weight against the rotation's
+  double joint_core_fraction = 0.75;  // joint core: within this x the joint's bind radius
+  double volume_weight = 500.0;  // the det F = 1 projection's weight against the rotation's
   double contact_gap = 0.01;     // limb radii each side keeps from a bisector plane
   double contact_reach = 2.0;    // contact applies within this x (bind radius + region)
   double max_step_deg = 10.0;    // load step: any bone's rotation grows at most this much
-  unsigned max_iterations = 3000;  // local/global iterations per load step at most
-  // Converged when no tet vertex moved more than `tolerance` limb radii in an iteration.
-  double tolerance = 1e-6;
+  unsigned max_iterations = 1000;  // local/global iterations per load step at most
+  // Converged when the RMS move of the free tet vertices in an iteration (solve and contact
+  // projection) is below `tolerance` limb radii.
+  double tolerance = 1e-5;
   // Intermediate load steps (not a requested pose) stop at this looser tolerance.
   double step_tolerance = 1e-4;
 };
@@ -62,7 +63,7 @@ struct ElasticOptions {
 struct ElasticFrame {
   std::vector<Vec3> positions;    // one per bind-mesh vertex
   unsigned iterations = 0;        // local/global iterations, all load steps of this pose
-  double residual = 0.0;          // largest tet-vertex move of the last iteration, radii
+  double residual = 0.0;          // RMS free tet-vertex move of the last iteration, radii
   std::size_t inverted_tets = 0;  // tets with det F <= 0
   bool converged = false;         // residual < tolerance within max_iterations
 };
