@@ -47,7 +47,7 @@ struct ElasticOptions {
   double facet_distance = 0.03;  // how far the tet boundary may stray from the surface, radii
   double core_fraction = 0.5;    // core: distance to the axis < this x (axis to surface)
   double core_taper = 0.25;      // core radius <= this x distance along the bone from a joint
-  double joint_core_fraction = 0.75;  // joint core: within this x the joint's bind radius
+  double joint_core_fraction = 0.9;  // joint core: within this x the joint's bind radius
   double volume_weight = 500.0;  // the det F = 1 projection's weight against the rotation's
   double contact_gap = 0.01;     // limb radii each side keeps from a bisector plane
   double contact_reach = 2.0;    // contact applies within this x (bind radius + region)
