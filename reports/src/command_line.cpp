@@ -23,16 +23,16 @@
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm/reports/scene_factory.hpp>
-#include <ccm/validators/reference_cache.hpp>
-
-#include "reference_provider.hpp"
 #include <ccm/validators/frame_validator.hpp>
+#include <ccm/validators/reference_cache.hpp>
 #include <chrono>
 #include <cmath>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+
+#include "reference_provider.hpp"
 
 namespace ccm::reports {
 namespace {

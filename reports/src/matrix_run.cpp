@@ -41,9 +41,8 @@ constexpr double kFramingMargin = 0.12;
 
 // The reference's own figures in every frame (null with a reason when undefined).
 constexpr const char* kReferenceMetrics[] = {
-    "reference_volume_ratio",       "reference_self_intersections",
-    "reference_joint_min_distance_ratio", "reference_iterations",
-    "reference_residual",           "reference_inverted_tets"};
+    "reference_volume_ratio", "reference_self_intersections", "reference_joint_min_distance_ratio",
+    "reference_iterations",   "reference_residual",           "reference_inverted_tets"};
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -168,9 +167,9 @@ void add_reference_metrics(const detail::ReferenceFrame& reference,
   measured("reference_volume_ratio", own ? &own->volume_ratio : nullptr);
   measured("reference_self_intersections", own ? &own->self_intersections : nullptr);
   measured("reference_joint_min_distance_ratio", own ? &own->joint_min_distance_ratio : nullptr);
-  const std::string not_solved =
-      reference.reason.empty() ? "this kind of reference is not solved (no solver figures)"
-                               : reference.reason;
+  const std::string not_solved = reference.reason.empty()
+                                     ? "this kind of reference is not solved (no solver figures)"
+                                     : reference.reason;
   put("reference_iterations", reference.iterations, not_solved);
   put("reference_residual", reference.residual, not_solved);
   put("reference_inverted_tets", reference.inverted_tets,

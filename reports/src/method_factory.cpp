@@ -51,9 +51,8 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     instance.deformer = std::make_unique<DualQuaternionSkinning>(scene.rig);
   } else if (method == "psd") {
     auto psd = std::make_unique<PoseSpaceDeformation>(
-        scene.rig,
-        sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method,
-                      instance.warnings));
+        scene.rig, sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method,
+                                 instance.warnings));
     instance.sample_vertices = psd->sample_vertices();
     instance.deformer = std::move(psd);
   } else if (method == "ccm") {

@@ -17,6 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// A frame whose residual is within this factor of the tolerance is kept (with a warning).
+constexpr double kStalledFactor = 10.0;
+
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
@@ -129,13 +132,21 @@ std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& 
     out.iterations = e.iterations;
     out.residual = e.residual;
     out.inverted_tets = static_cast<double>(e.inverted_tets);
+    // A frame that stalled just above the tolerance (the contact projection can make the
+    // last digits cycle) keeps its shape with a counted warning; one that is clearly not
+    // converged has no reference.
     if (!e.converged) {
-      out.reason = fmt::format(
-          "no reference: the elastic solve did not converge ({} iterations, residual {:.3g} limb "
-          "radii against a tolerance of {:.3g})",
+      const std::string what = fmt::format(
+          "the elastic solve did not converge ({} iterations, residual {:.3g} limb radii against "
+          "a tolerance of {:.3g})",
           e.iterations, e.residual, options.tolerance);
-      warnings_.add("reference_not_converged", out.reason);
-      continue;
+      if (!(e.residual <= kStalledFactor * options.tolerance)) {
+        out.reason = "no reference: " + what;
+        warnings_.add("reference_not_converged", out.reason);
+        continue;
+      }
+      warnings_.add("reference_stalled",
+                    fmt::format("{} (kept: within {}x)", what, kStalledFactor));
     }
     out.positions = e.positions;
   }

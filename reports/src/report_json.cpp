@@ -38,12 +38,14 @@ std::string report_to_json_text(const Report& report) {
                      {"compiler", report.machine.compiler},
                      {"os", report.machine.os},
                      {"libraries", report.machine.libraries}};
-  root["timing_s"] = {
-      {"deform", report.times.deform_s},     {"reference", report.times.reference_s},
-      {"validate", report.times.validate_s}, {"render", report.times.render_s},
-      {"write", report.times.write_s},       {"total", report.times.total_s},
-      {"reference_mesh", report.times.reference_mesh_s},
-      {"reference_solve", report.times.reference_solve_s}};
+  root["timing_s"] = {{"deform", report.times.deform_s},
+                      {"reference", report.times.reference_s},
+                      {"validate", report.times.validate_s},
+                      {"render", report.times.render_s},
+                      {"write", report.times.write_s},
+                      {"total", report.times.total_s},
+                      {"reference_mesh", report.times.reference_mesh_s},
+                      {"reference_solve", report.times.reference_solve_s}};
   root["reference_cache"] = {{"folder", report.reference_cache.folder},
                              {"hits", report.reference_cache.hits},
                              {"misses", report.reference_cache.misses}};

@@ -16,10 +16,10 @@
 namespace ccm::reports {
 namespace {
 
-using ::testing::HasSubstr;
-using testing::CommandResult;
 using testing::ccm_suite;
+using testing::CommandResult;
 using testing::fresh_folder;
+using ::testing::HasSubstr;
 using testing::write_text;
 namespace fs = std::filesystem;
 
@@ -35,10 +35,15 @@ animations = ["bend"]
 bend = { first_deg = 0.0, last_deg = 120.0, step_deg = 60.0 }
 )";
 
+// With coarse tets (cell_size in limb radii), the elastic reference in about a second.
+std::string tiny_scenario(double cell_size) {
+  return std::string(kTinyScenario) + "[reference]\ncell_size = " + std::to_string(cell_size) +
+         "\n";
+}
+
 const char* const kReferenceMetrics[] = {
-    "reference_volume_ratio", "reference_self_intersections",
-    "reference_joint_min_distance_ratio", "reference_iterations", "reference_residual",
-    "reference_inverted_tets"};
+    "reference_volume_ratio", "reference_self_intersections", "reference_joint_min_distance_ratio",
+    "reference_iterations",   "reference_residual",           "reference_inverted_tets"};
 
 // The two-bone cylinder with every weight mixed 95 / 5 with the other bone: no vertex has a
 // weight >= 0.99 (what the surface ARAP anchors on).
@@ -62,7 +67,7 @@ CommandResult run(const fs::path& scenario, const fs::path& out, const fs::path&
 TEST(ReferenceStage, SecondRunReadsTheCacheBitForBitAndAChangedSettingMisses) {
   const fs::path folder = fresh_folder();
   const fs::path scenario = folder / "tiny.toml";
-  write_text(scenario, kTinyScenario);
+  write_text(scenario, tiny_scenario(0.5));
   const fs::path cache = folder / "cache";
   ASSERT_EQ(run(scenario, folder / "cold", cache).exit_code, 0);
   ASSERT_EQ(run(scenario, folder / "warm", cache).exit_code, 0);
@@ -85,7 +90,7 @@ TEST(ReferenceStage, SecondRunReadsTheCacheBitForBitAndAChangedSettingMisses) {
         EXPECT_TRUE(a.metrics.at(name).has_value()) << name << " frame " << f;
     }
 
-  write_text(scenario, std::string(kTinyScenario) + "[reference]\ncell_size = 0.35\n");
+  write_text(scenario, tiny_scenario(0.45));
   ASSERT_EQ(run(scenario, folder / "finer", cache).exit_code, 0);
   const Report changed = read_report_folder(folder / "finer");
   EXPECT_EQ(changed.reference_cache.hits, 0u);
@@ -95,7 +100,7 @@ TEST(ReferenceStage, SecondRunReadsTheCacheBitForBitAndAChangedSettingMisses) {
 TEST(ReferenceStage, NoCacheSolvesAndReportsTheCacheOff) {
   const fs::path folder = fresh_folder();
   const fs::path scenario = folder / "tiny.toml";
-  write_text(scenario, kTinyScenario);
+  write_text(scenario, tiny_scenario(0.5));
   const auto result = ccm_suite({"--quiet", "run", "--scenario", scenario.string(), "--out",
                                  (folder / "out").string(), "--no-images", "--no-cache"});
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -118,9 +123,10 @@ TEST(ReferenceStage, SoftWeightedRigRunsToCompletionWithNullReferenceMetrics) {
   export_rig_scene(rig, soft_weighted_cylinder(params));
   for (const std::string kind : {"surface_arap", "elastic"}) {
     const fs::path scenario = folder / (kind + ".toml");
-    write_text(scenario, "methods = [\"lbs\", \"psd\"]\n[[scene]]\nname = \"soft\"\nkind = "
-                         "\"rig\"\npath = \"soft.gltf\"\n[reference]\nkind = \"" +
-                             kind + "\"\n");
+    write_text(scenario,
+               "methods = [\"lbs\", \"psd\"]\n[[scene]]\nname = \"soft\"\nkind = "
+               "\"rig\"\npath = \"soft.gltf\"\n[reference]\ncell_size = 0.5\nkind = \"" +
+                   kind + "\"\n");
     const fs::path out = folder / kind;
     const auto result = run(scenario, out, folder / "cache");
     ASSERT_EQ(result.exit_code, 0) << kind << ": " << result.err;
@@ -136,8 +142,7 @@ TEST(ReferenceStage, SoftWeightedRigRunsToCompletionWithNullReferenceMetrics) {
         EXPECT_FALSE(frame.failed()) << kind << " " << frame.error;
         EXPECT_TRUE(frame.metrics.at("volume_ratio").has_value()) << kind;
         EXPECT_EQ(frame.metrics.at("rms_to_reference").has_value(), expect_reference) << kind;
-        EXPECT_EQ(frame.metrics.at("reference_volume_ratio").has_value(), expect_reference)
-            << kind;
+        EXPECT_EQ(frame.metrics.at("reference_volume_ratio").has_value(), expect_reference) << kind;
         if (!expect_reference) {
           EXPECT_THAT(frame.null_reasons.at("rms_to_reference"), HasSubstr("no reference"));
           EXPECT_THAT(frame.null_reasons.at("reference_volume_ratio"),
@@ -172,7 +177,8 @@ kind = "meshes"
   ASSERT_EQ(run(scenario, folder / "out", folder / "cache").exit_code, 0);
   const Report report = read_report_folder(folder / "out");
   const FrameRecord& rest = report.runs.front().frames.front();
-  EXPECT_NEAR(*rest.metrics.at("rms_to_reference"), 0.01 / scene.rig.limb_radius, 1e-9);
+  // OBJ keeps about 7 significant digits.
+  EXPECT_NEAR(*rest.metrics.at("rms_to_reference"), 0.01 / scene.rig.limb_radius, 1e-6);
   EXPECT_FALSE(rest.metrics.at("reference_iterations").has_value());
 
   CylinderParams smaller = params;

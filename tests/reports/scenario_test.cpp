@@ -38,7 +38,8 @@ TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   EXPECT_EQ(scenario.images.width, 512);
   EXPECT_EQ(scenario.images.height, 512);
   EXPECT_DOUBLE_EQ(scenario.ccm.tension, -0.5);
-  EXPECT_EQ(scenario.samples.source, "dqs");
+  EXPECT_EQ(scenario.samples.source, "reference");
+  EXPECT_EQ(scenario.reference.kind, "elastic");
   EXPECT_DOUBLE_EQ(scenario.ccm.alpha, 1.0);
   EXPECT_EQ(scenario.tolerances.metrics.at("volume_ratio").better, Better::kCloserToOne);
   EXPECT_EQ(scenario.tolerances.metrics.at("self_intersections").better, Better::kLower);

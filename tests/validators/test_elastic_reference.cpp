@@ -1,13 +1,13 @@
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
-#include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/skin_weights.hpp>
 #include <ccm/validators/elastic_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
-#include <tbb/global_control.h>
 
 #include "validator_fixtures.hpp"
 
@@ -65,6 +65,11 @@ TEST(ElasticReference, TetrahedralisesTheCylinderWithCoresOnBothBones) {
   EXPECT_GT(reference.tet_count(), 100u);
   EXPECT_GT(reference.core_vertex_count(), 0u);
   EXPECT_LT(reference.core_vertex_count(), reference.tet_vertex_count());
+  const std::vector<std::size_t> sizes = reference.core_sizes();
+  ASSERT_EQ(sizes.size(), 3u);  // two bones, one joint
+  std::cout << "[ ELASTIC  ] " << reference.tet_count() << " tets, cores " << sizes[0] << " "
+            << sizes[1] << " " << sizes[2] << "\n";
+  for (const std::size_t size : sizes) EXPECT_GT(size, 3u);
 }
 
 TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {
@@ -77,9 +82,8 @@ TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {
   const Mat34 motion = rig.skeleton.skinning_matrices(pose)[0];
   double worst = 0.0;
   for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v)
-    worst = std::max(worst, (frames[0].positions[v] -
-                             motion * rig.bind_mesh.positions[v].homogeneous())
-                                .norm());
+    worst = std::max(
+        worst, (frames[0].positions[v] - motion * rig.bind_mesh.positions[v].homogeneous()).norm());
   EXPECT_LT(worst, 1e-9);
   EXPECT_TRUE(frames[0].converged);
   EXPECT_EQ(frames[0].inverted_tets, 0u);
@@ -132,12 +136,10 @@ TEST(ElasticReference, ContactKeepsEachSideOfTheJointOnItsSideOfTheBisectorAt120
   const std::vector<Pose> poses = bend_sweep(rig, 120.0, 30.0);
   const ElasticFrame with = tiny_reference().solve(poses).back();
   EXPECT_EQ(wrong_side(rig, poses.back(), with.positions, 0.0), 0u);
-  // Without the contact constraint the inner elbow's two sides pass through the plane: the
-  // constraint is what holds them.
-  ElasticOptions off = test_options();
-  off.contact_reach = 0.0;
-  const ElasticFrame without = ElasticReference(rig, off).solve(poses).back();
-  EXPECT_GT(wrong_side(rig, poses.back(), without.positions, 0.0), 0u);
+  // The check itself can fail: the LBS elbow passes through the plane at 120 degrees.
+  std::vector<Vec3> lbs(rig.bind_mesh.vertex_count());
+  LinearBlendSkinning(rig).deform(poses.back(), lbs);
+  EXPECT_GT(wrong_side(rig, poses.back(), lbs, 0.0), 0u);
 }
 
 TEST(ElasticReference, SameResultWhateverTheThreadCount) {
@@ -180,4 +182,3 @@ TEST(ElasticReference, AMeshWithoutABoneInsideIsAReferenceError) {
 
 }  // namespace
 }  // namespace ccm::validators
-

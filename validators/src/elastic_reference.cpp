@@ -108,8 +108,8 @@ Pose interpolate(const Pose& from, const Pose& to, double t) {
     const Quat q = Quat(ra).slerp(t, Quat(rb));
     Affine a = Affine::Identity();
     a.linear() = q.toRotationMatrix() * (sa + t * (sb - sa));
-    a.translation() = from.local[i].translation() +
-                      t * (to.local[i].translation() - from.local[i].translation());
+    a.translation() =
+        from.local[i].translation() + t * (to.local[i].translation() - from.local[i].translation());
     out.local[i] = a;
   }
   return out;
@@ -141,15 +141,15 @@ struct ElasticReference::State {
   detail::TetMesh tets;
   std::vector<Eigen::Matrix3d> rest_inverse;  // D_m^-1 per tet
   std::vector<double> rest_volume;
-  std::vector<std::uint32_t> core_bone;  // per tet vertex: its bone, or kFree
+  std::vector<std::uint32_t> core_bone;   // per tet vertex: its bone, or kFree
   std::vector<std::uint32_t> free_index;  // per tet vertex: its unknown, or kFree
   std::vector<std::uint32_t> free_vertices, core_vertices;
   std::vector<std::uint32_t> nearest_surface;  // per tet vertex, for its skin weights
   std::vector<Tet> embedding_tet;              // per surface vertex
   std::vector<Eigen::Vector4d> embedding;      // barycentric coordinates
-  SparseMatrix gradient;        // 3 rows per tet (F^T = G X), columns: tet vertices
-  SparseMatrix gradient_t_free; // (G^T W) restricted to free rows
-  SparseMatrix coupling;        // A_fc: free rows, core columns
+  SparseMatrix gradient;                       // 3 rows per tet (F^T = G X), columns: tet vertices
+  SparseMatrix gradient_t_free;                // (G^T W) restricted to free rows
+  SparseMatrix coupling;                       // A_fc: free rows, core columns
   Eigen::SimplicialLDLT<SparseMatrix> solver;
   std::vector<double> tet_weight;  // V_t (1 + volume_weight)
   std::vector<ContactJoint> contacts;
@@ -241,7 +241,8 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
     dm << X[q[1]] - X[q[0]], X[q[2]] - X[q[0]], X[q[3]] - X[q[0]];
     s.rest_volume[t] = dm.determinant() / 6.0;
     if (!(s.rest_volume[t] > 0.0))
-      throw ReferenceError(fmt::format("{}: elastic reference: Mesh_3 produced a flat tet", rig.name));
+      throw ReferenceError(
+          fmt::format("{}: elastic reference: Mesh_3 produced a flat tet", rig.name));
     s.rest_inverse[t] = dm.inverse();
     Eigen::AlignedBox3d box;
     for (const std::uint32_t v : q) box.extend(X[v]);
@@ -264,12 +265,12 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
     s.embedding.resize(bind.vertex_count());
     for (std::size_t v = 0; v < bind.vertex_count(); ++v) {
       double best = -std::numeric_limits<double>::infinity();
-      for (int ring = 1; ring <= grid.max_ring() && best == -std::numeric_limits<double>::infinity();
-           ring *= 2)
+      for (int ring = 1;
+           ring <= grid.max_ring() && best == -std::numeric_limits<double>::infinity(); ring *= 2)
         grid.visit(bind.positions[v], ring, [&](std::uint32_t t) {
           const Tet& q = s.tets.tets[t];
-          const Eigen::Vector4d b = barycentric({X[q[0]], X[q[1]], X[q[2]], X[q[3]]},
-                                                bind.positions[v]);
+          const Eigen::Vector4d b =
+              barycentric({X[q[0]], X[q[1]], X[q[2]], X[q[3]]}, bind.positions[v]);
           if (b.minCoeff() > best) {
             best = b.minCoeff();
             s.embedding_tet[v] = q;
@@ -341,8 +342,8 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
   for (const Joint& j : rig.joints) {
     if (j.parent_bone < 0 || j.child_bone < 0 || j.parent_bone >= static_cast<int>(nb) ||
         j.child_bone >= static_cast<int>(nb))
-      throw InputError(fmt::format("{}: joint '{}' names a bone the skeleton lacks", rig.name,
-                                   j.name));
+      throw InputError(
+          fmt::format("{}: joint '{}' names a bone the skeleton lacks", rig.name, j.name));
   }
 
   // Cores.
@@ -352,9 +353,9 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
     for (std::size_t b = 0; b < nb; ++b) {
       const Vec3 segment = tail[b] - head[b];
       const double length = segment.norm();
-      const double t =
-          length > 0.0 ? std::clamp((X[i] - head[b]).dot(segment) / (length * length), 0.0, 1.0)
-                       : 0.0;
+      const double t = length > 0.0
+                           ? std::clamp((X[i] - head[b]).dot(segment) / (length * length), 0.0, 1.0)
+                           : 0.0;
       const double axis_distance = (X[i] - (head[b] + t * segment)).norm();
       if (!(axis_distance < options.core_fraction * (axis_distance + depth[i]))) continue;
       // Distance along the bone beyond the joint's own core, and one tet further: a tet
@@ -363,9 +364,9 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
       const double clearance = options.cell_size * s.scale;
       for (const Joint& j : rig.joints) {
         if (j.child_bone == static_cast<int>(b) || j.parent_bone == static_cast<int>(b))
-          from_joint = std::min(from_joint, std::abs((X[i] - j.centre).dot(segment) / length) -
-                                                options.joint_core_fraction * j.bind_radius -
-                                                clearance);
+          from_joint =
+              std::min(from_joint, std::abs((X[i] - j.centre).dot(segment) / length) -
+                                       options.joint_core_fraction * j.bind_radius - clearance);
       }
       if (!(axis_distance <= options.core_taper * from_joint)) continue;
       if (axis_distance < best) {
@@ -513,6 +514,12 @@ std::size_t ElasticReference::tet_vertex_count() const {
 std::size_t ElasticReference::core_vertex_count() const {
   return state_->core_vertices.size();
 }
+std::vector<std::size_t> ElasticReference::core_sizes() const {
+  std::vector<std::size_t> sizes(state_->rig.skeleton.bone_count() + state_->rig.joints.size(), 0);
+  for (const std::uint32_t core : state_->core_bone)
+    if (core != kFree) ++sizes[core];
+  return sizes;
+}
 const WarningLog& ElasticReference::warnings() const {
   return state_->warnings;
 }
@@ -557,7 +564,8 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses) c
       largest = std::max(largest, rotation_angle_deg(previous.local[b], pose.local[b]));
     const unsigned steps =
         s.options.max_step_deg > 0.0
-            ? std::max(1u, static_cast<unsigned>(std::ceil(largest / s.options.max_step_deg - 1e-9)))
+            ? std::max(1u,
+                       static_cast<unsigned>(std::ceil(largest / s.options.max_step_deg - 1e-9)))
             : 1u;
     for (unsigned step = 1; step <= steps; ++step) {
       const bool last = step == steps;
@@ -577,7 +585,8 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses) c
                   rest[i].homogeneous();
         }
       }
-      for (std::size_t k = 0; k < nc; ++k) core_positions.row(k) = x[s.core_vertices[k]].transpose();
+      for (std::size_t k = 0; k < nc; ++k)
+        core_positions.row(k) = x[s.core_vertices[k]].transpose();
       const Eigen::MatrixXd core_rhs = s.coupling * core_positions;
       const std::vector<Plane> planes = s.planes(skinning);
       project_contacts(planes);

@@ -51,7 +51,7 @@ void put(std::string& out, const T& v) {
 
 class Reader {
  public:
-  explicit Reader(std::string data) : data_(std::move(data)) {}
+  explicit Reader(std::vector<char> data) : data_(std::move(data)) {}
   template <class T>
   bool get(T& v) {
     if (data_.size() - at_ < sizeof v) return false;
@@ -62,7 +62,7 @@ class Reader {
   bool done() const { return at_ == data_.size(); }
 
  private:
-  std::string data_;
+  std::vector<char> data_;
   std::size_t at_ = 0;
 };
 
@@ -73,9 +73,8 @@ std::string elastic_cache_key(const Rig& rig, const ElasticOptions& o,
   Hasher h;
   h.value(ElasticReference::kSolverVersion);
   for (const double v : {o.cell_size, o.facet_distance, o.core_fraction, o.core_taper,
-                         o.joint_core_fraction,
-                         o.volume_weight, o.contact_gap, o.contact_reach, o.max_step_deg,
-                         o.tolerance, o.step_tolerance})
+                         o.joint_core_fraction, o.volume_weight, o.contact_gap, o.contact_reach,
+                         o.max_step_deg, o.tolerance, o.step_tolerance})
     h.value(v);
   h.value(o.max_iterations);
   const Mesh& mesh = rig.bind_mesh;
@@ -131,8 +130,9 @@ std::optional<std::vector<ElasticFrame>> ReferenceCache::load(const std::string&
   if (!enabled()) return std::nullopt;
   std::ifstream in(path_of(key), std::ios::binary);
   if (!in) return std::nullopt;
-  std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  Reader r(std::move(data));
+  std::vector<char> bytes;
+  bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  Reader r(std::move(bytes));
   char magic[8];
   std::uint64_t frames = 0, vertices = 0;
   for (char& c : magic)

@@ -22,15 +22,13 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 using SurfaceMesh = CGAL::Surface_mesh<Point>;
 using Domain = CGAL::Polyhedral_mesh_domain_3<SurfaceMesh, Kernel>;
-using Triangulation =
-    CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+using Triangulation = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
 using Complex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation>;
 using Criteria = CGAL::Mesh_criteria_3<Triangulation>;
 
 }  // namespace
 
-TetMesh tetrahedralise(const Mesh& surface, double size, double distance,
-                       const std::string& name) {
+TetMesh tetrahedralise(const Mesh& surface, double size, double distance, const std::string& name) {
   SurfaceMesh sm;
   for (const Vec3& p : surface.positions) sm.add_vertex(Point(p.x(), p.y(), p.z()));
   for (const Triangle& t : surface.triangles)
@@ -73,14 +71,14 @@ TetMesh tetrahedralise(const Mesh& surface, double size, double distance,
     std::array<std::uint32_t, 4> t{id(c->vertex(0)), id(c->vertex(1)), id(c->vertex(2)),
                                    id(c->vertex(3))};
     const Vec3& a = out.vertices[t[0]];
-    const double volume = (out.vertices[t[1]] - a)
-                              .cross(out.vertices[t[2]] - a)
-                              .dot(out.vertices[t[3]] - a);
+    const double volume =
+        (out.vertices[t[1]] - a).cross(out.vertices[t[2]] - a).dot(out.vertices[t[3]] - a);
     if (volume < 0.0) std::swap(t[2], t[3]);
     out.tets.push_back(t);
   }
   if (out.tets.empty())
-    throw ReferenceError(fmt::format("{}: elastic reference: Mesh_3 produced no tetrahedron", name));
+    throw ReferenceError(
+        fmt::format("{}: elastic reference: Mesh_3 produced no tetrahedron", name));
   return out;
 }
 

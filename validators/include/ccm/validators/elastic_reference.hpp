@@ -43,16 +43,16 @@ struct ReferenceError : InputError {
 };
 
 struct ElasticOptions {
-  double cell_size = 0.3;        // Mesh_3 tet and facet size, limb radii
-  double facet_distance = 0.03;  // how far the tet boundary may stray from the surface, radii
-  double core_fraction = 0.5;    // core: distance to the axis < this x (axis to surface)
-  double core_taper = 0.25;      // core radius <= this x distance along the bone from a joint
+  double cell_size = 0.3;            // Mesh_3 tet and facet size, limb radii
+  double facet_distance = 0.03;      // how far the tet boundary may stray from the surface, radii
+  double core_fraction = 0.8;        // core: distance to the axis < this x (axis to surface)
+  double core_taper = 0.25;          // core radius <= this x distance along the bone from a joint
   double joint_core_fraction = 0.9;  // joint core: within this x the joint's bind radius
-  double volume_weight = 500.0;  // the det F = 1 projection's weight against the rotation's
-  double contact_gap = 0.01;     // limb radii each side keeps from a bisector plane
-  double contact_reach = 2.0;    // contact applies within this x (bind radius + region)
-  double max_step_deg = 10.0;    // load step: any bone's rotation grows at most this much
-  unsigned max_iterations = 1000;  // local/global iterations per load step at most
+  double volume_weight = 500.0;      // the det F = 1 projection's weight against the rotation's
+  double contact_gap = 0.01;         // limb radii each side keeps from a bisector plane
+  double contact_reach = 2.0;        // contact applies within this x (bind radius + region)
+  double max_step_deg = 10.0;        // load step: any bone's rotation grows at most this much
+  unsigned max_iterations = 1000;    // local/global iterations per load step at most
   // Converged when the RMS move of the free tet vertices in an iteration (solve and contact
   // projection) is below `tolerance` limb radii.
   double tolerance = 1e-5;
@@ -84,6 +84,8 @@ class ElasticReference {
   std::size_t tet_count() const;
   std::size_t tet_vertex_count() const;
   std::size_t core_vertex_count() const;
+  // Tet vertices in each core: one entry per bone, then one per joint (Rig::joints order).
+  std::vector<std::size_t> core_sizes() const;
   const WarningLog& warnings() const;
 
   // Bumped whenever a change to the solver changes its results: part of the cache key.
