@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 namespace ccm::reports {
 namespace {
@@ -69,9 +70,16 @@ MetricTolerance tolerance_for(const Tolerances& tolerances, const std::string& m
         return it->second;
     }
   }
-  if (metric == "reference_volume_ratio")
-    if (auto it = tolerances.metrics.find("volume_ratio"); it != tolerances.metrics.end())
-      return it->second;
+  // The reference's own figures are judged as the methods' same metrics are.
+  for (const auto& [own, as] : {std::pair{"reference_volume_ratio", "volume_ratio"},
+                                {"reference_self_intersections", "self_intersections"},
+                                {"reference_joint_min_distance_ratio", "joint_min_distance_ratio"}})
+    if (metric == own)
+      if (auto it = tolerances.metrics.find(as); it != tolerances.metrics.end()) return it->second;
+  // How the solver got there is no quality: more iterations or a residual that differs within
+  // the tolerance is no regression (the shapes' metrics say whether the reference changed).
+  if (metric == "reference_iterations" || metric == "reference_residual")
+    return {1e300, 0.0, Better::kLower};
   return {1e-9, 0.0, Better::kEqual};
 }
 

@@ -98,6 +98,23 @@ TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
                "tolerances.volume_ratio.better", "is not one of");
 }
 
+TEST(Scenario, ReferenceKeysAreChecked) {
+  expect_error(std::string(kScene) + "[reference]\nkind = \"arap\"\n", 4, "reference.kind",
+               "must be \"elastic\", \"surface_arap\" or \"meshes\"");
+  expect_error(std::string(kScene) + "[reference]\ncell_size = 0.01\n", 4, "reference.cell_size",
+               "must lie in [0.05, 2]");
+  expect_error(std::string(kScene) + "[reference]\nkind = \"meshes\"\n", 3, "reference.meshes",
+               "needs one mesh file per frame");
+  expect_error(std::string(kScene) + "[reference]\nmeshes = [\"a.obj\"]\n", 4, "reference.meshes",
+               "only kind = \"meshes\" takes mesh files");
+  expect_error(std::string(kScene) + "[reference]\nkind = \"elastic\"\nsize = 1\n", 5,
+               "reference.size", "unknown key");
+  // Two animations: the meshes could not be matched to frames.
+  expect_error(std::string("[[scene]]\nkind = \"arm\"\n") +
+                   "[reference]\nkind = \"meshes\"\nmeshes = [\"a.obj\"]\n",
+               4, "reference.kind", "one scene and one animation");
+}
+
 TEST(Scenario, SyntaxErrorNamesFileAndLine) {
   const std::filesystem::path path = fresh_folder() / "broken.toml";
   write_text(path, "name = \"x\"\n[[scene]\n");
