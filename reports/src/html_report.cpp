@@ -288,9 +288,14 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
       escape(report.machine.compiler), escape(report.machine.os));
   const StageTimes& t = report.times;
   html += fmt::format(
-      "<p>Wall time {:.1f} s: deform {:.1f} s, reference shapes {:.1f} s, validate {:.1f} s, "
-      "render {:.1f} s, write {:.1f} s.</p>\n",
-      t.total_s, t.deform_s, t.reference_s, t.validate_s, t.render_s, t.write_s);
+      "<p>Wall time {:.1f} s: deform {:.1f} s, reference shapes {:.1f} s (volume mesh {:.1f} s, "
+      "solving {:.1f} s; {}), validate {:.1f} s, render {:.1f} s, write {:.1f} s.</p>\n",
+      t.total_s, t.deform_s, t.reference_s, t.reference_mesh_s, t.reference_solve_s,
+      report.reference_cache.folder.empty()
+          ? std::string("no cache")
+          : fmt::format("cache {}: {} read, {} solved", escape(report.reference_cache.folder),
+                        report.reference_cache.hits, report.reference_cache.misses),
+      t.validate_s, t.render_s, t.write_s);
   html +=
       "<p><a href=\"#summary\">summary</a> | <a href=\"#plots\">plots</a> | <a "
       "href=\"#sheets\">contact sheets</a> | <a href=\"#frames\">frames</a>";
