@@ -16,7 +16,7 @@ namespace {
 std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<double>& angles,
                                        const Scenario& scenario,
                                        const ReferenceShapeFunction& reference,
-                                       const std::string& method) {
+                                       const std::string& method, WarningLog& warnings) {
   const bool from_reference = scenario.samples.source == "reference";
   if (from_reference && !reference)
     throw InputError(fmt::format("scene '{}': method '{}' needs reference shapes (validators)",
@@ -26,9 +26,13 @@ std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<dou
   for (double angle : angles) {
     ShapeSample sample;
     sample.pose = bend_pose(scene, angle);
-    if (from_reference) {
-      sample.positions = reference(sample.pose);
-    } else {
+    if (from_reference) sample.positions = reference(sample.pose);
+    if (from_reference && sample.positions.empty())
+      warnings.add("sample_from_dqs",
+                   fmt::format("scene '{}': {}: no reference shape at {} degrees; the sample is "
+                               "the DQS pose",
+                               scene.name, method, angle));
+    if (sample.positions.empty()) {
       sample.positions.resize(scene.rig.bind_mesh.vertex_count());
       dqs.deform(sample.pose, sample.positions);
     }
@@ -82,8 +86,8 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
     instance.deformer = std::make_unique<DualQuaternionSkinning>(scene.rig);
   } else if (method == "psd") {
     auto psd = std::make_unique<PoseSpaceDeformation>(
-        scene.rig,
-        sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method));
+        scene.rig, sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method,
+                                 instance.warnings));
     instance.sample_vertices = psd->sample_vertices();
     instance.deformer = std::move(psd);
   } else if (method == "ccm" || method.rfind("ccm_", 0) == 0) {
@@ -103,7 +107,8 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
                               : *spline_frame_from_string(scenario.ccm.spline_frame);
     auto ccm = std::make_unique<ControlClusterMethod>(
         scene.rig, params,
-        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method),
+        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method,
+                      instance.warnings),
         ccm_layout(method, scene, scenario));
     instance.sample_vertices = ccm->sample_vertices();
     instance.deformer = std::move(ccm);

@@ -42,7 +42,8 @@ TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   EXPECT_EQ(scenario.images.width, 512);
   EXPECT_EQ(scenario.images.height, 512);
   EXPECT_DOUBLE_EQ(scenario.ccm.tension, -0.5);
-  EXPECT_EQ(scenario.samples.source, "dqs");
+  EXPECT_EQ(scenario.samples.source, "reference");
+  EXPECT_EQ(scenario.reference.kind, "elastic");
   EXPECT_DOUBLE_EQ(scenario.ccm.alpha, 1.0);
   // The paper's Fig. 2 comparison is without bulging; the CCM layout keys (issue 15).
   EXPECT_DOUBLE_EQ(scenario.ccm.bulge_amplitude, 0.0);
@@ -132,6 +133,23 @@ TEST(Scenario, ImpossibleValueNamesFileLineAndKey) {
                "'xyz' is not a method");
   expect_error(std::string(kScene) + "[tolerances.volume_ratio]\nbetter = \"sideways\"\n", 4,
                "tolerances.volume_ratio.better", "is not one of");
+}
+
+TEST(Scenario, ReferenceKeysAreChecked) {
+  expect_error(std::string(kScene) + "[reference]\nkind = \"arap\"\n", 4, "reference.kind",
+               "must be \"elastic\", \"surface_arap\" or \"meshes\"");
+  expect_error(std::string(kScene) + "[reference]\ncell_size = 0.01\n", 4, "reference.cell_size",
+               "must lie in [0.05, 2]");
+  expect_error(std::string(kScene) + "[reference]\nkind = \"meshes\"\n", 3, "reference.meshes",
+               "needs one mesh file per frame");
+  expect_error(std::string(kScene) + "[reference]\nmeshes = [\"a.obj\"]\n", 4, "reference.meshes",
+               "only kind = \"meshes\" takes mesh files");
+  expect_error(std::string(kScene) + "[reference]\nkind = \"elastic\"\nsize = 1\n", 5,
+               "reference.size", "unknown key");
+  // Two animations: the meshes could not be matched to frames.
+  expect_error(std::string("[[scene]]\nkind = \"arm\"\n") +
+                   "[reference]\nkind = \"meshes\"\nmeshes = [\"a.obj\"]\n",
+               4, "reference.kind", "one scene and one animation");
 }
 
 TEST(Scenario, SyntaxErrorNamesFileAndLine) {
