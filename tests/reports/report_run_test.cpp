@@ -192,7 +192,9 @@ namespace {
 // and where it ran (created_utc, machine: cores, threads, ...).
 std::string without_timing(const fs::path& report_json) {
   nlohmann::json json = nlohmann::json::parse(read_text(report_json));
-  for (const char* key : {"created_utc", "machine", "timing_s"}) {
+  // The reference cache's hits and misses differ too: the first run fills the cache, the next
+  // ones read it, so the comparison also checks that a cached reference equals a solved one.
+  for (const char* key : {"created_utc", "machine", "timing_s", "reference_cache"}) {
     EXPECT_TRUE(json.contains(key)) << key;
     json.erase(key);
   }
@@ -215,8 +217,8 @@ std::map<std::string, std::string> report_files(const fs::path& folder) {
 }
 
 // Determinism: the smoke scenario with 1 thread, with 2 threads and with 2 threads again
-// gives the same report.json (every metric, null reason, check and warning; timing and
-// machine fields aside) and the same bytes in every picture and plot.
+// gives the same report.json (every metric, null reason, check and warning; timing, machine
+// and reference-cache fields aside) and the same bytes in every picture and plot.
 TEST(ReportRun, SameReportAndImagesWithOneOrTwoThreadsAndAcrossRuns) {
   const fs::path folder = fresh_folder();
   const std::vector<std::pair<std::string, std::string>> runs = {
