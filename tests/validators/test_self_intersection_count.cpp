@@ -305,14 +305,7 @@ TEST(SelfIntersectionCount, CrossingTubesEqualTheBruteForce) {
   // test_self_intersections.cpp's two tubes crossing at right angles (coarser), counted
   // exactly.
   const Mesh& tube = coarse_cylinder().rig.bind_mesh;
-  Mesh crossing = tube;
-  const auto offset = static_cast<std::uint32_t>(tube.vertex_count());
-  const Affine turn = Eigen::Translation3d(2.0, 0.0, 0.0) *
-                      Eigen::AngleAxisd(M_PI / 2.0, Vec3::UnitZ()) *
-                      Eigen::Translation3d(-2.0, 0.0, 0.0);
-  for (const Vec3& p : tube.positions) crossing.positions.push_back(turn * p);
-  for (const Triangle& t : tube.triangles)
-    crossing.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const Mesh crossing = ccm::testing::crossing_tubes(tube);
   const Rig rig = ccm::testing::single_bone_rig(crossing, "crossing-tubes");
   const std::size_t count =
       expect_count_equals_brute_force(rig, Pose::identity(1), crossing.positions);

@@ -24,14 +24,7 @@ TEST(FrameValidatorSelfIntersections, TwoCrossingTubesIntersect) {
   // The small cylinder plus a copy turned 90 degrees about z through the tube's middle: the
   // two tubes pierce each other's walls.
   const Mesh& tube = small_cylinder().rig.bind_mesh;
-  Mesh crossing = tube;
-  const auto offset = static_cast<std::uint32_t>(tube.vertex_count());
-  const Affine turn = Eigen::Translation3d(2.0, 0.0, 0.0) *
-                      Eigen::AngleAxisd(M_PI / 2.0, Vec3::UnitZ()) *
-                      Eigen::Translation3d(-2.0, 0.0, 0.0);
-  for (const Vec3& p : tube.positions) crossing.positions.push_back(turn * p);
-  for (const Triangle& t : tube.triangles)
-    crossing.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  const Mesh crossing = ccm::testing::crossing_tubes(tube);
   const Rig rig = ccm::testing::single_bone_rig(crossing, "crossing-tubes");
   const FrameValidator validator(rig);
   const FrameMetrics m = validator.measure(Pose::identity(1), rig.bind_mesh.positions);

@@ -65,6 +65,20 @@ inline Rig single_bone_rig(Mesh mesh, const std::string& name) {
   return rig;
 }
 
+// `tube` plus a copy turned 90 degrees about z through x = 2 (the tube's middle): two tubes
+// piercing each other's walls, one component each.
+inline Mesh crossing_tubes(const Mesh& tube) {
+  Mesh crossing = tube;
+  const auto offset = static_cast<std::uint32_t>(tube.vertex_count());
+  const Affine turn = Eigen::Translation3d(2.0, 0.0, 0.0) *
+                      Eigen::AngleAxisd(M_PI / 2.0, Vec3::UnitZ()) *
+                      Eigen::Translation3d(-2.0, 0.0, 0.0);
+  for (const Vec3& p : tube.positions) crossing.positions.push_back(turn * p);
+  for (const Triangle& t : tube.triangles)
+    crossing.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return crossing;
+}
+
 // The small cylinder's mesh with its two cap fans removed: an open tube with two holes. The
 // cap centres stay as unused vertices (indices must not move).
 inline Mesh open_tube(const Mesh& closed, int segments) {
