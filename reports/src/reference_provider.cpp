@@ -119,7 +119,7 @@ std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& 
     }
     if (!elastic_) return unavailable(poses.size(), problem_);
     const Clock::time_point solve_start = Clock::now();
-    solved = elastic_->solve(poses);
+    solved = elastic_->solve(poses, [] { throw_if_interrupted(); });
     cost_.solve_s += seconds_since(solve_start);
     if (const std::string problem = cache_.store(key, *solved); !problem.empty())
       warnings_.add("reference_cache_unwritable",

@@ -89,6 +89,25 @@ TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {
   EXPECT_EQ(frames[0].inverted_tets, 0u);
 }
 
+// An interrupted run must stop inside a sequence: the caller's hook runs before every load
+// step (a 30-degree frame is three 10-degree steps), and what it throws ends the solve.
+TEST(ElasticReference, TheHookRunsBeforeEveryLoadStepAndItsExceptionStopsTheSolve) {
+  const Rig& rig = tiny_cylinder().rig;
+  const std::vector<Pose> poses = bend_sweep(rig, 60.0, 30.0);  // 0, 30, 60 degrees
+  struct Stop {};
+  int calls = 0;
+  EXPECT_THROW(tiny_reference().solve(poses,
+                                      [&] {
+                                        if (++calls == 4) throw Stop{};
+                                      }),
+               Stop);
+  EXPECT_EQ(calls, 4);  // the bind frame's one step, then three of the 30-degree frame's
+  calls = 0;
+  const std::vector<ElasticFrame> frames = tiny_reference().solve(poses, [&] { ++calls; });
+  EXPECT_EQ(frames.size(), 3u);
+  EXPECT_EQ(calls, 1 + 3 + 3);
+}
+
 TEST(ElasticReference, BendTo120DegreesKeepsVolumeWithinOnePercentWithoutFoldingOrInverting) {
   const Rig& rig = tiny_cylinder().rig;
   const FrameValidator validator(rig);

@@ -524,7 +524,8 @@ const WarningLog& ElasticReference::warnings() const {
   return state_->warnings;
 }
 
-std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses) const {
+std::vector<ElasticFrame> ElasticReference::solve(
+    std::span<const Pose> poses, const std::function<void()>& before_each_load_step) const {
   const State& s = *state_;
   const Rig& rig = s.rig;
   const std::size_t nv = s.tets.vertices.size(), nt = s.tets.tets.size();
@@ -568,6 +569,7 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses) c
                        static_cast<unsigned>(std::ceil(largest / s.options.max_step_deg - 1e-9)))
             : 1u;
     for (unsigned step = 1; step <= steps; ++step) {
+      if (before_each_load_step) before_each_load_step();
       const bool last = step == steps;
       const std::vector<Mat34> skinning =
           last ? rig.skeleton.skinning_matrices(pose)

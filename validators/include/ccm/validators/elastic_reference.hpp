@@ -28,6 +28,7 @@
 #include <ccm/kernel/rig.hpp>
 #include <ccm/kernel/warnings.hpp>
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -79,7 +80,10 @@ class ElasticReference {
   // Solves `poses` in order from the bind pose, each warm-started from the previous one's
   // solution: a pose's shape depends on the poses before it, so callers pass a whole
   // animation. Deterministic whatever the thread count. Thread-safe (no shared state).
-  std::vector<ElasticFrame> solve(std::span<const Pose> poses) const;
+  // `before_each_load_step`, when given, is called before every load step: a sequence takes
+  // seconds to minutes, so a caller that must stop (an interrupted run) throws from it.
+  std::vector<ElasticFrame> solve(std::span<const Pose> poses,
+                                  const std::function<void()>& before_each_load_step = {}) const;
 
   std::size_t tet_count() const;
   std::size_t tet_vertex_count() const;
