@@ -90,22 +90,28 @@ TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {
 }
 
 // An interrupted run must stop inside a sequence: the caller's hook runs before every load
-// step (a 30-degree frame is three 10-degree steps), and what it throws ends the solve.
-TEST(ElasticReference, TheHookRunsBeforeEveryLoadStepAndItsExceptionStopsTheSolve) {
+// step (a 30-degree frame is three 10-degree steps) and every 16 iterations of one, and what
+// it throws ends the solve.
+TEST(ElasticReference, TheHookRunsThroughTheSolveAndItsExceptionStopsIt) {
   const Rig& rig = tiny_cylinder().rig;
   const std::vector<Pose> poses = bend_sweep(rig, 60.0, 30.0);  // 0, 30, 60 degrees
-  struct Stop {};
   int calls = 0;
+  const std::vector<ElasticFrame> frames = tiny_reference().solve(poses, [&] { ++calls; });
+  ASSERT_EQ(frames.size(), 3u);
+  unsigned iterations = 0;
+  for (const ElasticFrame& frame : frames) iterations += frame.iterations;
+  EXPECT_GE(calls, 1 + 3 + 3);                                      // every load step
+  EXPECT_LE(calls, 1 + 3 + 3 + static_cast<int>(iterations / 16));  // and every 16 iterations
+  // Thrown at the last call of that solve: the solve ends there, with what it threw.
+  struct Stop {};
+  const int last = calls;
+  calls = 0;
   EXPECT_THROW(tiny_reference().solve(poses,
                                       [&] {
-                                        if (++calls == 4) throw Stop{};
+                                        if (++calls == last) throw Stop{};
                                       }),
                Stop);
-  EXPECT_EQ(calls, 4);  // the bind frame's one step, then three of the 30-degree frame's
-  calls = 0;
-  const std::vector<ElasticFrame> frames = tiny_reference().solve(poses, [&] { ++calls; });
-  EXPECT_EQ(frames.size(), 3u);
-  EXPECT_EQ(calls, 1 + 3 + 3);
+  EXPECT_EQ(calls, last);
 }
 
 TEST(ElasticReference, BendTo120DegreesKeepsVolumeWithinOnePercentWithoutFoldingOrInverting) {

@@ -524,8 +524,8 @@ const WarningLog& ElasticReference::warnings() const {
   return state_->warnings;
 }
 
-std::vector<ElasticFrame> ElasticReference::solve(
-    std::span<const Pose> poses, const std::function<void()>& before_each_load_step) const {
+std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses,
+                                                  const std::function<void()>& check_stop) const {
   const State& s = *state_;
   const Rig& rig = s.rig;
   const std::size_t nv = s.tets.vertices.size(), nt = s.tets.tets.size();
@@ -569,7 +569,7 @@ std::vector<ElasticFrame> ElasticReference::solve(
                        static_cast<unsigned>(std::ceil(largest / s.options.max_step_deg - 1e-9)))
             : 1u;
     for (unsigned step = 1; step <= steps; ++step) {
-      if (before_each_load_step) before_each_load_step();
+      if (check_stop) check_stop();
       const bool last = step == steps;
       const std::vector<Mat34> skinning =
           last ? rig.skeleton.skinning_matrices(pose)
@@ -599,6 +599,8 @@ std::vector<ElasticFrame> ElasticReference::solve(
       bool have_previous = false;
       double previous_norm = 0.0;
       for (unsigned it = 0; it < s.options.max_iterations && !converged; ++it) {
+        // A load step can take hundreds of iterations (seconds under the sanitizers).
+        if (check_stop && it > 0 && it % 16 == 0) check_stop();
         // Local step: per tet, the rotation and the volume-preserving projection of F.
         tbb::parallel_for(std::size_t{0}, nt, [&](std::size_t t) {
           const Tet& q = s.tets.tets[t];

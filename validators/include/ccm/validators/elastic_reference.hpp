@@ -80,10 +80,11 @@ class ElasticReference {
   // Solves `poses` in order from the bind pose, each warm-started from the previous one's
   // solution: a pose's shape depends on the poses before it, so callers pass a whole
   // animation. Deterministic whatever the thread count. Thread-safe (no shared state).
-  // `before_each_load_step`, when given, is called before every load step: a sequence takes
-  // seconds to minutes, so a caller that must stop (an interrupted run) throws from it.
+  // `check_stop`, when given, is called before every load step and every 16 iterations of
+  // one: a sequence takes seconds to minutes, so a caller that must stop (an interrupted run)
+  // throws from it.
   std::vector<ElasticFrame> solve(std::span<const Pose> poses,
-                                  const std::function<void()>& before_each_load_step = {}) const;
+                                  const std::function<void()>& check_stop = {}) const;
 
   std::size_t tet_count() const;
   std::size_t tet_vertex_count() const;
