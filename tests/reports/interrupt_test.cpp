@@ -99,11 +99,15 @@ TEST_P(Interrupt, KeepsThePreviousReportAndLeavesNoCompleteLookingOne) {
   ASSERT_TRUE(before.count("report.json"));
 
   // A run of several seconds: the paper's cylinder at full resolution, a fine bend sweep.
+  // The elastic reference's tets are coarse: tetrahedralising and factoring (CGAL Mesh_3,
+  // Eigen) cannot be interrupted and take seconds at the default cell size under the
+  // sanitizers; its solve checks the interrupt as it goes.
   testing::write_text(folder / "long.toml",
                       "name = \"long\"\nmethods = [\"lbs\", \"dqs\", \"psd\", \"ccm\"]\n"
                       "[[scene]]\nname = \"cylinder\"\nkind = \"cylinder\"\n"
                       "animations = [\"bend\"]\n"
-                      "bend = { first_deg = 0.0, last_deg = 150.0, step_deg = 5.0 }\n");
+                      "bend = { first_deg = 0.0, last_deg = 150.0, step_deg = 5.0 }\n"
+                      "[reference]\ncell_size = 0.5\n");
   const Clock::time_point started = Clock::now();
   const pid_t run = start({"--threads", "2", "run", "--scenario", (folder / "long.toml").string(),
                            "--out", out.string(), "--force"},
@@ -123,8 +127,14 @@ TEST_P(Interrupt, KeepsThePreviousReportAndLeavesNoCompleteLookingOne) {
   EXPECT_NE(log.find(signal_number == SIGTERM ? "interrupted by SIGTERM" : "interrupted by SIGINT"),
             std::string::npos)
       << log;
-  // It stops at the next frame, not at the end of the run.
-  EXPECT_LT(Clock::now() - signalled, std::chrono::seconds(10));
+  // It stops at the next frame, not at the end of the run (minutes under the sanitizers,
+  // where every frame and load step is 5-10 times slower, hence their longer bound).
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr auto kPromptStop = std::chrono::seconds(30);
+#else
+  constexpr auto kPromptStop = std::chrono::seconds(10);
+#endif
+  EXPECT_LT(Clock::now() - signalled, kPromptStop);
 
   // The previous report, byte for byte; the staging folder is gone; nothing else anywhere
   // looks like a complete report.
@@ -181,8 +191,7 @@ TEST(InterruptInProcess, SignalDuringParallelValidationStopsTheRun) {
   EXPECT_TRUE(raised);
   EXPECT_EQ(validated_after_signal, 0);
   // The run stopped there: no later stage (CCM's frames come after LBS's validation) began.
-  EXPECT_NE(result.err.find("cylinder/bend/lbs frame 1/3 deform"), std::string::npos)
-      << result.err;
+  EXPECT_NE(result.err.find("cylinder/bend/lbs frame 1/3 deform"), std::string::npos) << result.err;
   EXPECT_EQ(result.err.find("cylinder/bend/ccm"), std::string::npos) << result.err;
   EXPECT_EQ(snapshot(out), before);
   for (const auto& entry : fs::directory_iterator(folder))
