@@ -11,6 +11,7 @@
 #include <ccm/kernel/skin_weights.hpp>
 #include <ccm/reports/report_json.hpp>
 
+#include "../validators/validator_fixtures.hpp"  // soft_weighted_cylinder
 #include "report_test_support.hpp"
 
 namespace ccm::reports {
@@ -44,20 +45,6 @@ std::string tiny_scenario(double cell_size) {
 const char* const kReferenceMetrics[] = {
     "reference_volume_ratio", "reference_self_intersections", "reference_joint_min_distance_ratio",
     "reference_iterations",   "reference_residual",           "reference_inverted_tets"};
-
-// The two-bone cylinder with every weight mixed 95 / 5 with the other bone: no vertex has a
-// weight >= 0.99 (what the surface ARAP anchors on).
-inline Scene soft_weighted_cylinder(CylinderParams params) {
-  Scene scene = make_cylinder_scene(params);
-  std::vector<std::vector<Influence>> lists;
-  for (std::uint32_t v = 0; v < scene.rig.bind_mesh.vertex_count(); ++v) {
-    double w[2] = {0.0, 0.0};
-    for (const Influence& i : scene.rig.weights.of(v)) w[i.bone] += i.weight;
-    lists.push_back({{0, 0.95 * w[0] + 0.05 * w[1]}, {1, 0.95 * w[1] + 0.05 * w[0]}});
-  }
-  scene.rig.weights = SkinWeights::from_lists(lists, 2, WeightPolicy::kStrict, "soft");
-  return scene;
-}
 
 CommandResult run(const fs::path& scenario, const fs::path& out, const fs::path& cache) {
   return ccm_suite({"--quiet", "run", "--scenario", scenario.string(), "--out", out.string(),
@@ -120,7 +107,7 @@ TEST(ReferenceStage, SoftWeightedRigRunsToCompletionWithNullReferenceMetrics) {
   params.rings = 12;
   params.segments = 8;
   const fs::path rig = folder / "soft.gltf";
-  export_rig_scene(rig, soft_weighted_cylinder(params));
+  export_rig_scene(rig, ccm::testing::soft_weighted_cylinder(params));
   for (const std::string kind : {"surface_arap", "elastic"}) {
     const fs::path scenario = folder / (kind + ".toml");
     write_text(scenario,

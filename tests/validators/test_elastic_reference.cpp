@@ -37,20 +37,6 @@ const ElasticReference& tiny_reference() {
   return reference;
 }
 
-// The two-bone cylinder with every weight mixed 95 / 5 with the other bone: no vertex has a
-// weight >= 0.99 (what the surface ARAP anchors on).
-inline Scene soft_weighted_cylinder(CylinderParams params) {
-  Scene scene = make_cylinder_scene(params);
-  std::vector<std::vector<Influence>> lists;
-  for (std::uint32_t v = 0; v < scene.rig.bind_mesh.vertex_count(); ++v) {
-    double w[2] = {0.0, 0.0};
-    for (const Influence& i : scene.rig.weights.of(v)) w[i.bone] += i.weight;
-    lists.push_back({{0, 0.95 * w[0] + 0.05 * w[1]}, {1, 0.95 * w[1] + 0.05 * w[0]}});
-  }
-  scene.rig.weights = SkinWeights::from_lists(lists, 2, WeightPolicy::kStrict, "soft");
-  return scene;
-}
-
 std::vector<Pose> bend_sweep(const Rig& rig, double last_deg, double step_deg) {
   std::vector<Pose> poses;
   for (const Frame& f :
@@ -186,7 +172,7 @@ TEST(ElasticReference, SoftWeightsStillGetCoresFromTheBonesGeometry) {
   CylinderParams p;
   p.rings = 24;
   p.segments = 16;
-  const Scene scene = soft_weighted_cylinder(p);
+  const Scene scene = ccm::testing::soft_weighted_cylinder(p);
   for (std::uint32_t v = 0; v < scene.rig.bind_mesh.vertex_count(); ++v)
     ASSERT_LT(scene.rig.weights.dominant(v).weight, 0.99);
   const ElasticReference reference(scene.rig, test_options());

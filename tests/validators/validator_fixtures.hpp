@@ -4,6 +4,7 @@
 #include <ccm/kernel/animation.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/deformer.hpp>
+#include <ccm/kernel/skin_weights.hpp>
 #include <cmath>
 #include <vector>
 
@@ -91,6 +92,20 @@ inline Mesh open_tube(const Mesh& closed, int segments) {
 // `radius`, extruded over `length`, closed by flat fans.
 inline double analytic_prism_volume(const CylinderParams& p) {
   return 0.5 * p.segments * p.radius * p.radius * std::sin(2.0 * M_PI / p.segments) * p.length;
+}
+
+// The two-bone cylinder with every weight mixed 95 / 5 with the other bone: no vertex has a
+// weight >= 0.99 (what the surface ARAP anchors on). Shared with the reports tests.
+inline Scene soft_weighted_cylinder(CylinderParams params) {
+  Scene scene = make_cylinder_scene(params);
+  std::vector<std::vector<Influence>> lists;
+  for (std::uint32_t v = 0; v < scene.rig.bind_mesh.vertex_count(); ++v) {
+    double w[2] = {0.0, 0.0};
+    for (const Influence& i : scene.rig.weights.of(v)) w[i.bone] += i.weight;
+    lists.push_back({{0, 0.95 * w[0] + 0.05 * w[1]}, {1, 0.95 * w[1] + 0.05 * w[0]}});
+  }
+  scene.rig.weights = SkinWeights::from_lists(lists, 2, WeightPolicy::kStrict, "soft");
+  return scene;
 }
 
 }  // namespace ccm::testing
