@@ -325,6 +325,10 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
   return result.regressed() ? 1 : 0;
 }
 
+// `--method reference`: the reference shape instead of a deformer's (deform, render,
+// validate), e.g. to look at the elastic reference's elbow.
+constexpr const char* kReferenceMethod = "reference";
+
 // One scene, method and frame: the deform / render / validate commands.
 struct SingleJob {
   Scenario scenario;
@@ -381,6 +385,18 @@ std::unique_ptr<SingleJob> prepare_single_job(const SingleJobArguments& args) {
   ReferenceShapeFunction reference;
   job->reference =
       std::make_unique<detail::ReferenceProvider>(job->scene, job->scenario, job->cache);
+  if (args.method == kReferenceMethod) {
+    // The reference shape itself: the animation up to this frame (the elastic reference
+    // warm-starts from the frames before it).
+    Animation prefix = *job->animation;
+    prefix.frames.resize(job->frame + 1);
+    detail::ReferenceFrame frame = std::move(job->reference->frames(prefix).back());
+    if (frame.positions.empty())
+      throw InputError(fmt::format("--method reference: scene '{}' has no reference: {}",
+                                   job->scene.name, frame.reason));
+    job->positions = std::move(frame.positions);
+    return job;
+  }
   reference = [&job](const Pose& pose) { return job->reference->shape(pose); };
   job->method = make_method(args.method, job->scene, job->scenario, reference);
   job->positions.resize(job->scene.rig.bind_mesh.vertex_count());
@@ -479,9 +495,14 @@ void add_single_job_options(CLI::App& command, SingleJobArguments& args, bool ne
   command.add_option("--rig", args.rig_file, "A skinned mesh file (glTF, FBX, Collada, ...)")
       ->check(CLI::ExistingFile);
   command.add_option("--scene", args.scene, "Scene name (default: the scenario's first)");
-  command.add_option("--method", args.method, "lbs, dqs, psd or ccm")
+  std::vector<std::string> methods = known_methods();
+  methods.push_back(kReferenceMethod);
+  command
+      .add_option("--method", args.method,
+                  "A method of `ccm-suite run`, or \"reference\" for the scenario's "
+                  "reference shape")
       ->capture_default_str()
-      ->check(CLI::IsMember(known_methods()));
+      ->check(CLI::IsMember(methods));
   command.add_option("--animation", args.animation, "Animation (default: the scene's first)");
   auto* frame = command.add_option("--frame", args.frame, "Frame index (default: the last)");
   command.add_option("--angle", args.angle, "Frame by its angle in degrees")->excludes(frame);

@@ -33,7 +33,18 @@ bool same_pose(const Pose& a, const Pose& b) {
 
 validators::ElasticOptions elastic_options(const Scenario& scenario) {
   validators::ElasticOptions options;
-  options.cell_size = scenario.reference.cell_size;
+  const ReferenceSettings& ref = scenario.reference;
+  options.cell_size = ref.cell_size;
+  options.volume_weight = ref.volume_weight;
+  options.joint_core_fraction = ref.joint_core_fraction;
+  options.contact_gap = ref.contact_gap;
+  options.contact_reach = ref.contact_reach;
+  options.contact_weight = ref.contact_weight;
+  options.core_taper = ref.core_taper;
+  options.core_clearance = ref.core_clearance;
+  options.max_step_deg = ref.max_step_deg;
+  options.max_iterations = static_cast<unsigned>(ref.max_iterations);
+  options.tolerance = ref.tolerance;
   return options;
 }
 

@@ -687,6 +687,37 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
     require(r, "cell_size",
             scenario.reference.cell_size >= 0.05 && scenario.reference.cell_size <= 2.0,
             "must lie in [0.05, 2] limb radii (finer meshes cost cubically more)");
+    ReferenceSettings& ref = scenario.reference;
+    r.get_double("volume_weight", ref.volume_weight);
+    require(r, "volume_weight", ref.volume_weight >= 0.0 && ref.volume_weight <= 1e6,
+            "must lie in [0, 1e6]");
+    r.get_double("joint_core_fraction", ref.joint_core_fraction);
+    require(r, "joint_core_fraction",
+            ref.joint_core_fraction >= 0.0 && ref.joint_core_fraction < 1.0,
+            "must lie in [0, 1) (the joint's core must stay inside the limb)");
+    r.get_double("core_clearance", ref.core_clearance);
+    require(r, "core_clearance", ref.core_clearance >= 0.0 && ref.core_clearance <= 4.0,
+            "must lie in [0, 4] limb radii");
+    r.get_double("contact_gap", ref.contact_gap);
+    require(r, "contact_gap", ref.contact_gap >= 0.0 && ref.contact_gap <= 0.2,
+            "must lie in [0, 0.2] limb radii");
+    r.get_double("contact_reach", ref.contact_reach);
+    require(r, "contact_reach", ref.contact_reach > 0.0 && ref.contact_reach <= 20.0,
+            "must lie in (0, 20] (times the joint's radius plus blend half-width)");
+    r.get_double("contact_weight", ref.contact_weight);
+    require(r, "contact_weight", ref.contact_weight >= 0.0 && ref.contact_weight <= 1e4,
+            "must lie in [0, 1e4]");
+    r.get_double("core_taper", ref.core_taper);
+    require(r, "core_taper", ref.core_taper > 0.0 && ref.core_taper <= 4.0, "must lie in (0, 4]");
+    r.get_double("max_step_deg", ref.max_step_deg);
+    require(r, "max_step_deg", ref.max_step_deg >= 0.5 && ref.max_step_deg <= 90.0,
+            "must lie in [0.5, 90] degrees");
+    r.get_int("max_iterations", ref.max_iterations);
+    require(r, "max_iterations", ref.max_iterations >= 1 && ref.max_iterations <= 100000,
+            "must lie in [1, 100000]");
+    r.get_double("tolerance", ref.tolerance);
+    require(r, "tolerance", ref.tolerance >= 1e-9 && ref.tolerance <= 1e-2,
+            "must lie in [1e-9, 1e-2] limb radii");
     if (scenario.reference.kind == "meshes") {
       require(r, "meshes", !meshes.empty(), "kind = \"meshes\" needs one mesh file per frame");
       require(r, "kind",

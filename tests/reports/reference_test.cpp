@@ -82,6 +82,17 @@ TEST(ReferenceStage, SecondRunReadsTheCacheBitForBitAndAChangedSettingMisses) {
   const Report changed = read_report_folder(folder / "finer");
   EXPECT_EQ(changed.reference_cache.hits, 0u);
   EXPECT_EQ(changed.reference_cache.misses, 1u);
+
+  // A solver setting reaches the solve: a soft volume term misses the cache and keeps less
+  // volume at 120 degrees than the default's.
+  write_text(scenario, tiny_scenario(0.5) + "volume_weight = 0.0\n");
+  ASSERT_EQ(run(scenario, folder / "soft", cache).exit_code, 0);
+  const Report soft = read_report_folder(folder / "soft");
+  EXPECT_EQ(soft.reference_cache.misses, 1u);
+  const auto volume_at_120 = [](const Report& report) {
+    return *report.runs.front().frames.back().metrics.at("reference_volume_ratio");
+  };
+  EXPECT_LT(volume_at_120(soft), volume_at_120(cold) - 1e-3);
 }
 
 TEST(ReferenceStage, NoCacheSolvesAndReportsTheCacheOff) {

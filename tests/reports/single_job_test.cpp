@@ -56,6 +56,33 @@ TEST(SingleJob, RenderWritesAPicture) {
   EXPECT_EQ(image.height, 40);
 }
 
+// `--method reference`: the reference shape itself, which the run's distance metrics measure
+// against: validating it gives zero distance, and it keeps the volume LBS loses.
+TEST(SingleJob, ReferenceMethodIsTheShapeTheDistancesAreMeasuredTo) {
+  const std::string scenario = testing::smoke_scenario().string();
+  auto metrics = [&](const std::string& method) {
+    const auto result = ccm_suite({"--json", "validate", "--scenario", scenario, "--scene",
+                                   "cylinder", "--method", method, "--angle", "120"});
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return nlohmann::json::parse(result.out)["metrics"];
+  };
+  const nlohmann::json reference = metrics("reference");
+  const nlohmann::json lbs = metrics("lbs");
+  EXPECT_EQ(reference["rms_to_reference"].get<double>(), 0.0);
+  EXPECT_GT(lbs["rms_to_reference"].get<double>(), 0.01);
+  EXPECT_NEAR(reference["volume_ratio"].get<double>(), 1.0, 0.01);
+  EXPECT_GT(reference["volume_ratio"].get<double>(), lbs["volume_ratio"].get<double>());
+
+  const fs::path out = fresh_folder() / "reference_120.ply";
+  const auto deform = ccm_suite({"deform", "--scenario", scenario, "--scene", "cylinder",
+                                 "--method", "reference", "--angle", "120", "--out", out.string()});
+  ASSERT_EQ(deform.exit_code, 0) << deform.err;
+  const Mesh mesh = read_mesh(out);
+  double max_y = 0.0;
+  for (const Vec3& p : mesh.positions) max_y = std::max(max_y, std::abs(p.y()));
+  EXPECT_GT(max_y, 1.0);  // bent, not the bind shape
+}
+
 TEST(SingleJob, BadFrameOrSceneIsAClearError) {
   const auto angle =
       ccm_suite({"validate", "--scenario", testing::smoke_scenario().string(), "--angle", "45"});

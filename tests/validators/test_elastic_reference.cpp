@@ -100,10 +100,13 @@ TEST(ElasticReference, TheHookRunsThroughTheSolveAndItsExceptionStopsIt) {
   EXPECT_EQ(calls, last);
 }
 
-TEST(ElasticReference, BendTo120DegreesKeepsVolumeWithinOnePercentWithoutFoldingOrInverting) {
+// The targets on a small cylinder: volume within 1 % of bind and no inverted tet
+// through 150 degrees, no self-intersection through 120 (at 150 the inner elbow's creased
+// surfaces touch), no collapse towards the joint centre.
+TEST(ElasticReference, BendTo150DegreesKeepsVolumeWithinOnePercentWithoutFoldingOrInverting) {
   const Rig& rig = tiny_cylinder().rig;
   const FrameValidator validator(rig);
-  const std::vector<Pose> poses = bend_sweep(rig, 120.0, 10.0);
+  const std::vector<Pose> poses = bend_sweep(rig, 150.0, 10.0);
   const std::vector<ElasticFrame> frames = tiny_reference().solve(poses);
   ASSERT_EQ(frames.size(), poses.size());
   for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -116,7 +119,9 @@ TEST(ElasticReference, BendTo120DegreesKeepsVolumeWithinOnePercentWithoutFolding
     EXPECT_LT(frames[f].residual, test_options().tolerance);
     EXPECT_EQ(frames[f].inverted_tets, 0u) << 10 * f << " degrees";
     EXPECT_NEAR(*m.volume_ratio.value, 1.0, 0.01) << 10 * f << " degrees";
-    EXPECT_EQ(*m.self_intersections.value, 0.0) << 10 * f << " degrees";
+    if (10 * f <= 120) {
+      EXPECT_EQ(*m.self_intersections.value, 0.0) << 10 * f << " degrees";
+    }
     // The joint ball keeps the elbow round: no collapse towards the joint centre.
     EXPECT_GT(*m.joint_min_distance_ratio.value, 0.8) << 10 * f << " degrees";
   }

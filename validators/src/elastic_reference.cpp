@@ -153,6 +153,9 @@ struct ElasticReference::State {
   Eigen::SimplicialLDLT<SparseMatrix> solver;
   std::vector<double> tet_weight;  // V_t (1 + volume_weight)
   std::vector<ContactJoint> contacts;
+  // Contact in the global step: per free unknown, the weight of its pull towards its
+  // contact-feasible position (0 for a vertex no contact plane constrains).
+  Eigen::VectorXd contact_weight;
   double scale = 1.0;  // limb radius
 
   State(const Rig& r, ElasticOptions o) : rig(r), options(o) {}
@@ -361,7 +364,7 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
       // Distance along the bone beyond the joint's own core, and one tet further: a tet
       // whose corners are all rigid in two different cores would be sheared by force.
       double from_joint = std::numeric_limits<double>::infinity();
-      const double clearance = options.cell_size * s.scale;
+      const double clearance = std::max(options.cell_size, options.core_clearance) * s.scale;
       for (const Joint& j : rig.joints) {
         if (j.child_bone == static_cast<int>(b) || j.parent_bone == static_cast<int>(b))
           from_joint =
@@ -469,12 +472,6 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
     s.gradient_t_free.resize(nf, static_cast<int>(3 * nt));
     s.gradient_t_free.setFromTriplets(rows.begin(), rows.end());
   }
-  if (nf > 0) {
-    s.solver.compute(aff);
-    if (s.solver.info() != Eigen::Success)
-      throw ReferenceError(
-          fmt::format("{}: elastic reference: the system cannot be factored", rig.name));
-  }
 
   // Contact sets: per joint, free tet vertices and surface vertices near it, by bind side.
   for (const Joint& j : rig.joints) {
@@ -500,6 +497,29 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
       c.surface_side.push_back(side > 0.0 ? 1.0 : -1.0);
     }
     s.contacts.push_back(std::move(c));
+  }
+
+  // Contact as a projective-dynamics constraint: each constrained free vertex is pulled
+  // towards its projection onto the feasible side of every plane, with a weight of
+  // `contact_weight` times its own diagonal. The constraint set is fixed (a feasible vertex's
+  // target is where it is, which costs nothing at a fixed point), so the matrix stays
+  // constant; the vertices next to the wall then balance against where the wall holds it,
+  // not against where the unconstrained solve would have put it.
+  s.contact_weight = Eigen::VectorXd::Zero(nf);
+  if (options.contact_weight > 0.0) {
+    for (const ContactJoint& c : s.contacts)
+      for (const std::uint32_t v : c.tet_vertices) {
+        const auto r = static_cast<Eigen::Index>(s.free_index[v]);
+        s.contact_weight[r] = options.contact_weight * aff.coeff(r, r);
+      }
+    for (Eigen::Index r = 0; r < nf; ++r)
+      if (s.contact_weight[r] > 0.0) aff.coeffRef(r, r) += s.contact_weight[r];
+  }
+  if (nf > 0) {
+    s.solver.compute(aff);
+    if (s.solver.info() != Eigen::Success)
+      throw ReferenceError(
+          fmt::format("{}: elastic reference: the system cannot be factored", rig.name));
   }
 }
 
@@ -623,7 +643,17 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses,
           targets.block<3, 3>(static_cast<Eigen::Index>(3 * t), 0) = target.transpose();
         });
         // Global step.
-        const Eigen::MatrixXd rhs = s.gradient_t_free * targets - core_rhs;
+        Eigen::MatrixXd rhs = s.gradient_t_free * targets - core_rhs;
+        if (s.options.contact_weight > 0.0) {
+          const std::vector<Vec3> now = x;
+          project_contacts(planes);  // x: the contact-feasible targets
+          for (std::size_t k = 0; k < nf; ++k) {
+            const auto r = static_cast<Eigen::Index>(k);
+            if (s.contact_weight[r] > 0.0)
+              rhs.row(r) += s.contact_weight[r] * x[s.free_vertices[k]].transpose();
+          }
+          x = now;
+        }
         free_positions = s.solver.solve(rhs);
         for (std::size_t k = 0; k < nf; ++k) {
           u.row(static_cast<Eigen::Index>(k)) = x[s.free_vertices[k]].transpose();

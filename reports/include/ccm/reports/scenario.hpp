@@ -85,6 +85,18 @@ struct ReferenceSettings {
   std::string kind = "elastic";
   std::vector<std::filesystem::path> meshes;  // kind = "meshes", relative to the scenario file
   double cell_size = 0.3;                     // kind = "elastic": tet size, limb radii
+  // kind = "elastic": the solver's settings (ElasticOptions documents each), part of the
+  // cache key. Defaults are ElasticOptions' own.
+  double volume_weight = 2000.0;
+  double joint_core_fraction = 0.9;
+  double core_clearance = 0.6;
+  double contact_gap = 0.01;
+  double contact_reach = 3.0;
+  double contact_weight = 1.0;
+  double core_taper = 0.25;
+  double max_step_deg = 10.0;
+  int max_iterations = 1000;
+  double tolerance = 1e-5;
 };
 
 struct PsdSettings {

@@ -18,9 +18,11 @@
 //   joint do not overlap up to 2 atan(1 / core_taper) degrees of bend.
 // - Contact: at every joint that bends, tet vertices near the joint that start on the child
 //   side of the joint may not cross the plane bisecting the two bones' directions (nor
-//   parent-side ones the other way); violating free vertices are projected back after each
-//   global step, embedded surface vertices after the solve. So the inner elbow creases
-//   instead of passing through itself.
+//   parent-side ones the other way). It is a projective-dynamics constraint in the global
+//   step (each constrained vertex pulled to its feasible position, so its neighbours balance
+//   against the wall rather than against where an unconstrained solve would put it), and a
+//   projection after each global step and, for the embedded surface, after the solve. So
+//   the inner elbow creases instead of passing through itself.
 // - Load steps: poses are solved in sequence, each warm-started from the previous one, in
 //   steps of at most `max_step_deg` of any bone's rotation.
 // CGAL stays behind this header.
@@ -49,11 +51,18 @@ struct ElasticOptions {
   double core_fraction = 0.8;        // core: distance to the axis < this x (axis to surface)
   double core_taper = 0.25;          // core radius <= this x distance along the bone from a joint
   double joint_core_fraction = 0.9;  // joint core: within this x the joint's bind radius
-  double volume_weight = 500.0;      // the det F = 1 projection's weight against the rotation's
-  double contact_gap = 0.01;         // limb radii each side keeps from a bisector plane
-  double contact_reach = 2.0;        // contact applies within this x (bind radius + region)
-  double max_step_deg = 10.0;        // load step: any bone's rotation grows at most this much
-  unsigned max_iterations = 1000;    // local/global iterations per load step at most
+  // Free material between a joint's core and its bones' cores, limb radii (at least one
+  // tet): the joint core turns half as far as the child, so this band takes the shear, and
+  // one tet of it inverts at a deep bend.
+  double core_clearance = 0.6;
+  double volume_weight = 2000.0;  // the det F = 1 projection's weight against the rotation's
+  double contact_gap = 0.01;      // limb radii each side keeps from a bisector plane
+  double contact_reach = 3.0;     // contact applies within this x (bind radius + region)
+  // Contact also in the global step: a constrained vertex's pull to its feasible position,
+  // times its own diagonal (0: projection only, after each global step).
+  double contact_weight = 1.0;
+  double max_step_deg = 10.0;      // load step: any bone's rotation grows at most this much
+  unsigned max_iterations = 1000;  // local/global iterations per load step at most
   // Converged when the RMS move of the free tet vertices in an iteration (solve and contact
   // projection) is below `tolerance` limb radii.
   double tolerance = 1e-5;
@@ -94,7 +103,7 @@ class ElasticReference {
   const WarningLog& warnings() const;
 
   // Bumped whenever a change to the solver changes its results: part of the cache key.
-  static constexpr int kSolverVersion = 1;
+  static constexpr int kSolverVersion = 2;
 
  private:
   struct State;
