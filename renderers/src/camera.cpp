@@ -104,7 +104,43 @@ ViewDirections directions_of(View view) {
   }
   return {Vec3(0, 0, -1), Vec3(0, 1, 0)};
 }
+
+// Half extents of `bounds` across and up the picture of `view`.
+Eigen::Vector2d projected_half_extents(View view, const Eigen::AlignedBox3d& bounds) {
+  const ViewDirections dirs = directions_of(view);
+  const Vec3 right = dirs.forward.cross(dirs.up).normalized();
+  const Vec3 up = right.cross(dirs.forward);
+  const Vec3 centre = bounds.center();
+  Eigen::Vector2d half(0.0, 0.0);
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 d = bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)) - centre;
+    half.x() = std::max(half.x(), std::abs(d.dot(right)));
+    half.y() = std::max(half.y(), std::abs(d.dot(up)));
+  }
+  return half;
+}
+
 }  // namespace
+
+ImageSize fitted_image_size(View view, const Eigen::AlignedBox3d& bounds, int max_width,
+                            int max_height) {
+  if (bounds.isEmpty() || !bounds.min().allFinite() || !bounds.max().allFinite())
+    throw std::invalid_argument("fitted_image_size: the bounding box is empty or not finite");
+  if (max_width <= 0 || max_height <= 0)
+    throw std::invalid_argument(fmt::format(
+        "fitted_image_size: {}x{}: width and height must be positive", max_width, max_height));
+  const Eigen::Vector2d half = projected_half_extents(view, bounds);
+  const double box_aspect = std::max(half.x(), 1e-12) / std::max(half.y(), 1e-12);
+  const double max_aspect = static_cast<double>(max_width) / max_height;
+  ImageSize size{max_width, max_height};
+  if (box_aspect > max_aspect)
+    size.height = static_cast<int>(std::lround(max_width / box_aspect));
+  else
+    size.width = static_cast<int>(std::lround(max_height * box_aspect));
+  size.width = std::clamp(size.width, std::max(1, max_width / 4), max_width);
+  size.height = std::clamp(size.height, std::max(1, max_height / 4), max_height);
+  return size;
+}
 
 Camera frame_camera(View view, const Eigen::AlignedBox3d& bounds, int width, int height,
                     bool orthographic, double margin) {

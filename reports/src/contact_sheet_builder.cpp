@@ -18,24 +18,45 @@ ContactSheetBuilder::ContactSheetBuilder(std::string title, std::vector<std::str
 
 void ContactSheetBuilder::add(std::size_t row, std::size_t column, const render::Image& frame,
                               const FrameRecord& record) {
+  add(row, column, frame, contact_sheet_caption(record));
+}
+
+void ContactSheetBuilder::add(std::size_t row, std::size_t column, const render::Image& frame,
+                              std::string caption) {
   render::SheetCell& cell = sheet_.rows.at(row).at(column);
   cell.image = downscale(frame, thumbnail_size_);
-  cell.label = contact_sheet_caption(record);
+  cell.label = std::move(caption);
   ++cells_;
 }
 
-void ContactSheetBuilder::write(const std::filesystem::path& path) const {
-  render::write_png(render::make_contact_sheet(sheet_), path);
+render::Image ContactSheetBuilder::assemble() const {
+  return render::make_contact_sheet(sheet_);
 }
 
-std::string contact_sheet_caption(const FrameRecord& record) {
+void ContactSheetBuilder::write(const std::filesystem::path& path) const {
+  render::write_png(assemble(), path);
+}
+
+namespace {
+
+std::string caption(const FrameRecord& record, const std::string& volume,
+                    const std::string& intersections) {
   auto text = [&](const std::string& name, const char* format) -> std::string {
     auto it = record.metrics.find(name);
     if (it == record.metrics.end() || !it->second) return "n/a";
     return fmt::format(fmt::runtime(format), *it->second);
   };
-  return fmt::format("vol {}  SI {}", text("volume_ratio", "{:.3f}"),
-                     text("self_intersections", "{:.0f}"));
+  return fmt::format("vol {}  SI {}", text(volume, "{:.3f}"), text(intersections, "{:.0f}"));
+}
+
+}  // namespace
+
+std::string contact_sheet_caption(const FrameRecord& record) {
+  return caption(record, "volume_ratio", "self_intersections");
+}
+
+std::string reference_caption(const FrameRecord& record) {
+  return caption(record, "reference_volume_ratio", "reference_self_intersections");
 }
 
 render::Image downscale(const render::Image& image, int size) {

@@ -16,6 +16,9 @@ class ContactSheetBuilder {
                       std::vector<std::string> column_labels, int thumbnail_size);
   void add(std::size_t row, std::size_t column, const render::Image& frame,
            const FrameRecord& record);
+  // The same with a caption of the caller's (a heat map's range, the reference's figures).
+  void add(std::size_t row, std::size_t column, const render::Image& frame, std::string caption);
+  render::Image assemble() const;
   void write(const std::filesystem::path& path) const;
   // No cell holds a picture yet (every frame failed): there is no sheet to write.
   bool empty() const { return cells_ == 0; }
@@ -28,6 +31,8 @@ class ContactSheetBuilder {
 
 // The caption of a cell: the key metrics of the frame.
 std::string contact_sheet_caption(const FrameRecord& record);
+// The same for the reference's row: its own volume ratio and self-intersections.
+std::string reference_caption(const FrameRecord& record);
 
 // Box-filtered copy whose longer side is `size` pixels (never enlarges).
 render::Image downscale(const render::Image& image, int size);

@@ -19,6 +19,7 @@
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/reports/sheet_columns.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <chrono>
@@ -29,6 +30,7 @@
 #include "contact_sheet_builder.hpp"
 #include "frame_record_from_metrics.hpp"
 #include "reference_provider.hpp"
+#include "sheet_views.hpp"
 
 namespace ccm::reports {
 namespace {
@@ -38,7 +40,10 @@ using Clock = std::chrono::steady_clock;
 // Contact sheet cells: small enough that a 16-pose sweep of 4 methods stays readable.
 constexpr int kThumbnailSize = 160;
 // Room around the reference shapes for methods that bulge or fold outside them.
-constexpr double kFramingMargin = 0.12;
+constexpr double kFramingMargin = 0.06;
+// Longer side of the close-ups and heat maps (sheet columns only): twice the thumbnail, so the
+// thumbnails are box-filtered from 2x2 pixels.
+constexpr int kSheetViewSize = 2 * kThumbnailSize;
 
 // The reference's own figures in every frame (null with a reason when undefined).
 constexpr const char* kReferenceMetrics[] = {
@@ -358,27 +363,40 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           for (const Vec3& p : frame) bounds.extend(p);
         if (bounds.isEmpty())
           for (const Vec3& p : rig.bind_mesh.positions) bounds.extend(p);
+        // Without reference shapes, LBS's frames stand in (method-independent as well).
+        std::vector<std::vector<Vec3>> lbs_frames;
         for (const Frame& frame : animation.frames) {
-          // Without reference shapes, LBS's frames stand in (method-independent as well).
           if (!references.front().empty()) break;
-          std::vector<Vec3> lbs(rig.bind_mesh.vertex_count());
+          std::vector<Vec3>& lbs = lbs_frames.emplace_back(rig.bind_mesh.vertex_count());
           LinearBlendSkinning(rig).deform(frame.pose, lbs);
           for (const Vec3& p : lbs) bounds.extend(p);
         }
         render::MeshRenderer renderer(rig.bind_mesh, scene.name);
         render::RenderOptions render_options;
-        render_options.width = scenario.images.width;
-        render_options.height = scenario.images.height;
+        // Sheets show a few frames spread over the animation (the frames section lists all),
+        // and the reference as a row of its own, beside the methods.
+        const std::vector<std::size_t> columns = sheet_columns(frame_count);
+        std::vector<std::string> column_labels;
+        std::vector<int> column_of(frame_count, -1);
+        const bool clip = is_clip(animation);
+        for (std::size_t c = 0; c < columns.size(); ++c) {
+          const Frame& frame = animation.frames[columns[c]];
+          column_labels.push_back(frame_label(frame.angle_deg, frame.time_s, clip));
+          column_of[columns[c]] = static_cast<int>(c);
+        }
+        std::vector<std::string> sheet_rows = methods;
+        sheet_rows.push_back("reference");
         for (const std::string& view_name : scenario.images.views) {
-          const render::Camera camera =
-              render::frame_camera(render::parse_view(view_name), bounds, scenario.images.width,
-                                   scenario.images.height, /*orthographic=*/true, kFramingMargin);
-          std::vector<std::string> column_labels;
-          const bool clip = is_clip(animation);
-          for (const Frame& frame : animation.frames)
-            column_labels.push_back(frame_label(frame.angle_deg, frame.time_s, clip));
+          const render::View view = render::parse_view(view_name);
+          // The picture takes the aspect of the animation's box: no bands of background.
+          const render::ImageSize size = render::fitted_image_size(
+              view, bounds, scenario.images.width, scenario.images.height);
+          render_options.width = size.width;
+          render_options.height = size.height;
+          const render::Camera camera = render::frame_camera(view, bounds, size.width, size.height,
+                                                             /*orthographic=*/true, kFramingMargin);
           detail::ContactSheetBuilder sheet(
-              fmt::format("{} / {} / {}", scene.name, animation_name, view_name), methods,
+              fmt::format("{} / {} / {}", scene.name, animation_name, view_name), sheet_rows,
               column_labels, kThumbnailSize);
           // The paper's figures, on the side view of a bend: Fig. 2 compares LBS, PSD and CCM
           // across the bend; Fig. 3 is CCM alone (its biceps bulge). Every 30 degrees, as far
@@ -390,7 +408,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
             const double a = animation.frames[f].angle_deg;
             if (std::abs(a / 30.0 - std::round(a / 30.0)) < 1e-9) {
               figure_frames.push_back(f);
-              figure_labels.push_back(column_labels[f]);
+              figure_labels.push_back(frame_label(a, animation.frames[f].time_s, clip));
             }
           }
           const auto figure_row = [&](const std::vector<std::string>& rows,
@@ -438,7 +456,8 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
                 }
                 StageTimer timer(times.render_s);
                 record.images[view_name] = relative;
-                sheet.add(m, f, image, record);
+                if (column_of[f] >= 0)
+                  sheet.add(m, static_cast<std::size_t>(column_of[f]), image, record);
                 const auto column = std::find(figure_frames.begin(), figure_frames.end(), f);
                 if (paper_figures && column != figure_frames.end()) {
                   const auto c = static_cast<std::size_t>(column - figure_frames.begin());
@@ -452,6 +471,27 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
                 progress.step(
                     fmt::format("{}/{} frame {}/{} render", where, run.method, f + 1, frame_count));
             }
+          }
+          // The reference's row: its pictures are files of their own (not frames of a run).
+          for (std::size_t c = 0; c < columns.size(); ++c) {
+            const std::size_t f = columns[c];
+            if (references[f].empty() || reference_records[f].failed()) continue;
+            throw_if_interrupted();
+            render::Image image;
+            {
+              StageTimer timer(times.render_s);
+              renderer.update(references[f]);
+              image = renderer.render(camera, render_options);
+            }
+            {
+              StageTimer timer(times.write_s);
+              render::write_png(image,
+                                options.folder / image_path(scene.name, animation_name, "reference",
+                                                            view_name, static_cast<int>(f)));
+            }
+            StageTimer timer(times.render_s);
+            sheet.add(sheet_rows.size() - 1, c, image,
+                      detail::reference_caption(reference_records[f]));
           }
           const std::string sheet_path = fmt::format("images/{}/{}/contact_sheet_{}.png",
                                                      scene.name, animation_name, view_name);
@@ -477,6 +517,50 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
                   {scene.name, animation_name, fmt::format("{} {}", name, view_name), path});
             }
           }
+        }
+        // Close-ups of the joint and heat maps, on the first view, in the sheets' columns.
+        if (!scenario.images.views.empty()) {
+          detail::SheetViewsInput input;
+          input.scene = &scene;
+          input.animation = &animation;
+          input.references = &references;
+          input.framing = references.front().empty() ? &lbs_frames : &references;
+          input.columns = columns;
+          input.column_labels = column_labels;
+          input.view_name = scenario.images.views.front();
+          input.view = render::parse_view(input.view_name);
+          input.full_bounds = bounds;
+          input.max_size = kSheetViewSize;
+          input.thumbnail_size = kThumbnailSize;
+          input.margin = kFramingMargin;
+          input.folder = options.folder;
+          for (const MethodFrames& run : runs) {
+            detail::SheetSubject& subject = input.subjects.emplace_back();
+            subject.label = run.method;
+            subject.positions = &run.positions;
+            for (std::size_t f = 0; f < frame_count; ++f) {
+              const FrameRecord& record = run.record.frames[f];
+              subject.skipped.push_back(record.failed());
+              subject.highlighted.push_back(record.failed()
+                                                ? std::vector<std::uint32_t>()
+                                                : run.metrics[f].self_intersecting_faces);
+              subject.captions.push_back(detail::contact_sheet_caption(record));
+            }
+          }
+          detail::SheetSubject& reference_row = input.subjects.emplace_back();
+          reference_row.label = "reference";
+          reference_row.is_reference = true;
+          reference_row.positions = &references;
+          for (std::size_t f = 0; f < frame_count; ++f) {
+            reference_row.skipped.push_back(references[f].empty() || reference_records[f].failed());
+            reference_row.highlighted.emplace_back();
+            reference_row.captions.push_back(detail::reference_caption(reference_records[f]));
+          }
+          detail::SheetViewsTimes view_times;
+          for (ContactSheetRecord& record : detail::render_sheet_views(input, renderer, view_times))
+            report.contact_sheets.push_back(std::move(record));
+          times.render_s += view_times.render_s;
+          times.write_s += view_times.write_s;
         }
       }
       for (MethodFrames& run : runs) {

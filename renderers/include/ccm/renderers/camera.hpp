@@ -51,4 +51,15 @@ void extend_bounds(Eigen::AlignedBox3d& bounds, std::span<const Vec3> positions)
 Camera frame_camera(View view, const Eigen::AlignedBox3d& bounds, int width, int height,
                     bool orthographic, double margin = 0.05);
 
+// The largest picture within max_width x max_height whose aspect is that of `bounds` seen from
+// `view` (margin included), so a long straight limb is not a thin strip across a square of
+// background. Neither side is made smaller than a quarter of its maximum (a box seen edge-on
+// keeps a usable picture). Frame the camera with the result: frame_camera(view, bounds,
+// size.width, size.height, ...). Throws std::invalid_argument as frame_camera does.
+struct ImageSize {
+  int width = 0, height = 0;
+};
+ImageSize fitted_image_size(View view, const Eigen::AlignedBox3d& bounds, int max_width,
+                            int max_height);
+
 }  // namespace ccm::render

@@ -1,0 +1,27 @@
+#pragma once
+// Per-vertex scalars painted on the surface in the heat-map sheets: where on the mesh a method
+// differs from the reference, and where it stretches or squashes the surface. The report's
+// metrics reduce the same quantities to one number per frame (RMS, max); these keep the place.
+#include <ccm/kernel/mesh.hpp>
+#include <span>
+#include <vector>
+
+namespace ccm::reports {
+
+// |positions[i] - reference[i]| / unit for every vertex (the same topology; `unit` is the rig's
+// limb radius, the unit of the report's distance metrics). Throws InputError when the counts
+// differ or unit is not positive.
+std::vector<double> vertex_distances(std::span<const Vec3> positions,
+                                     std::span<const Vec3> reference, double unit);
+
+// The largest |l / l_bind - 1| over the edges at each vertex (0 for a vertex on no edge), the
+// per-vertex form of the report's edge_strain_max. Edges of zero bind length are skipped.
+// Throws InputError when `positions` does not match the mesh.
+std::vector<double> vertex_edge_strain(const Mesh& bind, std::span<const Vec3> positions);
+
+// A round upper end for a colour scale: the smallest 1, 2 or 5 times a power of ten that is
+// >= the largest value (1e-6 when every value is 0 or none is finite), so a scale reads well
+// and small changes of the data do not change it.
+double nice_scale_max(double largest);
+
+}  // namespace ccm::reports
