@@ -8,6 +8,8 @@
 #include <map>
 #include <set>
 
+#include "viewer_section.hpp"
+
 namespace ccm::reports {
 namespace {
 
@@ -341,17 +343,18 @@ void comparison_section(std::string& html, const ComparisonResult& c) {
         "<table class=\"diffs\"><tr><th class=\"l\">frame</th><th>reference</th><th>new</th>"
         "<th>diff</th><th class=\"l\">result</th></tr>\n";
     for (const ImageChange& i : c.images) {
-      // The comparison copies the baseline image into the report (relative link); only when
-      // that failed is the baseline's own file linked by a file:// URL.
-      const std::string baseline_src = i.baseline_copy_path.empty()
-                                           ? "file://" + url(i.baseline_path)
-                                           : url(i.baseline_copy_path);
+      // The comparison copies the baseline image into the report: every link of the folder is
+      // relative, so a moved or archived report keeps working. A copy that failed is named,
+      // never linked by its absolute path (that link would break with the folder's move).
+      const std::string baseline_cell =
+          i.baseline_copy_path.empty()
+              ? fmt::format("not copied into the report: {}", escape(i.baseline_path))
+              : fmt::format("<img src=\"{}\" alt=\"baseline\">", url(i.baseline_copy_path));
       html += fmt::format(
-          "<tr><td class=\"l\">{} frame {} ({})</td><td><img src=\"{}\" "
-          "alt=\"baseline\"></td>"
+          "<tr><td class=\"l\">{} frame {} ({})</td><td>{}</td>"
           "<td><img src=\"{}\" alt=\"current\"></td><td>{}</td><td class=\"l "
           "{}\">{}<br>{}</td></tr>\n",
-          escape(i.run), i.frame, escape(i.view), baseline_src, url(i.current_path),
+          escape(i.run), i.frame, escape(i.view), baseline_cell, url(i.current_path),
           i.diff_path.empty() ? std::string("-")
                               : fmt::format("<img src=\"{}\" alt=\"diff\">", url(i.diff_path)),
           i.passed ? "" : "regression",
@@ -389,6 +392,7 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
   html +=
       "<p><a href=\"#summary\">summary</a> | <a href=\"#plots\">plots</a> | <a "
       "href=\"#sheets\">contact sheets</a> | <a href=\"#frames\">frames</a>";
+  if (!report.viewers.empty()) html += " | <a href=\"#viewer3d\">3D viewer</a>";
   if (comparison) html += " | <a href=\"#comparison\">comparison</a>";
   if (report.failed_frame_count()) html += " | <a href=\"#failed-frames\">failed frames</a>";
   if (!report.bench.empty()) html += " | <a href=\"#bench\">benchmarks</a>";
@@ -411,6 +415,8 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
         "alt=\"contact sheet\"></a></div>\n",
         escape(sheet.scene), escape(sheet.animation), escape(sheet.view), url(sheet.path),
         url(sheet.path));
+
+  html += detail::viewer_section(report);
 
   html +=
       "<h2 id=\"frames\">Frames</h2>\n<p>Click a picture to enlarge it.</p>\n<div "

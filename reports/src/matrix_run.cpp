@@ -31,6 +31,8 @@
 #include "frame_record_from_metrics.hpp"
 #include "reference_provider.hpp"
 #include "sheet_views.hpp"
+#include "viewer_assets.hpp"
+#include "viewer_data.hpp"
 
 namespace ccm::reports {
 namespace {
@@ -215,6 +217,8 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     }
   }
   progress.begin(total_steps);
+  // "" before the first viewer, "ok" once its scripts are in the folder, else why not.
+  std::string viewer_scripts;
 
   for (std::size_t s = 0; s < specs.size(); ++s) {
     const SceneSpec& spec = *specs[s];
@@ -561,6 +565,33 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
             report.contact_sheets.push_back(std::move(record));
           times.render_s += view_times.render_s;
           times.write_s += view_times.write_s;
+
+          // The 3D viewer's data: every frame, or the sheets' columns for a very large rig.
+          StageTimer timer(times.write_s);
+          if (viewer_scripts.empty()) {
+            const std::string why_not = detail::install_viewer_scripts(options.folder);
+            viewer_scripts = why_not.empty() ? "ok" : why_not;
+          }
+          if (viewer_scripts == "ok") {
+            std::vector<std::size_t> shown = columns;
+            if (frame_count * input.subjects.size() * rig.bind_mesh.vertex_count() * 3 <=
+                detail::kViewerFullValueLimit) {
+              shown.resize(frame_count);
+              for (std::size_t f = 0; f < frame_count; ++f) shown[f] = f;
+            }
+            std::vector<std::string> labels;
+            for (std::size_t f : shown)
+              labels.push_back(
+                  frame_label(animation.frames[f].angle_deg, animation.frames[f].time_s, clip));
+            const std::string path =
+                fmt::format("viewer/data/{}_{}.js", scene.name, animation_name);
+            detail::write_viewer_data(options.folder / path,
+                                      fmt::format("{}/{}", scene.name, animation_name),
+                                      rig.bind_mesh, input.subjects, shown, labels);
+            report.viewers.push_back({scene.name, animation_name, path});
+          } else {
+            ++report.warnings["viewer_without_three_js"];
+          }
         }
       }
       for (MethodFrames& run : runs) {

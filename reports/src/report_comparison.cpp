@@ -277,6 +277,7 @@ std::string comparison_to_json_text(const ComparisonResult& result) {
                       {"frame", i.frame},
                       {"view", i.view},
                       {"baseline", i.baseline_path},
+                      {"baseline_copy", i.baseline_copy_path},
                       {"current", i.current_path},
                       {"diff", i.diff_path},
                       {"verdict", i.passed ? (i.warned ? "warning" : "changed") : "regression"},

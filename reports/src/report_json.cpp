@@ -89,6 +89,11 @@ std::string report_to_json_text(const Report& report) {
                       {"view", sheet.view},
                       {"path", sheet.path}});
   root["contact_sheets"] = sheets;
+  json viewers = json::array();
+  for (const ViewerRecord& viewer : report.viewers)
+    viewers.push_back(
+        {{"scene", viewer.scene}, {"animation", viewer.animation}, {"path", viewer.path}});
+  root["viewers"] = viewers;
   json checks = json::array();
   for (const CheckRecord& check : report.checks) {
     // "passed" and "skipped" stay for readers of the first form: passed is "no gate stops".
@@ -208,6 +213,10 @@ Report parse_report(std::string_view text, const std::string& source) {
   for (const json& sheet : root["contact_sheets"])
     report.contact_sheets.push_back(
         {sheet["scene"], sheet["animation"], sheet["view"], sheet["path"]});
+  // Optional: reports written before the 3D viewer have none.
+  if (root.contains("viewers"))
+    for (const json& viewer : root["viewers"])
+      report.viewers.push_back({viewer["scene"], viewer["animation"], viewer["path"]});
   for (const json& check : root["checks"]) {
     CheckRecord record;
     record.scene = check["scene"];

@@ -77,5 +77,21 @@ TEST(Camera, BadFramingInputIsRejected) {
   EXPECT_THROW(frame_camera(View::kSide, box, 0, 10, true), std::invalid_argument);
 }
 
+TEST(FittedImageSize, TakesTheAspectOfTheBoxWithinTheMaximum) {
+  Eigen::AlignedBox3d box(Vec3(-4, -1, -1), Vec3(4, 1, 1));  // 8 x 2 seen from the side
+  const ImageSize wide = fitted_image_size(View::kSide, box, 512, 512);
+  EXPECT_EQ(wide.width, 512);
+  EXPECT_EQ(wide.height, 128);
+  box = Eigen::AlignedBox3d(Vec3(-1, -2, -1), Vec3(1, 2, 1));
+  const ImageSize tall = fitted_image_size(View::kSide, box, 400, 300);
+  EXPECT_EQ(tall.height, 300);
+  EXPECT_EQ(tall.width, 150);
+  box = Eigen::AlignedBox3d(Vec3(-10, -0.01, -1), Vec3(10, 0.01, 1));  // edge-on: a quarter
+  EXPECT_EQ(fitted_image_size(View::kSide, box, 512, 512).height, 128);
+  EXPECT_THROW(fitted_image_size(View::kSide, Eigen::AlignedBox3d(), 64, 64),
+               std::invalid_argument);
+  EXPECT_THROW(fitted_image_size(View::kSide, box, 0, 64), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace ccm::render

@@ -46,8 +46,15 @@ TEST(HtmlReport, EveryReferencedFileExistsAndNothingIsRemote) {
     images += (*it)[1] == "src";
   }
   EXPECT_GT(images, 10u);
-  EXPECT_EQ(html.find("<script src"), std::string::npos);  // inline script only
-  EXPECT_EQ(html.find("<link"), std::string::npos);        // inline style only
+  // Scripts: inline, or the 3D viewer's, copied into the report's viewer/ folder.
+  std::size_t scripts = 0;
+  for (std::size_t at = html.find("<script src=\""); at != std::string::npos;
+       at = html.find("<script src=\"", at + 1)) {
+    ++scripts;
+    EXPECT_EQ(html.compare(at + 13, 7, "viewer/"), 0) << html.substr(at, 60);
+  }
+  EXPECT_EQ(scripts, 3u);
+  EXPECT_EQ(html.find("<link"), std::string::npos);  // inline style only
 }
 
 // Headless Chromium with the flags that keep it off the network and out of the home folder.

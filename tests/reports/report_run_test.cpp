@@ -72,17 +72,29 @@ TEST(ReportRun, SmokeReportValidatesAndHoldsEverySceneMethodAndFrame) {
   }
   EXPECT_EQ(seen, expected);
   EXPECT_EQ(report.runs.size(), expected.size());
-  // Per scene and animation one sheet of every method; for each bend also the paper's Fig. 2
-  // (LBS | PSD | CCM) and Fig. 3 (CCM) at every 30 degrees.
+  // Per scene and animation one sheet of every method, the close-up of its moving joint and the
+  // heat maps of distance and strain; for each bend also the paper's Fig. 2 (LBS | PSD | CCM)
+  // and Fig. 3 (CCM) at every 30 degrees.
   std::set<std::string> sheets;
   for (const ContactSheetRecord& sheet : report.contact_sheets) {
     EXPECT_TRUE(fs::exists(out / sheet.path)) << sheet.path;
     sheets.insert(sheet.scene + "/" + sheet.animation + "/" + sheet.view);
   }
-  EXPECT_EQ(sheets, (std::set<std::string>{"cylinder/bend/side", "cylinder/bend/paper_fig2 side",
-                                           "cylinder/bend/paper_fig3 side", "arm/bend/side",
-                                           "arm/bend/paper_fig2 side", "arm/bend/paper_fig3 side",
-                                           "arm/twist/side"}));
+  std::set<std::string> expected_sheets;
+  for (const char* animation : {"cylinder/bend", "arm/bend", "arm/twist"})
+    for (const char* view : {"side", "closeup", "heat_distance side", "heat_strain side"})
+      expected_sheets.insert(std::string(animation) + "/" + view);
+  for (const char* animation : {"cylinder/bend", "arm/bend"})
+    for (const char* figure : {"paper_fig2 side", "paper_fig3 side"})
+      expected_sheets.insert(std::string(animation) + "/" + figure);
+  EXPECT_EQ(sheets, expected_sheets);
+  // And one 3D viewer per scene and animation.
+  std::set<std::string> viewers;
+  for (const ViewerRecord& viewer : report.viewers) {
+    EXPECT_TRUE(fs::exists(out / viewer.path)) << viewer.path;
+    viewers.insert(viewer.scene + "/" + viewer.animation);
+  }
+  EXPECT_EQ(viewers, (std::set<std::string>{"cylinder/bend", "arm/bend", "arm/twist"}));
   EXPECT_FALSE(report.plots.empty());
   for (const std::string& plot : report.plots) {
     ASSERT_TRUE(fs::exists(out / plot)) << plot;

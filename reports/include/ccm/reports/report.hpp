@@ -49,6 +49,14 @@ struct ContactSheetRecord {
   std::string path;
 };
 
+// The interactive 3D view of one scene x animation: a script of every method's and the
+// reference's positions per frame (viewer_data.hpp), shown by index.html's WebGL viewer.
+struct ViewerRecord {
+  std::string scene;
+  std::string animation;
+  std::string path;  // relative to the report folder
+};
+
 struct StageTimes {
   double deform_s = 0.0;
   double reference_s = 0.0;  // reference shapes (shared by all methods), everything included
@@ -100,6 +108,7 @@ struct Report {
   ReferenceCacheRecord reference_cache;
   std::vector<RunRecord> runs;
   std::vector<ContactSheetRecord> contact_sheets;
+  std::vector<ViewerRecord> viewers;
   std::vector<CheckRecord> checks;
   std::vector<std::string> plots;  // SVG paths relative to the report folder
   std::vector<BenchPoint> bench;
