@@ -13,7 +13,7 @@ build_pkgs=(
   libembree-dev libopenimageio-dev openimageio-tools fonts-dejavu-core
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox libjs-three
 )
 # assimp-testmodels: real skinned files (X, Collada, glTF 2.0, MD5, ...) for trying `--rig`.
 test_pkgs=(chromium assimp-testmodels)

@@ -401,6 +401,7 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
   failed_frames_section(html, report);
   if (comparison) comparison_section(html, *comparison);
   summary_section(html, report);
+  html += detail::viewer_section(report);
 
   html += "<h2 id=\"plots\">Metrics against the pose</h2>\n<div class=\"plots\">\n";
   for (const std::string& plot : report.plots)
@@ -408,15 +409,17 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
         fmt::format("<a href=\"{0}\"><img src=\"{0}\" alt=\"{1}\"></a>\n", url(plot), escape(plot));
   html += "</div>\n";
 
-  html += "<h2 id=\"sheets\">Contact sheets</h2>\n<p>Methods as rows, poses as columns.</p>\n";
+  html +=
+      "<h2 id=\"sheets\">Contact sheets</h2>\n<p>Methods and the reference as rows; as columns at "
+      "most 8 poses spread evenly over the animation, its first and last included (every frame "
+      "is in the frames section below). Close-ups look at the joint that moves most; heat maps "
+      "share one colour scale per sheet.</p>\n";
   for (const ContactSheetRecord& sheet : report.contact_sheets)
     html += fmt::format(
         "<h3>{} / {} ({} view)</h3>\n<div class=\"sheet\"><a href=\"{}\"><img src=\"{}\" "
         "alt=\"contact sheet\"></a></div>\n",
         escape(sheet.scene), escape(sheet.animation), escape(sheet.view), url(sheet.path),
         url(sheet.path));
-
-  html += detail::viewer_section(report);
 
   html +=
       "<h2 id=\"frames\">Frames</h2>\n<p>Click a picture to enlarge it.</p>\n<div "

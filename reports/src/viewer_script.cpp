@@ -228,6 +228,7 @@ std::string_view viewer_script() {
   controls.addEventListener('change', function () { if (data) draw(); });
   window.addEventListener('resize', function () { if (data) draw(); });
   open(params.view3d || animations[0].key);
+  if (params.view3d) document.getElementById('viewer3d').scrollIntoView();
 })();
 )ccm_js";
 }
