@@ -54,8 +54,9 @@ void write_svg_plots(const std::vector<PlotSpec>& plots, const std::filesystem::
     script += "plot ";
     for (std::size_t s = 0; s < plot.series.size(); ++s)
       script += fmt::format(
-          "{}$data_{}_{} using 1:2 with linespoints lw 2 pt 7 ps 0.6 title {} noenhanced",
-          s ? ", " : "", p, s, quoted(plot.series[s].label));
+          "{}$data_{}_{} using 1:2 with {} title {} noenhanced", s ? ", " : "", p, s,
+          plot.series[s].dashed ? "lines dt 2 lw 2 lc rgb 'black'" : "linespoints lw 2 pt 7 ps 0.6",
+          quoted(plot.series[s].label));
     script += "\nunset output\n";
   }
   const std::filesystem::path script_path = work_dir / "plots.gp";

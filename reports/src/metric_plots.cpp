@@ -16,6 +16,26 @@ const std::vector<std::string>& plotted_metrics() {
   return metrics;
 }
 
+namespace {
+
+// The reference's value of a plotted metric, where the report has one: its own figures, and 0
+// for the distances to it. Nothing for metrics the reference is not measured by.
+std::optional<double> reference_value(const FrameRecord& frame, const std::string& metric) {
+  if (metric == "rms_to_reference" || metric == "max_to_reference" ||
+      metric == "hausdorff_to_reference") {
+    const auto it = frame.metrics.find(metric);
+    return it != frame.metrics.end() && it->second ? std::optional(0.0) : std::nullopt;
+  }
+  for (const char* own : {"volume_ratio", "self_intersections", "joint_min_distance_ratio"})
+    if (metric == own) {
+      const auto it = frame.metrics.find(std::string("reference_") + own);
+      return it == frame.metrics.end() ? std::nullopt : it->second;
+    }
+  return std::nullopt;
+}
+
+}  // namespace
+
 void write_report_plots(Report& report, const std::filesystem::path& folder) {
   std::vector<PlotSpec> plots;
   std::vector<std::pair<std::string, std::string>> groups;  // scene, animation in order
@@ -51,6 +71,20 @@ void write_report_plots(Report& report, const std::filesystem::path& folder) {
           series.points.emplace_back(clip ? frame.time_s : frame.angle_deg, value);
         }
         plot.series.push_back(std::move(series));
+      }
+      // The reference, dashed, from the first run of the group (every run carries the same
+      // reference figures); only when it has a value somewhere.
+      for (const RunRecord& run : report.runs) {
+        if (run.scene != scene || run.animation != animation) continue;
+        PlotSeries reference{"reference", {}, true};
+        bool any_reference = false;
+        for (const FrameRecord& frame : run.frames) {
+          const std::optional<double> value = reference_value(frame, metric);
+          any_reference = any_reference || value.has_value();
+          reference.points.emplace_back(clip ? frame.time_s : frame.angle_deg, value);
+        }
+        if (any_reference) plot.series.push_back(std::move(reference));
+        break;
       }
       if (!any_value) continue;  // a metric nobody measured would be an empty picture
       const std::string relative = fmt::format("plots/{}_{}_{}.svg", scene, animation, metric);

@@ -214,5 +214,24 @@ TEST_F(SweepReport, HeatMapsArePaintedWhereTheMethodDiffers) {
   EXPECT_GT(bright("lbs/heat_distance_side_012.png"), 10u);
 }
 
+TEST_F(SweepReport, MetricPlotsShowTheReferenceDashedWhereItHasAValue) {
+  const fs::path plots = folder_ / "report/plots";
+  auto reference_curves = [&](const std::string& metric) {
+    const std::string svg = read_text(plots / ("cylinder_bend_" + metric + ".svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << metric;
+    std::size_t count = 0;
+    for (std::size_t at = svg.find(">reference<"); at != std::string::npos;
+         at = svg.find(">reference<", at + 1))
+      ++count;
+    return count;
+  };
+  for (const char* metric : {"volume_ratio", "self_intersections", "joint_min_distance_ratio",
+                             "rms_to_reference", "max_to_reference", "hausdorff_to_reference"})
+    EXPECT_GT(reference_curves(metric), 0u) << metric;
+  // The report holds no reference value of these: no curve is made up.
+  for (const char* metric : {"frame_ms", "max_dihedral_deg", "edge_strain_max"})
+    EXPECT_EQ(reference_curves(metric), 0u) << metric;
+}
+
 }  // namespace
 }  // namespace ccm::reports

@@ -12,6 +12,7 @@ namespace ccm::reports {
 struct PlotSeries {
   std::string label;
   std::vector<std::pair<double, std::optional<double>>> points;  // empty y: a gap
+  bool dashed = false;  // a dashed black line without points (the reference)
 };
 
 struct PlotSpec {
