@@ -6,11 +6,14 @@
 
 #include <ccm/kernel/arm_scene.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/rig_export.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/reports/joint_focus.hpp>
+#include <ccm/reports/report_json.hpp>
 #include <ccm/reports/sheet_columns.hpp>
 #include <ccm/reports/vertex_heat.hpp>
 #include <map>
+#include <set>
 
 #include "report_test_support.hpp"
 
@@ -231,6 +234,30 @@ TEST_F(SweepReport, MetricPlotsShowTheReferenceDashedWhereItHasAValue) {
   // The report holds no reference value of these: no curve is made up.
   for (const char* metric : {"frame_ms", "max_dihedral_deg", "edge_strain_max"})
     EXPECT_EQ(reference_curves(metric), 0u) << metric;
+}
+
+TEST(ImportedRig, GetsTheCloseUpOfItsMovingJointHeatMapsAndAViewer) {
+  const fs::path folder = fresh_folder();
+  CylinderParams params;
+  params.rings = 16;
+  params.segments = 12;
+  params.bend_first_deg = 0.0;
+  params.bend_last_deg = 90.0;
+  params.bend_step_deg = 45.0;
+  export_rig_scene(folder / "tube.gltf", make_cylinder_scene(params));
+  const auto result = ccm_suite({"--quiet", "run", "--rig", (folder / "tube.gltf").string(),
+                                 "--out", (folder / "report").string(), "--methods", "lbs"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Report report = read_report_folder(folder / "report");
+  std::set<std::string> views;
+  for (const ContactSheetRecord& sheet : report.contact_sheets) {
+    EXPECT_TRUE(fs::exists(folder / "report" / sheet.path)) << sheet.path;
+    views.insert(sheet.view);
+  }
+  for (const char* view : {"side", "closeup", "heat_distance side", "heat_strain side"})
+    EXPECT_EQ(views.count(view), 1u) << view;
+  ASSERT_EQ(report.viewers.size(), 1u);
+  EXPECT_TRUE(fs::exists(folder / "report" / report.viewers.front().path));
 }
 
 }  // namespace
