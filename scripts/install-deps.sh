@@ -13,7 +13,8 @@ build_pkgs=(
   libembree-dev libopenimageio-dev openimageio-tools fonts-dejavu-core
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox libjs-three
+  gnuplot-nox
+  libjs-three  # the report's 3D viewer: three.js r111 and OrbitControls, copied into every report
 )
 # assimp-testmodels: real skinned files (X, Collada, glTF 2.0, MD5, ...) for trying `--rig`.
 test_pkgs=(chromium assimp-testmodels)

@@ -154,7 +154,9 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
   }
 
   // Heat maps on the full view. One scale per sheet (every method, every column), rounded, so
-  // colours compare across methods and frames.
+  // colours compare across methods and frames. It reaches the 95th percentile of every value in
+  // the sheet, not the largest: a few creased vertices would leave the rest of the surface in
+  // the map's dark end; larger values clamp to its bright end (each cell's caption has its max).
   struct Heat {
     const char* name;
     const char* colormap;
@@ -163,11 +165,11 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
     std::function<std::vector<double>(const std::vector<Vec3>&, std::size_t frame)> scalar;
   };
   const std::vector<Heat> heats = {
-      {"heat_distance", "viridis", "distance to reference (limb radii)", true,
+      {"heat_distance", "viridis", "distance to the reference (limb radii)", true,
        [&](const std::vector<Vec3>& p, std::size_t f) {
          return vertex_distances(p, (*input.references)[f], rig.limb_radius);
        }},
-      {"heat_strain", "inferno", "edge strain |l/l0 - 1|", false,
+      {"heat_strain", "plasma", "edge strain |l/l0 - 1|", false,
        [&](const std::vector<Vec3>& p, std::size_t) {
          return vertex_edge_strain(rig.bind_mesh, p);
        }},
@@ -179,6 +181,7 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
     std::vector<std::vector<std::vector<double>>> values(
         rows.size(), std::vector<std::vector<double>>(input.columns.size()));
     double largest = 0.0;
+    std::vector<double> all;
     {
       Timer timer(times.render_s);
       for (std::size_t r = 0; r < rows.size(); ++r)
@@ -192,11 +195,19 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
           if (!finite) continue;
           values[r][c] = heat.scalar(p, f);
           for (double v : values[r][c]) largest = std::max(largest, v);
+          all.insert(all.end(), values[r][c].begin(), values[r][c].end());
         }
     }
-    const double scale = nice_scale_max(largest);
+    double high = 0.0;
+    if (!all.empty()) {
+      const auto at = all.begin() + static_cast<std::ptrdiff_t>(0.95 * (all.size() - 1));
+      std::nth_element(all.begin(), at, all.end());
+      high = *at;
+    }
+    const double scale = nice_scale_max(std::max(high, 0.1 * largest));
     ContactSheetBuilder sheet(
-        fmt::format("{} / {}: {} ({} view)", scene.name, animation, heat.label, input.view_name),
+        fmt::format("{} / {}: {} ({} view; colours to the 95th percentile, larger clamp)",
+                    scene.name, animation, heat.label, input.view_name),
         row_labels(rows), input.column_labels, input.thumbnail_size);
     for (std::size_t r = 0; r < rows.size(); ++r)
       for (std::size_t c = 0; c < input.columns.size(); ++c) {

@@ -41,7 +41,7 @@ std::vector<double> vertex_edge_strain(const Mesh& bind, std::span<const Vec3> p
 double nice_scale_max(double largest) {
   if (!std::isfinite(largest) || largest <= 1e-6) return 1e-6;
   const double power = std::pow(10.0, std::floor(std::log10(largest)));
-  for (double step : {1.0, 2.0, 5.0, 10.0})
+  for (double step : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0})
     if (step * power >= largest * (1.0 - 1e-12)) return step * power;
   return 10.0 * power;
 }

@@ -69,8 +69,9 @@ TEST(VertexHeat, DistancesAndStrainOfKnownMotions) {
   EXPECT_THROW(vertex_distances(moved, std::vector<Vec3>(3), 1.0), InputError);
   EXPECT_THROW(vertex_distances(moved, bind.positions, 0.0), InputError);
   EXPECT_THROW(vertex_edge_strain(bind, std::vector<Vec3>(3)), InputError);
-  EXPECT_DOUBLE_EQ(nice_scale_max(0.37), 0.5);
+  EXPECT_DOUBLE_EQ(nice_scale_max(0.37), 0.4);
   EXPECT_DOUBLE_EQ(nice_scale_max(1.39), 2.0);
+  EXPECT_DOUBLE_EQ(nice_scale_max(6.5), 8.0);
   EXPECT_DOUBLE_EQ(nice_scale_max(0.05), 0.05);
   EXPECT_DOUBLE_EQ(nice_scale_max(0.0), 1e-6);
 }

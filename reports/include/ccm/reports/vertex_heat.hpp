@@ -19,8 +19,8 @@ std::vector<double> vertex_distances(std::span<const Vec3> positions,
 // Throws InputError when `positions` does not match the mesh.
 std::vector<double> vertex_edge_strain(const Mesh& bind, std::span<const Vec3> positions);
 
-// A round upper end for a colour scale: the smallest 1, 2 or 5 times a power of ten that is
-// >= the largest value (1e-6 when every value is 0 or none is finite), so a scale reads well
+// A round upper end for a colour scale: the smallest 1, 2, 3, 4, 5, 6 or 8 times a power of
+// ten that is >= `largest` (1e-6 when every value is 0 or none is finite), so a scale reads well
 // and small changes of the data do not change it.
 double nice_scale_max(double largest);
 
