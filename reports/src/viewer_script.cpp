@@ -228,7 +228,10 @@ std::string_view viewer_script() {
   controls.addEventListener('change', function () { if (data) draw(); });
   window.addEventListener('resize', function () { if (data) draw(); });
   open(params.view3d || animations[0].key);
-  if (params.view3d) document.getElementById('viewer3d').scrollIntoView();
+  // A link to a state scrolls to the viewer (&scroll=0 does not: headless screenshots of a
+  // scrolled page come out blank); its offset is recorded for cropping a screenshot.
+  status('top', Math.round(root.getBoundingClientRect().top + window.scrollY));
+  if (params.view3d && params.scroll !== '0') document.getElementById('viewer3d').scrollIntoView();
 })();
 )ccm_js";
 }
