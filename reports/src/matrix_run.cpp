@@ -482,10 +482,12 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
             if (references[f].empty() || reference_records[f].failed()) continue;
             throw_if_interrupted();
             render::Image image;
-            {
+            try {
               StageTimer timer(times.render_s);
               renderer.update(references[f]);
               image = renderer.render(camera, render_options);
+            } catch (const MeshError&) {
+              continue;  // a reference shape that cannot be drawn leaves its cell blank
             }
             {
               StageTimer timer(times.write_s);
