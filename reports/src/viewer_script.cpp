@@ -42,8 +42,16 @@ std::string_view viewer_script() {
   var captions = [document.getElementById('ccm-viewer-caption-left'),
                   document.getElementById('ccm-viewer-caption-right')];
 
-  var renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true,
-                                          preserveDrawingBuffer: true});
+  var renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true,
+                                        preserveDrawingBuffer: true});
+  } catch (error) {
+    message('this browser cannot draw WebGL here (' + error.message + '): the pictures below ' +
+            'show every frame');
+    status('ready', 'no-webgl');
+    return;
+  }
   renderer.setPixelRatio(1);
   var background = new THREE.Color(0.92, 0.92, 0.92);
   renderer.setClearColor(background, 1);
