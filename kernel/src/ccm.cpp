@@ -212,8 +212,7 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
 }
 
 void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const Vec3> positions,
-                                                HermiteSegment* out, const std::uint32_t* slots,
-                                                ChainScratch& scratch) const {
+                                                HermiteSegment* out, ChainScratch& scratch) const {
   const std::uint32_t* knot = chain_knots_.data() + chain_knot_offsets_[c];
   const std::size_t m = chain_knot_offsets_[c + 1] - chain_knot_offsets_[c];
   std::vector<Vec3>& p = scratch.knots;
@@ -233,7 +232,7 @@ void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const V
                                            params_.tension)
                      : cardinal_tangent(p[k], p[k + 2], 0.0, d[k] + d[k + 1], params_.tension);
   for (std::size_t s = 0; s + 1 < m; ++s) {
-    HermiteSegment& seg = out[slots ? slots[s] : s];
+    HermiteSegment& seg = out[s];
     seg.span = d[s + 1];
     seg.start = p[s + 1];
     seg.end = p[s + 2];
@@ -265,6 +264,7 @@ void ControlClusterMethod::bind_free_vertices() {
   }
 
   std::vector<std::pair<std::uint32_t, FreeBinding>> pairs;
+  std::vector<std::uint32_t> level1_spline_chains;
   std::vector<bool> on_chain(n, false), on_level1(n, false);
   ChainScratch scratch;
   for (std::size_t c = 0; c < layout.chains.size(); ++c) {
@@ -296,10 +296,10 @@ void ControlClusterMethod::bind_free_vertices() {
       for (const std::size_t i : knot_at) chain_knots_.push_back(chain[i]);
       chain_knot_offsets_.push_back(static_cast<std::uint32_t>(chain_knots_.size()));
       const auto spline_index = static_cast<std::uint32_t>(chain_knot_offsets_.size() - 2);
-      (level1 ? level1_chains_ : level0_chains_).push_back(spline_index);
+      if (level1) level1_spline_chains.push_back(spline_index);
       bind_segments.resize(knot_at.size() - 1);
       segment_count_ += bind_segments.size();
-      build_chain_segments(spline_index, bind, bind_segments.data(), nullptr, scratch);
+      build_chain_segments(spline_index, bind, bind_segments.data(), scratch);
       for (std::size_t k = 0; k + 1 < knot_at.size(); ++k) {
         const std::uint32_t a = chain[knot_at[k]], b = chain[knot_at[k + 1]];
         if ((bind[a] - bind[b]).norm() <= tiny)
@@ -391,8 +391,31 @@ void ControlClusterMethod::bind_free_vertices() {
     if (segment_slot_[b.segment] == kUnassigned) segment_slot_[b.segment] = next_slot++;
     b.segment = segment_slot_[b.segment];
   }
+  read_segment_count_ = next_slot;
   for (std::uint32_t& slot : segment_slot_)
     if (slot == kUnassigned) slot = next_slot++;
+  // The segments a frame builds: those read, each with the knots it needs.
+  std::vector<bool> level1_chain(chain_knot_offsets_.size() - 1, false);
+  for (const std::uint32_t c : level1_spline_chains) level1_chain[c] = true;
+  for (std::uint32_t c = 0; c + 1 < chain_knot_offsets_.size(); ++c) {
+    const std::uint32_t first = chain_knot_offsets_[c];
+    const std::uint32_t m = chain_knot_offsets_[c + 1] - first;
+    for (std::uint32_t k = 0; k + 1 < m; ++k) {
+      const std::uint32_t slot = segment_slot_[first - c + k];
+      if (slot >= read_segment_count_) continue;
+      SegmentJob job;
+      job.slot = slot;
+      job.phantom_before = k == 0;
+      job.phantom_after = k + 2 == m;
+      job.knots = {chain_knots_[first + (job.phantom_before ? k : k - 1)], chain_knots_[first + k],
+                   chain_knots_[first + k + 1],
+                   chain_knots_[first + (job.phantom_after ? k + 1 : k + 2)]};
+      (level1_chain[c] ? level1_segments_ : level0_segments_).push_back(job);
+    }
+  }
+  for (std::vector<SegmentJob>* jobs : {&level0_segments_, &level1_segments_})
+    std::sort(jobs->begin(), jobs->end(),
+              [](const SegmentJob& a, const SegmentJob& b) { return a.slot < b.slot; });
   // Once here, not a scan of every free vertex each frame.
   any_frame_ = std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
 
@@ -408,13 +431,26 @@ void ControlClusterMethod::bind_free_vertices() {
   // SplineFrame::kBone: the knots the free-vertex pass does not place are taken back to rest
   // space each frame (the others it leaves there itself).
   if (params_.spline_frame == SplineFrame::kBone) {
-    rest_knots_ = chain_knots_;
+    rest_knots_.clear();
+    for (const std::vector<SegmentJob>* jobs : {&level0_segments_, &level1_segments_})
+      for (const SegmentJob& job : *jobs)
+        rest_knots_.insert(rest_knots_.end(), job.knots.begin(), job.knots.end());
     std::sort(rest_knots_.begin(), rest_knots_.end());
     rest_knots_.erase(std::unique(rest_knots_.begin(), rest_knots_.end()), rest_knots_.end());
     rest_knots_.erase(std::remove_if(rest_knots_.begin(), rest_knots_.end(),
                                      [&](std::uint32_t v) { return bound[v]; }),
                       rest_knots_.end());
   }
+}
+
+HermiteSegment ControlClusterMethod::job_segment(const SegmentJob& job,
+                                                 std::span<const Vec3> positions) const {
+  std::array<Vec3, 4> p;
+  p[1] = positions[job.knots[1]];
+  p[2] = positions[job.knots[2]];
+  p[0] = job.phantom_before ? phantom_knot(p[1], p[2]) : positions[job.knots[0]];
+  p[3] = job.phantom_after ? phantom_knot(p[2], p[1]) : positions[job.knots[3]];
+  return cardinal_segment(p, params_.alpha, params_.tension, params_.tangent_rule);
 }
 
 void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::size_t last_vertex,
@@ -539,7 +575,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   std::vector<HermiteSegment> own_segments;
   std::vector<Vec3> own_rest;
   std::vector<HermiteSegment>& segments = buffer_lock.owns_lock() ? segment_buffer_ : own_segments;
-  segments.resize(segment_count_);  // every element is rewritten below
+  segments.resize(read_segment_count_);  // every element is rewritten below
   Vec3* rest = nullptr;
   if (bone_frame) {
     std::vector<Vec3>& buffer = buffer_lock.owns_lock() ? rest_buffer_ : own_rest;
@@ -569,21 +605,17 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   }
   const std::span<const Vec3> knots =
       bone_frame ? std::span<const Vec3>(rest, n) : std::span<const Vec3>(out.data(), n);
-  const auto build = [&](const std::vector<std::uint32_t>& chains) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chains.size(), 4), [&](const auto& r) {
-      ChainScratch scratch;
-      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-        const std::size_t c = chains[k];
-        build_chain_segments(c, knots, segments.data(),
-                             segment_slot_.data() + (chain_knot_offsets_[c] - c), scratch);
-      }
+  const auto build = [&](const std::vector<SegmentJob>& jobs) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 256), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k)
+        segments[jobs[k].slot] = job_segment(jobs[k], knots);
     });
   };
-  build(level0_chains_);
+  build(level0_segments_);
   place_free_vertices(0, level1_begin_, segments, bone_dqs, out,
-                      level1_chains_.empty() ? nullptr : rest);
-  if (!level1_chains_.empty()) {
-    build(level1_chains_);
+                      level1_segments_.empty() ? nullptr : rest);
+  if (!level1_segments_.empty()) {
+    build(level1_segments_);
     place_free_vertices(level1_begin_, free_vertices_.size(), segments, bone_dqs, out, nullptr);
   }
 }
@@ -638,11 +670,11 @@ double ControlClusterMethod::bytes_per_vertex() const {
   total += static_cast<double>(collapse_at_sample_.size() * (sizeof(Vec3) + sizeof(double)));
   for (const std::uint32_t v : procedural_vertices_)
     total += cluster(v) + sizeof(Vec3) + sizeof(double);
-  // Each knot is read once per chain; each segment's Hermite form is written once and read
-  // by its free vertices (counted once: it stays in cache).
-  total +=
-      static_cast<double>(chain_knots_.size() * (sizeof(std::uint32_t) + sizeof(Vec3)) +
-                          segment_count_ * (2 * sizeof(HermiteSegment) + sizeof(std::uint32_t)));
+  // Each segment a frame builds reads its job and its four knots; its Hermite form is
+  // written once and read by its free vertices (counted once: it stays in cache).
+  const std::size_t jobs = level0_segments_.size() + level1_segments_.size();
+  total += static_cast<double>(
+      jobs * (sizeof(SegmentJob) + 4 * sizeof(Vec3) + 2 * sizeof(HermiteSegment)));
   for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
     total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
     total +=

@@ -114,6 +114,14 @@ class ControlClusterMethod final : public Deformer {
     Vec3 offset = Vec3::Zero();  // in the bind frame; rotated by the vertex's DQS rotation
   };
 
+  // One chain segment a frame builds: the four knots its Hermite form reads, knots[1] and
+  // knots[2] its ends, the outer ones replaced by phantom knots at a chain's ends.
+  struct SegmentJob {
+    std::array<std::uint32_t, 4> knots{};
+    std::uint32_t slot = 0;  // in the frame's segment buffer
+    bool phantom_before = false, phantom_after = false;
+  };
+
   // The Hermite segments of spline chain `c` through `positions`, one per pair of consecutive
   // knots, into `out`; `scratch` is reused between calls. The same code binds and deforms, so
   // the bind pose is reproduced to the last bit of the spline.
@@ -122,9 +130,12 @@ class ControlClusterMethod final : public Deformer {
     std::vector<double> intervals;  // between consecutive entries of `knots`
     std::vector<Vec3> tangents;     // m_k of the real knots
   };
-  // Segment s goes to out[s], or to out[slots[s]] when `slots` is given.
+  // Segment s goes to out[s].
   void build_chain_segments(std::size_t c, std::span<const Vec3> positions, HermiteSegment* out,
-                            const std::uint32_t* slots, ChainScratch& scratch) const;
+                            ChainScratch& scratch) const;
+  // The segment of `job` through `positions`: the same arithmetic as build_chain_segments
+  // (cardinal_segment), so a frame reproduces the bind segments to the last bit.
+  HermiteSegment job_segment(const SegmentJob& job, std::span<const Vec3> positions) const;
   void bind_free_vertices();
   void bind_collapse_blend(const ShapeSample& sample);
   // Pass 3 of a frame for free_vertices_[first, last): each placed by its chains, in world
@@ -159,14 +170,19 @@ class ControlClusterMethod final : public Deformer {
   // segment chain_knot_offsets_[c] - c + s.
   std::vector<std::uint32_t> chain_knots_;
   std::vector<std::uint32_t> chain_knot_offsets_{0};
-  // Spline chains whose knots are all cluster vertices (level 0) and those with derived end
-  // knots (level 1, SplineChain::derived_end_knots), built after the level-0 free vertices.
-  std::vector<std::uint32_t> level0_chains_, level1_chains_;
+  // The segments some free vertex reads, in slot order: of chains whose knots are all
+  // cluster vertices (level 0), and of those with derived end knots (level 1,
+  // SplineChain::derived_end_knots), built after the level-0 free vertices. A frame builds
+  // only these: between the knot rings of a limb most segments place no free vertex (those
+  // move rigidly with their bone, see bind_free_vertices), and building them all was the
+  // largest part of a frame.
+  std::vector<SegmentJob> level0_segments_, level1_segments_;
+  std::size_t read_segment_count_ = 0;  // slots [0, read_segment_count_) are read
   // free_vertices_[0, level1_begin_) have every binding on level-0 chains; the rest have at
   // least one on a level-1 chain and are placed after.
   std::size_t level1_begin_ = 0;
-  // SplineFrame::kBone: cluster vertices (and LBS fallbacks) that are knots of some chain,
-  // taken back to rest space each frame.
+  // SplineFrame::kBone: cluster vertices (and LBS fallbacks) that are knots of a segment a
+  // frame builds, taken back to rest space each frame.
   std::vector<std::uint32_t> rest_knots_;
   std::size_t segment_count_ = 0;
   std::vector<std::uint32_t> free_vertices_;
