@@ -8,11 +8,6 @@
 
 namespace ccm {
 
-HermiteBasis HermiteBasis::at(double u) {
-  const double u2 = u * u, u3 = u2 * u;
-  return {2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2};
-}
-
 Vec3 HermiteSegment::position(double u) const {
   return position(HermiteBasis::at(u));
 }

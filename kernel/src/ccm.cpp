@@ -263,7 +263,14 @@ void ControlClusterMethod::bind_free_vertices() {
       if (!is_knot(chain, i)) inside_level1[chain.vertices[i]] = true;
   }
 
-  std::vector<std::pair<std::uint32_t, FreeBinding>> pairs;
+  // A free vertex's binding as found: segment (chain numbering until slots are assigned),
+  // parameter and offset.
+  struct FoundBinding {
+    std::uint32_t segment = 0;
+    double u = 0.0;
+    Vec3 offset = Vec3::Zero();
+  };
+  std::vector<std::pair<std::uint32_t, FoundBinding>> pairs;
   std::vector<std::uint32_t> level1_spline_chains;
   std::vector<bool> on_chain(n, false), on_level1(n, false);
   ChainScratch scratch;
@@ -322,11 +329,10 @@ void ControlClusterMethod::bind_free_vertices() {
         continue;
       }
       const HermiteSegment& segment = bind_segments[s - 1];
-      FreeBinding b;
+      FoundBinding b;
       b.segment = static_cast<std::uint32_t>(first_segment + s - 1);
-      const double u = nearest_parameter(segment, bind[v]);
-      b.basis = HermiteBasis::at(u);
-      b.offset = bind[v] - segment.position(b.basis);
+      b.u = nearest_parameter(segment, bind[v]);
+      b.offset = bind[v] - segment.position(HermiteBasis::at(b.u));
       // Exactly zero below round-off, so vertices on their chain skip the frame rotation.
       if (b.offset.norm() <= tiny) b.offset.setZero();
       if (level1) on_level1[v] = true;
@@ -378,8 +384,16 @@ void ControlClusterMethod::bind_free_vertices() {
       bound[v] = true;
       if (!on_level1[v]) level1_begin_ = free_vertices_.size();
     }
-    if (!pairs[i].second.offset.isZero(0.0)) needs_frame_.back() = 1;
-    bindings_.push_back(pairs[i].second);
+    const FoundBinding& found = pairs[i].second;
+    FreeBinding b;
+    b.segment = found.segment;
+    b.u = found.u;
+    if (!found.offset.isZero(0.0)) {
+      needs_frame_.back() = 1;
+      b.offset = static_cast<std::uint32_t>(detail_offsets_.size());
+      detail_offsets_.push_back(found.offset);
+    }
+    bindings_.push_back(b);
   }
   binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
   // Frame-buffer slots in the order the free-vertex pass reads the segments; segments no
@@ -475,7 +489,11 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
             // In rest space the offsets are already in the bind frame.
             for (std::uint32_t b = first; b != last; ++b) {
               const FreeBinding& fb = bindings_[b];
-              sum += segments[fb.segment].position(fb.basis) + fb.offset;
+              const Vec3 on_chain = segments[fb.segment].position(HermiteBasis::at(fb.u));
+              if (fb.offset == kNoOffset)
+                sum += on_chain;
+              else
+                sum += on_chain + detail_offsets_[fb.offset];
             }
             const Vec3 at_rest = last - first == 1 ? sum : Vec3(sum / double(last - first));
             if (rest) rest[v] = at_rest;  // a derived knot of a level-1 chain
@@ -484,7 +502,7 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
               const Mat34& m = rigid[influences[0].bone];
               out[v] = m.leftCols<3>() * at_rest + m.col(3);
             } else {
-              out[v] = blended_frame(influences, bone_dqs).apply(at_rest);
+              out[v] = DualQuaternionSkinning::skin_point(influences, bone_dqs.data(), at_rest);
             }
             continue;
           }
@@ -492,8 +510,8 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
           if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
           for (std::uint32_t b = first; b != last; ++b) {
             const FreeBinding& fb = bindings_[b];
-            sum += segments[fb.segment].position(fb.basis);
-            if (needs_frame_[i]) sum += rotate(frame, fb.offset);
+            sum += segments[fb.segment].position(HermiteBasis::at(fb.u));
+            if (fb.offset != kNoOffset) sum += rotate(frame, detail_offsets_[fb.offset]);
           }
           out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
         }
@@ -540,7 +558,8 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
           std::min(1.0, blend_collapse(influences, skinning) / collapse_at_sample_[i]);
       if (bone_frame) {
         // The correction over the bones' frame, in rest space (bind_collapse_blend).
-        out[v] = blended_frame(influences, bone_dqs).apply(bind[v] + scale * collapse_offsets_[i]);
+        out[v] = DualQuaternionSkinning::skin_point(influences, bone_dqs.data(),
+                                                    bind[v] + scale * collapse_offsets_[i]);
         return;
       }
       out[v] = m.leftCols<3>() * bind[v] + m.col(3);
@@ -679,6 +698,8 @@ double ControlClusterMethod::bytes_per_vertex() const {
     total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
     total +=
         static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) * sizeof(FreeBinding));
+    for (std::uint32_t b = binding_offsets_[i]; b != binding_offsets_[i + 1]; ++b)
+      if (bindings_[b].offset != kNoOffset) total += sizeof(Vec3);
     // SplineFrame::kBone places every free vertex by its blended DQS transform.
     if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
       total += influence_row_bytes(w, free_vertices_[i]);

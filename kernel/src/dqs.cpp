@@ -19,25 +19,6 @@ std::vector<DualQuaternion> DualQuaternionSkinning::bone_dual_quaternions(
   return out;
 }
 
-DualQuaternion DualQuaternionSkinning::blended(std::span<const Influence> influences,
-                                               std::span<const DualQuaternion> bones) {
-  // Inline blend (no temporary arrays): this is the per-vertex hot loop.
-  const DualQuaternion& first = bones[influences[0].bone];
-  DualQuaternion b;
-  b.real = influences[0].weight * first.real;
-  b.dual = influences[0].weight * first.dual;
-  for (std::size_t k = 1; k < influences.size(); ++k) {
-    const DualQuaternion& q = bones[influences[k].bone];
-    const double w = q.real.dot(first.real) < 0.0 ? -influences[k].weight : influences[k].weight;
-    b.real += w * q.real;
-    b.dual += w * q.dual;
-  }
-  const double inv = 1.0 / b.real.norm();
-  b.real *= inv;
-  b.dual *= inv;
-  return b;
-}
-
 void DualQuaternionSkinning::deform(const Pose& pose, std::span<Vec3> out) const {
   const std::size_t n = rig_.bind_mesh.vertex_count();
   if (out.size() != n)
@@ -57,7 +38,7 @@ void DualQuaternionSkinning::deform(const Pose& pose, std::span<Vec3> out) const
         const Mat34& m = rigid[influences[0].bone];
         out[v] = m.leftCols<3>() * bind[v] + m.col(3);
       } else {
-        out[v] = blended(influences, bones).transform(bind[v]);
+        out[v] = skin_point(influences, bones.data(), bind[v]);
       }
     }
   });

@@ -40,16 +40,6 @@ DualQuaternion DualQuaternion::from_rigid(const Mat34& m) {
   return dq;
 }
 
-Vec3 DualQuaternion::transform(const Vec3& p) const {
-  const double r0 = real[0];
-  const Vec3 rv = real.tail<3>();
-  const double d0 = dual[0];
-  const Vec3 dv = dual.tail<3>();
-  const Vec3 rotated = p + 2.0 * rv.cross(rv.cross(p) + r0 * p);
-  const Vec3 translation = 2.0 * (r0 * dv - d0 * rv + rv.cross(dv));
-  return rotated + translation;
-}
-
 Mat34 DualQuaternion::to_matrix() const {
   Mat34 m;
   const Quat q(real[0], real[1], real[2], real[3]);

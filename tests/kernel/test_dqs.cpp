@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <ccm/kernel/dqs.hpp>
 #include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
 
 #include "rig_fixtures.hpp"
 
@@ -77,6 +81,45 @@ TEST(DualQuaternionSkinning, NegatingAnInputQuaternionGivesTheSameResult) {
     const Vec3 p = rig.bind_mesh.positions[0];
     EXPECT_LT((a.transform(p) - c.transform(p)).norm(), 1e-12);
   }
+}
+
+}  // namespace
+}  // namespace ccm
+
+namespace ccm {
+namespace {
+
+// The hand-written hot loop against the Eigen expressions it replaces, to the bit: random
+// bones (some quaternions flipped, so the hemisphere rule is exercised), one to four
+// influences of random weight, random points.
+TEST(DualQuaternionSkinning, SkinPointGivesTheBitsOfBlendedThenTransform) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<DualQuaternion> bones;
+  for (int b = 0; b < 8; ++b) {
+    const Quat q = Quat(Eigen::Vector4d(unit(rng), unit(rng), unit(rng), unit(rng))).normalized();
+    Mat34 m;
+    m.leftCols<3>() = q.toRotationMatrix();
+    m.col(3) = Vec3(unit(rng), unit(rng), unit(rng)) * 3.0;
+    bones.push_back(DualQuaternion::from_rigid(m));
+    if (b % 3 == 1) {
+      bones.back().real = -bones.back().real;
+      bones.back().dual = -bones.back().dual;
+    }
+  }
+  std::size_t differing = 0;
+  for (int i = 0; i < 200000; ++i) {
+    std::vector<Influence> influences(1 + rng() % 4);
+    for (Influence& inf : influences)
+      inf = {static_cast<std::uint32_t>(rng() % 8), 0.5 * (1.0 + unit(rng))};
+    const Vec3 p(unit(rng), unit(rng), unit(rng));
+    const Vec3 expected = DualQuaternionSkinning::blended(influences, bones).transform(p);
+    const Vec3 fast = DualQuaternionSkinning::skin_point(influences, bones.data(), p);
+    for (int k = 0; k < 3; ++k)
+      if (std::bit_cast<std::uint64_t>(fast[k]) != std::bit_cast<std::uint64_t>(expected[k]))
+        ++differing;
+  }
+  EXPECT_EQ(differing, 0u);
 }
 
 }  // namespace

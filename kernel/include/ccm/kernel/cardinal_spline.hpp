@@ -13,11 +13,14 @@
 
 namespace ccm {
 
-// The four cubic Hermite basis functions at local parameter u in [0, 1]. Binding stores
-// them per free vertex, so a frame evaluates a segment with four multiply-adds per point.
+// The four cubic Hermite basis functions at local parameter u in [0, 1].
 struct HermiteBasis {
   double start = 1.0, start_tangent = 0.0, end = 0.0, end_tangent = 0.0;
-  static HermiteBasis at(double u);
+  // Inline: CCM evaluates it per free vertex and frame from the stored u.
+  static HermiteBasis at(double u) {
+    const double u2 = u * u, u3 = u2 * u;
+    return {2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2};
+  }
 };
 
 // One segment between P_k and P_{k+1}, its tangents already multiplied by the parameter

@@ -6,13 +6,12 @@
 // or in world space with the offset carried by their blended DQS rotation (kWorld).
 //
 // Binding (once): per chain segment its four knot indices; per free vertex and chain the
-// nearest parameter u on the bind spline, stored as its four Hermite basis weights, and the
-// offset v0 - C_bind(u). A frame: one pass over the cluster vertices, one over the chain
-// segments (a few per chain) and one over the free vertices, the last two once more for the
+// nearest parameter u on the bind spline and the offset v0 - C_bind(u) (kept only where it is
+// not zero). A frame: one pass over the cluster vertices, one over the chain segments that
+// some free vertex reads and one over the free vertices, the last two once more for the
 // chains whose end knots are free vertices (SplineChain::derived_end_knots). Knot parameters
 // t are recomputed every frame from the knots (the paper's intent: with chord length the
-// parameterisation follows the deformed shape); u stays fixed, which is what lets the basis
-// weights be precomputed.
+// parameterisation follows the deformed shape); u stays fixed.
 #include <array>
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/deformer.hpp>
@@ -107,11 +106,16 @@ class ControlClusterMethod final : public Deformer {
   const CcmParams& params() const { return params_; }
 
  private:
-  // One free vertex on one chain.
+  // One free vertex on one chain, as a frame reads it (16 bytes): the Hermite basis is
+  // evaluated from u in registers (HermiteBasis::at, the arithmetic binding used), and the
+  // offset is kept apart, only where it is not zero. On a limb the chains run through their
+  // vertices, so nearly every offset is zero, and adding a zero offset changes no bit (the
+  // sums it would be added to are never -0).
+  static constexpr std::uint32_t kNoOffset = 0xffffffffu;
   struct FreeBinding {
     std::uint32_t segment = 0;
-    HermiteBasis basis;
-    Vec3 offset = Vec3::Zero();  // in the bind frame; rotated by the vertex's DQS rotation
+    std::uint32_t offset = kNoOffset;  // index into detail_offsets_, or kNoOffset
+    double u = 0.0;
   };
 
   // One chain segment a frame builds: the four knots its Hermite form reads, knots[1] and
@@ -188,6 +192,9 @@ class ControlClusterMethod final : public Deformer {
   std::vector<std::uint32_t> free_vertices_;
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
   std::vector<FreeBinding> bindings_;           // FreeBinding::segment is a slot of segment_buffer_
+  // The non-zero offsets v0 - C_bind(u), in the bind frame (under SplineFrame::kWorld rotated
+  // by the vertex's blended DQS rotation).
+  std::vector<Vec3> detail_offsets_;
   // Slot in the frame's segment buffer of chain segment chain_knot_offsets_[c] - c + s, in
   // the order the free-vertex pass first reads them. Chains run across the vertex order (a
   // cylinder's chains run along it, its vertices ring by ring), so in chain order each free

@@ -12,8 +12,16 @@ struct DualQuaternion {
   // The rigid part of `m`: the quaternion of nearest_rotation(m's linear part) and m's
   // translation, so a scaled matrix gives its rotation, not an error.
   static DualQuaternion from_rigid(const Mat34& m);
-  // Applies a unit dual quaternion to a point.
-  Vec3 transform(const Vec3& p) const;
+  // Applies a unit dual quaternion to a point (inline: DQS's per-vertex hot loop).
+  Vec3 transform(const Vec3& p) const {
+    const double r0 = real[0];
+    const Vec3 rv = real.tail<3>();
+    const double d0 = dual[0];
+    const Vec3 dv = dual.tail<3>();
+    const Vec3 rotated = p + 2.0 * rv.cross(rv.cross(p) + r0 * p);
+    const Vec3 translation = 2.0 * (r0 * dv - d0 * rv + rv.cross(dv));
+    return rotated + translation;
+  }
   // The same rigid motion as a 3x4 matrix (for tests and for CCM's limb frames).
   Mat34 to_matrix() const;
 };
