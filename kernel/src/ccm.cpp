@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <ccm/kernel/blend_collapse.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
@@ -12,6 +13,8 @@
 #include <ccm/kernel/vertex_normals.hpp>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <unordered_map>
 
 namespace ccm {
 namespace {
@@ -445,6 +448,7 @@ void ControlClusterMethod::bind_free_vertices() {
   // SplineFrame::kBone: the knots the free-vertex pass does not place are taken back to rest
   // space each frame (the others it leaves there itself).
   if (params_.spline_frame == SplineFrame::kBone) {
+    bind_shared_frames();
     rest_knots_.clear();
     for (const std::vector<SegmentJob>* jobs : {&level0_segments_, &level1_segments_})
       for (const SegmentJob& job : *jobs)
@@ -467,10 +471,39 @@ HermiteSegment ControlClusterMethod::job_segment(const SegmentJob& job,
   return cardinal_segment(p, params_.alpha, params_.tension, params_.tangent_rule);
 }
 
-void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::size_t last_vertex,
-                                               std::span<const HermiteSegment> segments,
-                                               std::span<const DualQuaternion> bone_dqs,
-                                               std::span<Vec3> out, Vec3* rest) const {
+void ControlClusterMethod::bind_shared_frames() {
+  const SkinWeights& weights = rig_.weights;
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> frame_of(free_vertices_.size(), kNone);
+  std::unordered_map<std::string, std::uint32_t> row_frame;
+  std::size_t blended = 0;
+  std::string key;
+  for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
+    const auto influences = weights.of(free_vertices_[i]);
+    if (influences.size() < 2) continue;
+    ++blended;
+    key.clear();
+    for (const Influence& inf : influences) {
+      const std::uint64_t bits = std::bit_cast<std::uint64_t>(inf.weight);
+      key.append(reinterpret_cast<const char*>(&inf.bone), sizeof(inf.bone));
+      key.append(reinterpret_cast<const char*>(&bits), sizeof(bits));
+    }
+    const auto [it, added] =
+        row_frame.emplace(key, static_cast<std::uint32_t>(shared_frame_rows_.size()));
+    if (added) shared_frame_rows_.push_back(free_vertices_[i]);
+    frame_of[i] = it->second;
+  }
+  if (shared_frame_rows_.empty() || 4 * shared_frame_rows_.size() > blended) {
+    shared_frame_rows_.clear();
+    return;
+  }
+  shared_frame_of_ = std::move(frame_of);
+}
+
+void ControlClusterMethod::place_free_vertices(
+    std::size_t first_vertex, std::size_t last_vertex, std::span<const HermiteSegment> segments,
+    std::span<const DualQuaternion> bone_dqs, std::span<const DualQuaternionSkinning::Frame> shared,
+    std::span<Vec3> out, Vec3* rest) const {
   const SkinWeights& weights = rig_.weights;
   const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
   // A vertex with one influence moves rigidly with its bone: its frame as a matrix, formed
@@ -502,7 +535,9 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
               const Mat34& m = rigid[influences[0].bone];
               out[v] = m.leftCols<3>() * at_rest + m.col(3);
             } else {
-              out[v] = DualQuaternionSkinning::skin_point(influences, bone_dqs.data(), at_rest);
+              out[v] = shared_frame_of_.empty() ? DualQuaternionSkinning::skin_point(
+                                                      influences, bone_dqs.data(), at_rest)
+                                                : shared[shared_frame_of_[i]].apply(at_rest);
             }
             continue;
           }
@@ -573,16 +608,29 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   }
   if (!procedural_vertices_.empty()) {
     const double push = bulge_.push(joint_bend_angle(rig_.joints[bulge_joint_], skinning));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain),
-                      [&](const auto& r) {
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          const std::uint32_t v = procedural_vertices_[i];
-                          const Mat34 m = lbs_matrix(v);
-                          out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
-                                   (push * procedural_weights_[i]) *
-                                       deformed_normal(m, procedural_normals_[i]);
-                        }
-                      });
+    // A vertex on one bone with weight 1 has that bone's matrix (1 * S is S to the bit), so
+    // its normals' cofactor matrix is formed once per bone, not per vertex.
+    std::vector<Eigen::Matrix3d> bone_normal_matrix;
+    for (const Mat34& s : skinning) bone_normal_matrix.push_back(normal_matrix(s));
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain),
+        [&](const auto& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const std::uint32_t v = procedural_vertices_[i];
+            const auto influences = weights.of(v);
+            const double offset = push * procedural_weights_[i];
+            if (influences.size() == 1 && influences[0].weight == 1.0) {
+              const Mat34& m = skinning[influences[0].bone];
+              out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
+                       offset * deformed_normal(bone_normal_matrix[influences[0].bone],
+                                                procedural_normals_[i]);
+              continue;
+            }
+            const Mat34 m = lbs_matrix(v);
+            out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
+                     offset * deformed_normal(normal_matrix(m), procedural_normals_[i]);
+          }
+        });
   }
 
   // Pass 2: the chain segments through the deformed knots, chain by chain (t recomputed);
@@ -630,12 +678,19 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
         segments[jobs[k].slot] = job_segment(jobs[k], knots);
     });
   };
+  std::vector<DualQuaternionSkinning::Frame> shared(shared_frame_rows_.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, shared.size(), 256), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k)
+      shared[k] =
+          DualQuaternionSkinning::blended_frame(weights.of(shared_frame_rows_[k]), bone_dqs.data());
+  });
   build(level0_segments_);
-  place_free_vertices(0, level1_begin_, segments, bone_dqs, out,
+  place_free_vertices(0, level1_begin_, segments, bone_dqs, shared, out,
                       level1_segments_.empty() ? nullptr : rest);
   if (!level1_segments_.empty()) {
     build(level1_segments_);
-    place_free_vertices(level1_begin_, free_vertices_.size(), segments, bone_dqs, out, nullptr);
+    place_free_vertices(level1_begin_, free_vertices_.size(), segments, bone_dqs, shared, out,
+                        nullptr);
   }
 }
 
@@ -703,6 +758,7 @@ double ControlClusterMethod::bytes_per_vertex() const {
     // SplineFrame::kBone places every free vertex by its blended DQS transform.
     if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
       total += influence_row_bytes(w, free_vertices_[i]);
+    if (!shared_frame_of_.empty()) total += sizeof(std::uint32_t);
   }
   // kBone: each rest-space knot is read, taken back and written once per frame.
   for (const std::uint32_t v : rest_knots_) total += 2 * sizeof(Vec3) + influence_row_bytes(w, v);

@@ -27,15 +27,23 @@ double ProceduralBulge::push(double bend_angle_rad) const {
   return amplitude * s * s * (3.0 - 2.0 * s);
 }
 
-Vec3 deformed_normal(const Mat34& m, const Vec3& bind_normal) {
+Eigen::Matrix3d normal_matrix(const Mat34& m) {
   const Vec3 a0 = m.col(0), a1 = m.col(1), a2 = m.col(2);
   Eigen::Matrix3d cofactor;
   cofactor.col(0) = a1.cross(a2);
   cofactor.col(1) = a2.cross(a0);
   cofactor.col(2) = a0.cross(a1);
+  return cofactor;
+}
+
+Vec3 deformed_normal(const Eigen::Matrix3d& cofactor, const Vec3& bind_normal) {
   const Vec3 n = cofactor * bind_normal;
   const double len = n.norm();
   return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+Vec3 deformed_normal(const Mat34& m, const Vec3& bind_normal) {
+  return deformed_normal(normal_matrix(m), bind_normal);
 }
 
 }  // namespace ccm

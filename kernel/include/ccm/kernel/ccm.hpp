@@ -15,6 +15,7 @@
 #include <array>
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/deformer.hpp>
+#include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/dual_quaternion.hpp>
 #include <ccm/kernel/pose_space_samples.hpp>
 #include <ccm/kernel/procedural_bulge.hpp>
@@ -144,10 +145,14 @@ class ControlClusterMethod final : public Deformer {
   void bind_collapse_blend(const ShapeSample& sample);
   // Pass 3 of a frame for free_vertices_[first, last): each placed by its chains, in world
   // space or (SplineFrame::kBone) in rest space then by its own blended DQS transform.
+  // `shared` holds the frame's blended DQS transform of each shared_frame_rows_ entry.
   void place_free_vertices(std::size_t first, std::size_t last,
                            std::span<const HermiteSegment> segments,
-                           std::span<const DualQuaternion> bone_dqs, std::span<Vec3> out,
-                           Vec3* rest) const;
+                           std::span<const DualQuaternion> bone_dqs,
+                           std::span<const DualQuaternionSkinning::Frame> shared,
+                           std::span<Vec3> out, Vec3* rest) const;
+  // SplineFrame::kBone: shared_frame_of_ and shared_frame_rows_ when they pay.
+  void bind_shared_frames();
 
   const Rig& rig_;
   CcmLayout layout_;  // rig_.layout, or the ablation's layout
@@ -202,6 +207,15 @@ class ControlClusterMethod final : public Deformer {
   // other and the chain pass scatters its writes instead, once per segment.
   std::vector<std::uint32_t> segment_slot_;
   std::vector<std::uint8_t> needs_frame_;  // per free vertex: any offset non-zero
+  // SplineFrame::kBone, free vertices with several influences: where many share one
+  // influence row (bitwise: the same bones and weights), that row's blended DQS transform is
+  // computed once per frame and applied to each of them, which gives the bits their own
+  // blend would (the same operations on the same numbers) without a normalisation per
+  // vertex. Generated limbs weight by the position along the limb, so a ring shares a row;
+  // painted weights rarely repeat, and then (fewer than four vertices per row) both are
+  // empty and every vertex blends its own.
+  std::vector<std::uint32_t> shared_frame_of_;    // per free vertex: its row's frame
+  std::vector<std::uint32_t> shared_frame_rows_;  // per shared frame: a vertex of that row
   // The per-frame chain segments, kept between frames so a frame does not allocate and zero
   // them again (at 1M vertices that single-threaded fill was a third of the frame). A
   // concurrent deform() that finds the buffer taken uses its own.

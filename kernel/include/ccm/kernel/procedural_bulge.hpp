@@ -25,5 +25,9 @@ struct ProceduralBulge {
 // affine map `m`: the cofactor (inverse transpose up to scale) of m's linear part applied to
 // the normal, normalised. Zero when it vanishes.
 Vec3 deformed_normal(const Mat34& m, const Vec3& bind_normal);
+// The same in two steps, for a matrix many normals share: its cofactor matrix once, then each
+// normal (deformed_normal(m, n) is deformed_normal(normal_matrix(m), n), to the bit).
+Eigen::Matrix3d normal_matrix(const Mat34& m);
+Vec3 deformed_normal(const Eigen::Matrix3d& cofactor, const Vec3& bind_normal);
 
 }  // namespace ccm
