@@ -6,7 +6,7 @@ REPORT_DIR ?= out/report
 CMAKE_FLAGS ?=
 SANITIZE_BUILD_DIR ?= build-sanitize
 
-.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test test-sanitize bench fuzz format clean
+.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test test-sanitize bench bench-compare fuzz format clean
 
 all: build
 
@@ -53,6 +53,16 @@ test-sanitize: deps-test
 bench: deps-bench
 	$(MAKE) build
 	scripts/run-bench.sh $(BUILD_DIR)
+
+# The last `make bench` against the one before it (scripts/run-bench.sh keeps it as
+# bench.previous.json): every deformer's frame time and ratios, old and new, and the targets
+# whose verdict changed. BENCH_BASE picks another old JSON; BENCH_FAIL_ABOVE=P exits 1 when a
+# frame got more than P percent slower.
+BENCH_OUT ?= $(or $(CCM_BENCH_OUT),out/bench)
+BENCH_BASE ?= $(BENCH_OUT)/bench.previous.json
+bench-compare:
+	python3 bench/tools/bench_summary_compare.py $(BENCH_BASE) $(BENCH_OUT)/bench.json \
+	  $(if $(BENCH_FAIL_ABOVE),--fail-above $(BENCH_FAIL_ABOVE))
 
 # libFuzzer targets (clang, ASan + UBSan) in build-fuzz/, FUZZ_SECONDS each (default 200,
 # 10 minutes for the three); corpora and findings in out/fuzz/. Not part of `make test`.

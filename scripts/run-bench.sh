@@ -5,7 +5,8 @@
 #
 # Usage: scripts/run-bench.sh [BUILD_DIR] [extra ccm-bench flags...]
 #   BUILD_DIR            default: build
-#   CCM_BENCH_OUT        output folder (default: out/bench) -> bench.json, bench.html
+#   CCM_BENCH_OUT        output folder (default: out/bench) -> bench.json, bench.html; the
+#                        bench.json it replaces is kept as bench.previous.json
 #   CCM_BENCH_REPS       repetitions per benchmark (default 3; the median is quoted)
 #   CCM_BENCH_MIN_TIME   seconds per repetition (default 0.2)
 #   CCM_BENCH_END_TO_END 0 skips timing `ccm-suite run` (default 1)
@@ -70,5 +71,7 @@ fi
 
 "$python" "$here/../bench/tools/bench_summary.py" "$partial" --html "$out_dir/bench.html" \
   "${end_to_end_args[@]}"
+# The run before this one stays beside it, for `make bench-compare`.
+[[ -f "$json" ]] && mv -f "$json" "$out_dir/bench.previous.json"
 mv -f "$partial" "$json"
-echo "run-bench.sh: wrote $json and $out_dir/bench.html"
+echo "run-bench.sh: wrote $json and $out_dir/bench.html (the previous run: bench.previous.json)"

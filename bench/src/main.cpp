@@ -7,6 +7,7 @@
 #include <string>
 #include <thread>
 
+#include "baseline_benchmarks.hpp"
 #include "deformer_benchmarks.hpp"
 #include "memory_bandwidth_benchmarks.hpp"
 #include "optional_benchmarks.hpp"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   try {
     ccm::bench::register_memory_bandwidth_benchmarks();
     ccm::bench::register_deformer_benchmarks();
+    ccm::bench::register_baseline_benchmarks();
     ccm::bench::register_optional_benchmarks();
     benchmark::AddCustomContext("hardware_threads",
                                 std::to_string(std::thread::hardware_concurrency()));

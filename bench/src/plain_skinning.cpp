@@ -5,15 +5,21 @@
 namespace ccm::bench {
 
 std::vector<Vec3> plain_linear_blend_skinning(const Rig& rig, const Pose& pose) {
+  std::vector<Vec3> out(rig.bind_mesh.vertex_count());
+  plain_linear_blend_skinning(rig, pose, out);
+  return out;
+}
+
+void plain_linear_blend_skinning(const Rig& rig, const Pose& pose, std::span<Vec3> out) {
   const std::vector<Mat34> skinning = rig.skeleton.skinning_matrices(pose);
   const std::vector<Vec3>& bind = rig.bind_mesh.positions;
-  std::vector<Vec3> out(bind.size(), Vec3::Zero());
-  for (std::size_t v = 0; v < bind.size(); ++v)
+  for (std::size_t v = 0; v < bind.size(); ++v) {
+    out[v].setZero();
     for (const Influence& influence : rig.weights.of(v)) {
       const Mat34& s = skinning[influence.bone];
       out[v] += influence.weight * (s.leftCols<3>() * bind[v] + s.col(3));
     }
-  return out;
+  }
 }
 
 std::vector<Vec3> plain_dual_quaternion_skinning(const Rig& rig, const Pose& pose) {

@@ -24,6 +24,7 @@ import tempfile
 UNIT_SECONDS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
 FRAME = re.compile(r"^(?P<method>[a-z]+)/tbb_threads:(?P<threads>\d+)/vertices:(?P<n>\d+)/real_time$")
+BASELINE = re.compile(r"^baseline_lbs/vertices:(?P<n>\d+)/real_time$")
 BIND = re.compile(r"^(?P<method>[a-z]+)_bind/vertices:(?P<n>\d+)/real_time$")
 STREAM = re.compile(r"^stream_(?P<kind>copy|triad)/tbb_threads:(?P<threads>\d+)/real_time$")
 FIT = re.compile(r"^(?P<method>[a-z]+)/tbb_threads:(?P<threads>\d+)/real_time_(?P<what>BigO|RMS)$")
@@ -95,6 +96,7 @@ def cpu_seconds(record):
 def summarise(data):
     runs, errors = representative_runs(data["benchmarks"])
     stream, frames, binds, fits, others, stream_cores = {}, {}, {}, {}, {}, {}
+    baseline = {}  # nominal vertices -> the plain single-threaded LBS loop of bench/
     for name, r in runs.items():
         name = plain_name(name)
         if m := STREAM.match(name):
@@ -102,6 +104,8 @@ def summarise(data):
             stream_cores[f"{m['kind']}/tbb_threads:{m['threads']}"] = cpu_seconds(r) / seconds(r)
         elif m := FRAME.match(name):
             frames[(m["method"], int(m["threads"]), int(m["n"]))] = r
+        elif m := BASELINE.match(name):
+            baseline[int(m["n"])] = r
         elif m := BIND.match(name):
             binds[(m["method"], int(m["n"]))] = r
         else:
@@ -142,6 +146,9 @@ def summarise(data):
             "bytes_per_second": r.get("bytes_per_second"),
             "fraction_of_triad": (r["bytes_per_second"] / triad) if triad else None,
             "time_vs_lbs": (seconds(r) / seconds(lbs)) if lbs else None,
+            # Over the hand-written single-threaded LBS loop of bench/ (baseline_lbs), same
+            # mesh and run: a yardstick that does not move when the kernel's LBS does.
+            "time_vs_baseline_lbs": (seconds(r) / seconds(baseline[n])) if n in baseline else None,
             # cpu_time is the process's CPU time. On one thread it is the work itself, whatever
             # else the machine runs: the ratio that survives a busy machine (wall-clock ratios
             # are the targets). cores = CPU / wall: how many cores the run really got.
@@ -208,6 +215,12 @@ def summarise(data):
         "stream_bytes_per_second": {f"{k}/tbb_threads:{t}": v for (k, t), v in sorted(stream.items())},
         "stream_cores": stream_cores,
         "per_frame": per_frame,
+        "baseline_lbs_ms": {str(n): seconds(r) * 1e3 for n, r in sorted(baseline.items())},
+        # Every deformer's time per frame over the baseline's, by method, threads and size.
+        "time_vs_baseline_lbs": [
+            {"method": row["method"], "threads": row["threads"],
+             "nominal_vertices": row["nominal_vertices"], "ratio": row["time_vs_baseline_lbs"]}
+            for row in per_frame if row["time_vs_baseline_lbs"] is not None],
         "bind_ms": [{"method": m, "nominal_vertices": n, "bind_ms": seconds(r) * 1e3}
                     for (m, n), r in sorted(binds.items())],
         "fits": [{"method": m, "threads": t, **f} for (m, t), f in sorted(fits.items())],
@@ -252,11 +265,13 @@ def print_summary(s, out=sys.stdout):
     print_table(rows, [("method", "method"), ("threads", "threads"), ("vertices", "nominal_vertices"),
                        ("frame ms", "frame_ms"), ("Mvert/s", "mvps"), ("B/vertex", "bytes_per_vertex"),
                        ("GB/s", "gbps"), ("x triad", "fraction_of_triad"), ("x LBS", "time_vs_lbs"),
+                       ("x base", "time_vs_baseline_lbs"),
                        ("cpu ms", "cpu_ms"), ("cores", "cores"), ("x LBS cpu", "cpu_time_vs_lbs")], out)
     out.write("(x triad: bytes_per_vertex x vertices/s over the triad bandwidth at the same thread\n"
               " count; x LBS: wall time over LBS's, same mesh and threads; cpu ms: process CPU time\n"
               " per frame; cores: cpu / wall, the cores the run really got; x LBS cpu: the CPU-time\n"
-              " ratio on 1 thread, robust to a busy machine.)\n")
+              " ratio on 1 thread, robust to a busy machine; x base: wall time over the plain\n"
+              " single-threaded LBS loop of bench/, baseline_lbs, same mesh.)\n")
     if s["bind_ms"]:
         out.write("\nBind (constructor, all bind-pose work; 2 threads):\n")
         print_table(s["bind_ms"], [("method", "method"), ("vertices", "nominal_vertices"),
