@@ -212,6 +212,13 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   lbs_vertices_.insert(lbs_vertices_.end(), lbs.begin(), lbs.end());
   bind_free_vertices();
   std::sort(lbs_vertices_.begin(), lbs_vertices_.end());
+  for (const std::uint32_t v : lbs_vertices_) {
+    if (!lbs_runs_.empty() && lbs_runs_.back().second > v) continue;  // listed twice
+    if (lbs_runs_.empty() || lbs_runs_.back().second != v ||
+        lbs_runs_.back().second - lbs_runs_.back().first >= kGrain)
+      lbs_runs_.emplace_back(v, v);
+    ++lbs_runs_.back().second;
+  }
 }
 
 void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const Vec3> positions,
@@ -565,13 +572,11 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   };
 
   // Pass 1: cluster vertices, each by its group's deformer.
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, lbs_vertices_.size(), kGrain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const std::uint32_t v = lbs_vertices_[i];
-          out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lbs_runs_.size(), 1), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      for (std::uint32_t v = lbs_runs_[i].first; v != lbs_runs_[i].second; ++v)
+        out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
+  });
   const auto& sampled = sample_cluster_.vertices();
   const bool collapse_blend = !collapse_at_sample_.empty();
   const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
@@ -738,7 +743,9 @@ double ControlClusterMethod::bytes_per_vertex() const {
   const auto cluster = [&](std::uint32_t v) {
     return sizeof(std::uint32_t) + sizeof(Vec3) + influence_row_bytes(w, v);
   };
-  for (const std::uint32_t v : lbs_vertices_) total += cluster(v);
+  // Pass 1 reads runs, not an index per vertex.
+  for (const std::uint32_t v : lbs_vertices_) total += sizeof(Vec3) + influence_row_bytes(w, v);
+  total += static_cast<double>(lbs_runs_.size() * 2 * sizeof(std::uint32_t));
   for (const std::uint32_t v : sample_cluster_.vertices())
     total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
   total += static_cast<double>(collapse_at_sample_.size() * (sizeof(Vec3) + sizeof(double)));

@@ -24,6 +24,7 @@
 #include <mutex>
 #include <optional>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace ccm {
@@ -160,7 +161,11 @@ class ControlClusterMethod final : public Deformer {
   std::size_t sample_cluster_size_ = 0;
 
   std::vector<std::uint32_t> lbs_vertices_;  // LBS clusters and every fallback
-  PoseSpaceSamples sample_cluster_;          // displaced sample-cluster vertices
+  // lbs_vertices_ as runs of consecutive vertices [first, last), none longer than a parallel
+  // task: pass 1 walks them as LBS walks the mesh, without an index per vertex (a limb's
+  // LBS vertices are whole rings, so runs are long).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> lbs_runs_;
+  PoseSpaceSamples sample_cluster_;  // displaced sample-cluster vertices
   // SampleBlend::kCollapse, per row of sample_cluster_.vertices(): the sample's correction
   // in the frame of the vertex's blended DQS rotation at the sample pose, and the vertex's
   // collapse there. Empty under kPoseSpaceRbf; a collapse of 0 (a vertex LBS does not
