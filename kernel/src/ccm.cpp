@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <ccm/kernel/blend_collapse.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
@@ -12,6 +13,8 @@
 #include <ccm/kernel/vertex_normals.hpp>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <unordered_map>
 
 namespace ccm {
 namespace {
@@ -209,11 +212,17 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   lbs_vertices_.insert(lbs_vertices_.end(), lbs.begin(), lbs.end());
   bind_free_vertices();
   std::sort(lbs_vertices_.begin(), lbs_vertices_.end());
+  for (const std::uint32_t v : lbs_vertices_) {
+    if (!lbs_runs_.empty() && lbs_runs_.back().second > v) continue;  // listed twice
+    if (lbs_runs_.empty() || lbs_runs_.back().second != v ||
+        lbs_runs_.back().second - lbs_runs_.back().first >= kGrain)
+      lbs_runs_.emplace_back(v, v);
+    ++lbs_runs_.back().second;
+  }
 }
 
 void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const Vec3> positions,
-                                                HermiteSegment* out, const std::uint32_t* slots,
-                                                ChainScratch& scratch) const {
+                                                HermiteSegment* out, ChainScratch& scratch) const {
   const std::uint32_t* knot = chain_knots_.data() + chain_knot_offsets_[c];
   const std::size_t m = chain_knot_offsets_[c + 1] - chain_knot_offsets_[c];
   std::vector<Vec3>& p = scratch.knots;
@@ -233,7 +242,7 @@ void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const V
                                            params_.tension)
                      : cardinal_tangent(p[k], p[k + 2], 0.0, d[k] + d[k + 1], params_.tension);
   for (std::size_t s = 0; s + 1 < m; ++s) {
-    HermiteSegment& seg = out[slots ? slots[s] : s];
+    HermiteSegment& seg = out[s];
     seg.span = d[s + 1];
     seg.start = p[s + 1];
     seg.end = p[s + 2];
@@ -264,7 +273,15 @@ void ControlClusterMethod::bind_free_vertices() {
       if (!is_knot(chain, i)) inside_level1[chain.vertices[i]] = true;
   }
 
-  std::vector<std::pair<std::uint32_t, FreeBinding>> pairs;
+  // A free vertex's binding as found: segment (chain numbering until slots are assigned),
+  // parameter and offset.
+  struct FoundBinding {
+    std::uint32_t segment = 0;
+    double u = 0.0;
+    Vec3 offset = Vec3::Zero();
+  };
+  std::vector<std::pair<std::uint32_t, FoundBinding>> pairs;
+  std::vector<std::uint32_t> level1_spline_chains;
   std::vector<bool> on_chain(n, false), on_level1(n, false);
   ChainScratch scratch;
   for (std::size_t c = 0; c < layout.chains.size(); ++c) {
@@ -296,10 +313,10 @@ void ControlClusterMethod::bind_free_vertices() {
       for (const std::size_t i : knot_at) chain_knots_.push_back(chain[i]);
       chain_knot_offsets_.push_back(static_cast<std::uint32_t>(chain_knots_.size()));
       const auto spline_index = static_cast<std::uint32_t>(chain_knot_offsets_.size() - 2);
-      (level1 ? level1_chains_ : level0_chains_).push_back(spline_index);
+      if (level1) level1_spline_chains.push_back(spline_index);
       bind_segments.resize(knot_at.size() - 1);
       segment_count_ += bind_segments.size();
-      build_chain_segments(spline_index, bind, bind_segments.data(), nullptr, scratch);
+      build_chain_segments(spline_index, bind, bind_segments.data(), scratch);
       for (std::size_t k = 0; k + 1 < knot_at.size(); ++k) {
         const std::uint32_t a = chain[knot_at[k]], b = chain[knot_at[k + 1]];
         if ((bind[a] - bind[b]).norm() <= tiny)
@@ -322,11 +339,10 @@ void ControlClusterMethod::bind_free_vertices() {
         continue;
       }
       const HermiteSegment& segment = bind_segments[s - 1];
-      FreeBinding b;
+      FoundBinding b;
       b.segment = static_cast<std::uint32_t>(first_segment + s - 1);
-      const double u = nearest_parameter(segment, bind[v]);
-      b.basis = HermiteBasis::at(u);
-      b.offset = bind[v] - segment.position(b.basis);
+      b.u = nearest_parameter(segment, bind[v]);
+      b.offset = bind[v] - segment.position(HermiteBasis::at(b.u));
       // Exactly zero below round-off, so vertices on their chain skip the frame rotation.
       if (b.offset.norm() <= tiny) b.offset.setZero();
       if (level1) on_level1[v] = true;
@@ -378,8 +394,16 @@ void ControlClusterMethod::bind_free_vertices() {
       bound[v] = true;
       if (!on_level1[v]) level1_begin_ = free_vertices_.size();
     }
-    if (!pairs[i].second.offset.isZero(0.0)) needs_frame_.back() = 1;
-    bindings_.push_back(pairs[i].second);
+    const FoundBinding& found = pairs[i].second;
+    FreeBinding b;
+    b.segment = found.segment;
+    b.u = found.u;
+    if (!found.offset.isZero(0.0)) {
+      needs_frame_.back() = 1;
+      b.offset = static_cast<std::uint32_t>(detail_offsets_.size());
+      detail_offsets_.push_back(found.offset);
+    }
+    bindings_.push_back(b);
   }
   binding_offsets_.push_back(static_cast<std::uint32_t>(bindings_.size()));
   // Frame-buffer slots in the order the free-vertex pass reads the segments; segments no
@@ -391,8 +415,31 @@ void ControlClusterMethod::bind_free_vertices() {
     if (segment_slot_[b.segment] == kUnassigned) segment_slot_[b.segment] = next_slot++;
     b.segment = segment_slot_[b.segment];
   }
+  read_segment_count_ = next_slot;
   for (std::uint32_t& slot : segment_slot_)
     if (slot == kUnassigned) slot = next_slot++;
+  // The segments a frame builds: those read, each with the knots it needs.
+  std::vector<bool> level1_chain(chain_knot_offsets_.size() - 1, false);
+  for (const std::uint32_t c : level1_spline_chains) level1_chain[c] = true;
+  for (std::uint32_t c = 0; c + 1 < chain_knot_offsets_.size(); ++c) {
+    const std::uint32_t first = chain_knot_offsets_[c];
+    const std::uint32_t m = chain_knot_offsets_[c + 1] - first;
+    for (std::uint32_t k = 0; k + 1 < m; ++k) {
+      const std::uint32_t slot = segment_slot_[first - c + k];
+      if (slot >= read_segment_count_) continue;
+      SegmentJob job;
+      job.slot = slot;
+      job.phantom_before = k == 0;
+      job.phantom_after = k + 2 == m;
+      job.knots = {chain_knots_[first + (job.phantom_before ? k : k - 1)], chain_knots_[first + k],
+                   chain_knots_[first + k + 1],
+                   chain_knots_[first + (job.phantom_after ? k + 1 : k + 2)]};
+      (level1_chain[c] ? level1_segments_ : level0_segments_).push_back(job);
+    }
+  }
+  for (std::vector<SegmentJob>* jobs : {&level0_segments_, &level1_segments_})
+    std::sort(jobs->begin(), jobs->end(),
+              [](const SegmentJob& a, const SegmentJob& b) { return a.slot < b.slot; });
   // Once here, not a scan of every free vertex each frame.
   any_frame_ = std::find(needs_frame_.begin(), needs_frame_.end(), 1) != needs_frame_.end();
 
@@ -408,7 +455,11 @@ void ControlClusterMethod::bind_free_vertices() {
   // SplineFrame::kBone: the knots the free-vertex pass does not place are taken back to rest
   // space each frame (the others it leaves there itself).
   if (params_.spline_frame == SplineFrame::kBone) {
-    rest_knots_ = chain_knots_;
+    bind_shared_frames();
+    rest_knots_.clear();
+    for (const std::vector<SegmentJob>* jobs : {&level0_segments_, &level1_segments_})
+      for (const SegmentJob& job : *jobs)
+        rest_knots_.insert(rest_knots_.end(), job.knots.begin(), job.knots.end());
     std::sort(rest_knots_.begin(), rest_knots_.end());
     rest_knots_.erase(std::unique(rest_knots_.begin(), rest_knots_.end()), rest_knots_.end());
     rest_knots_.erase(std::remove_if(rest_knots_.begin(), rest_knots_.end(),
@@ -417,10 +468,49 @@ void ControlClusterMethod::bind_free_vertices() {
   }
 }
 
-void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::size_t last_vertex,
-                                               std::span<const HermiteSegment> segments,
-                                               std::span<const DualQuaternion> bone_dqs,
-                                               std::span<Vec3> out, Vec3* rest) const {
+HermiteSegment ControlClusterMethod::job_segment(const SegmentJob& job,
+                                                 std::span<const Vec3> positions) const {
+  std::array<Vec3, 4> p;
+  p[1] = positions[job.knots[1]];
+  p[2] = positions[job.knots[2]];
+  p[0] = job.phantom_before ? phantom_knot(p[1], p[2]) : positions[job.knots[0]];
+  p[3] = job.phantom_after ? phantom_knot(p[2], p[1]) : positions[job.knots[3]];
+  return cardinal_segment(p, params_.alpha, params_.tension, params_.tangent_rule);
+}
+
+void ControlClusterMethod::bind_shared_frames() {
+  const SkinWeights& weights = rig_.weights;
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> frame_of(free_vertices_.size(), kNone);
+  std::unordered_map<std::string, std::uint32_t> row_frame;
+  std::size_t blended = 0;
+  std::string key;
+  for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
+    const auto influences = weights.of(free_vertices_[i]);
+    if (influences.size() < 2) continue;
+    ++blended;
+    key.clear();
+    for (const Influence& inf : influences) {
+      const std::uint64_t bits = std::bit_cast<std::uint64_t>(inf.weight);
+      key.append(reinterpret_cast<const char*>(&inf.bone), sizeof(inf.bone));
+      key.append(reinterpret_cast<const char*>(&bits), sizeof(bits));
+    }
+    const auto [it, added] =
+        row_frame.emplace(key, static_cast<std::uint32_t>(shared_frame_rows_.size()));
+    if (added) shared_frame_rows_.push_back(free_vertices_[i]);
+    frame_of[i] = it->second;
+  }
+  if (shared_frame_rows_.empty() || 4 * shared_frame_rows_.size() > blended) {
+    shared_frame_rows_.clear();
+    return;
+  }
+  shared_frame_of_ = std::move(frame_of);
+}
+
+void ControlClusterMethod::place_free_vertices(
+    std::size_t first_vertex, std::size_t last_vertex, std::span<const HermiteSegment> segments,
+    std::span<const DualQuaternion> bone_dqs, std::span<const DualQuaternionSkinning::Frame> shared,
+    std::span<Vec3> out, Vec3* rest) const {
   const SkinWeights& weights = rig_.weights;
   const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
   // A vertex with one influence moves rigidly with its bone: its frame as a matrix, formed
@@ -439,7 +529,11 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
             // In rest space the offsets are already in the bind frame.
             for (std::uint32_t b = first; b != last; ++b) {
               const FreeBinding& fb = bindings_[b];
-              sum += segments[fb.segment].position(fb.basis) + fb.offset;
+              const Vec3 on_chain = segments[fb.segment].position(HermiteBasis::at(fb.u));
+              if (fb.offset == kNoOffset)
+                sum += on_chain;
+              else
+                sum += on_chain + detail_offsets_[fb.offset];
             }
             const Vec3 at_rest = last - first == 1 ? sum : Vec3(sum / double(last - first));
             if (rest) rest[v] = at_rest;  // a derived knot of a level-1 chain
@@ -448,7 +542,9 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
               const Mat34& m = rigid[influences[0].bone];
               out[v] = m.leftCols<3>() * at_rest + m.col(3);
             } else {
-              out[v] = blended_frame(influences, bone_dqs).apply(at_rest);
+              out[v] = shared_frame_of_.empty() ? DualQuaternionSkinning::skin_point(
+                                                      influences, bone_dqs.data(), at_rest)
+                                                : shared[shared_frame_of_[i]].apply(at_rest);
             }
             continue;
           }
@@ -456,8 +552,8 @@ void ControlClusterMethod::place_free_vertices(std::size_t first_vertex, std::si
           if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
           for (std::uint32_t b = first; b != last; ++b) {
             const FreeBinding& fb = bindings_[b];
-            sum += segments[fb.segment].position(fb.basis);
-            if (needs_frame_[i]) sum += rotate(frame, fb.offset);
+            sum += segments[fb.segment].position(HermiteBasis::at(fb.u));
+            if (fb.offset != kNoOffset) sum += rotate(frame, detail_offsets_[fb.offset]);
           }
           out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
         }
@@ -476,13 +572,11 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   };
 
   // Pass 1: cluster vertices, each by its group's deformer.
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, lbs_vertices_.size(), kGrain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const std::uint32_t v = lbs_vertices_[i];
-          out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lbs_runs_.size(), 1), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      for (std::uint32_t v = lbs_runs_[i].first; v != lbs_runs_[i].second; ++v)
+        out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
+  });
   const auto& sampled = sample_cluster_.vertices();
   const bool collapse_blend = !collapse_at_sample_.empty();
   const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
@@ -504,7 +598,8 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
           std::min(1.0, blend_collapse(influences, skinning) / collapse_at_sample_[i]);
       if (bone_frame) {
         // The correction over the bones' frame, in rest space (bind_collapse_blend).
-        out[v] = blended_frame(influences, bone_dqs).apply(bind[v] + scale * collapse_offsets_[i]);
+        out[v] = DualQuaternionSkinning::skin_point(influences, bone_dqs.data(),
+                                                    bind[v] + scale * collapse_offsets_[i]);
         return;
       }
       out[v] = m.leftCols<3>() * bind[v] + m.col(3);
@@ -518,16 +613,29 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   }
   if (!procedural_vertices_.empty()) {
     const double push = bulge_.push(joint_bend_angle(rig_.joints[bulge_joint_], skinning));
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain),
-                      [&](const auto& r) {
-                        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                          const std::uint32_t v = procedural_vertices_[i];
-                          const Mat34 m = lbs_matrix(v);
-                          out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
-                                   (push * procedural_weights_[i]) *
-                                       deformed_normal(m, procedural_normals_[i]);
-                        }
-                      });
+    // A vertex on one bone with weight 1 has that bone's matrix (1 * S is S to the bit), so
+    // its normals' cofactor matrix is formed once per bone, not per vertex.
+    std::vector<Eigen::Matrix3d> bone_normal_matrix;
+    for (const Mat34& s : skinning) bone_normal_matrix.push_back(normal_matrix(s));
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain),
+        [&](const auto& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            const std::uint32_t v = procedural_vertices_[i];
+            const auto influences = weights.of(v);
+            const double offset = push * procedural_weights_[i];
+            if (influences.size() == 1 && influences[0].weight == 1.0) {
+              const Mat34& m = skinning[influences[0].bone];
+              out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
+                       offset * deformed_normal(bone_normal_matrix[influences[0].bone],
+                                                procedural_normals_[i]);
+              continue;
+            }
+            const Mat34 m = lbs_matrix(v);
+            out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
+                     offset * deformed_normal(normal_matrix(m), procedural_normals_[i]);
+          }
+        });
   }
 
   // Pass 2: the chain segments through the deformed knots, chain by chain (t recomputed);
@@ -539,7 +647,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   std::vector<HermiteSegment> own_segments;
   std::vector<Vec3> own_rest;
   std::vector<HermiteSegment>& segments = buffer_lock.owns_lock() ? segment_buffer_ : own_segments;
-  segments.resize(segment_count_);  // every element is rewritten below
+  segments.resize(read_segment_count_);  // every element is rewritten below
   Vec3* rest = nullptr;
   if (bone_frame) {
     std::vector<Vec3>& buffer = buffer_lock.owns_lock() ? rest_buffer_ : own_rest;
@@ -569,22 +677,25 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   }
   const std::span<const Vec3> knots =
       bone_frame ? std::span<const Vec3>(rest, n) : std::span<const Vec3>(out.data(), n);
-  const auto build = [&](const std::vector<std::uint32_t>& chains) {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chains.size(), 4), [&](const auto& r) {
-      ChainScratch scratch;
-      for (std::size_t k = r.begin(); k != r.end(); ++k) {
-        const std::size_t c = chains[k];
-        build_chain_segments(c, knots, segments.data(),
-                             segment_slot_.data() + (chain_knot_offsets_[c] - c), scratch);
-      }
+  const auto build = [&](const std::vector<SegmentJob>& jobs) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 256), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k)
+        segments[jobs[k].slot] = job_segment(jobs[k], knots);
     });
   };
-  build(level0_chains_);
-  place_free_vertices(0, level1_begin_, segments, bone_dqs, out,
-                      level1_chains_.empty() ? nullptr : rest);
-  if (!level1_chains_.empty()) {
-    build(level1_chains_);
-    place_free_vertices(level1_begin_, free_vertices_.size(), segments, bone_dqs, out, nullptr);
+  std::vector<DualQuaternionSkinning::Frame> shared(shared_frame_rows_.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, shared.size(), 256), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k)
+      shared[k] =
+          DualQuaternionSkinning::blended_frame(weights.of(shared_frame_rows_[k]), bone_dqs.data());
+  });
+  build(level0_segments_);
+  place_free_vertices(0, level1_begin_, segments, bone_dqs, shared, out,
+                      level1_segments_.empty() ? nullptr : rest);
+  if (!level1_segments_.empty()) {
+    build(level1_segments_);
+    place_free_vertices(level1_begin_, free_vertices_.size(), segments, bone_dqs, shared, out,
+                        nullptr);
   }
 }
 
@@ -632,24 +743,29 @@ double ControlClusterMethod::bytes_per_vertex() const {
   const auto cluster = [&](std::uint32_t v) {
     return sizeof(std::uint32_t) + sizeof(Vec3) + influence_row_bytes(w, v);
   };
-  for (const std::uint32_t v : lbs_vertices_) total += cluster(v);
+  // Pass 1 reads runs, not an index per vertex.
+  for (const std::uint32_t v : lbs_vertices_) total += sizeof(Vec3) + influence_row_bytes(w, v);
+  total += static_cast<double>(lbs_runs_.size() * 2 * sizeof(std::uint32_t));
   for (const std::uint32_t v : sample_cluster_.vertices())
     total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
   total += static_cast<double>(collapse_at_sample_.size() * (sizeof(Vec3) + sizeof(double)));
   for (const std::uint32_t v : procedural_vertices_)
     total += cluster(v) + sizeof(Vec3) + sizeof(double);
-  // Each knot is read once per chain; each segment's Hermite form is written once and read
-  // by its free vertices (counted once: it stays in cache).
-  total +=
-      static_cast<double>(chain_knots_.size() * (sizeof(std::uint32_t) + sizeof(Vec3)) +
-                          segment_count_ * (2 * sizeof(HermiteSegment) + sizeof(std::uint32_t)));
+  // Each segment a frame builds reads its job and its four knots; its Hermite form is
+  // written once and read by its free vertices (counted once: it stays in cache).
+  const std::size_t jobs = level0_segments_.size() + level1_segments_.size();
+  total += static_cast<double>(
+      jobs * (sizeof(SegmentJob) + 4 * sizeof(Vec3) + 2 * sizeof(HermiteSegment)));
   for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
     total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
     total +=
         static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) * sizeof(FreeBinding));
+    for (std::uint32_t b = binding_offsets_[i]; b != binding_offsets_[i + 1]; ++b)
+      if (bindings_[b].offset != kNoOffset) total += sizeof(Vec3);
     // SplineFrame::kBone places every free vertex by its blended DQS transform.
     if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
       total += influence_row_bytes(w, free_vertices_[i]);
+    if (!shared_frame_of_.empty()) total += sizeof(std::uint32_t);
   }
   // kBone: each rest-space knot is read, taken back and written once per frame.
   for (const std::uint32_t v : rest_knots_) total += 2 * sizeof(Vec3) + influence_row_bytes(w, v);
