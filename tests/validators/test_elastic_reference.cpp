@@ -75,6 +75,42 @@ TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {
   EXPECT_EQ(frames[0].inverted_tets, 0u);
 }
 
+// A block of material under load: the child bone pulled away from the parent and pushed
+// into it along the limb by 0.3 limb radii. LBS stretches the blend zone at constant section
+// (volume changes by the displaced cross-section, about 3.75 % of this tube); the
+// near-incompressible solve thins or thickens the free material instead.
+TEST(ElasticReference, MaterialPulledOrPushedAlongTheLimbKeepsItsVolume) {
+  const Rig& rig = tiny_cylinder().rig;
+  const FrameValidator validator(rig);
+  for (const double shift : {0.3, -0.3}) {
+    Pose pose = Pose::identity(rig.skeleton.bone_count());
+    pose.local[1] = Eigen::Translation3d(shift * rig.limb_radius, 0.0, 0.0);
+    const ElasticFrame frame = tiny_reference().solve(std::vector<Pose>{pose}).front();
+    std::vector<Vec3> lbs(rig.bind_mesh.vertex_count());
+    LinearBlendSkinning(rig).deform(pose, lbs);
+    const double reference_volume = *validator.measure(pose, frame.positions).volume_ratio.value;
+    const double lbs_volume = *validator.measure(pose, lbs).volume_ratio.value;
+    EXPECT_TRUE(frame.converged) << shift;
+    EXPECT_EQ(frame.inverted_tets, 0u) << shift;
+    EXPECT_NEAR(reference_volume, 1.0, 0.003) << shift;
+    EXPECT_GT(std::abs(lbs_volume - 1.0), 0.02) << shift;  // the load is real
+    std::cout << "[ ELASTIC  ] shift " << shift << ": reference volume " << reference_volume
+              << ", LBS " << lbs_volume << "\n";
+  }
+  // The volume term does it: without it (plain volumetric ARAP) the same pull changes the
+  // volume several times as much.
+  ElasticOptions no_volume_term = test_options();
+  no_volume_term.volume_weight = 0.0;
+  const ElasticReference arap(rig, no_volume_term);
+  Pose pull = Pose::identity(rig.skeleton.bone_count());
+  pull.local[1] = Eigen::Translation3d(0.3 * rig.limb_radius, 0.0, 0.0);
+  const double arap_volume =
+      *validator.measure(pull, arap.solve(std::vector<Pose>{pull}).front().positions)
+           .volume_ratio.value;
+  std::cout << "[ ELASTIC  ] shift 0.3 without the volume term: " << arap_volume << "\n";
+  EXPECT_GT(arap_volume - 1.0, 0.02);
+}
+
 // An interrupted run must stop inside a sequence: the caller's hook runs before every load
 // step (a 30-degree frame is three 10-degree steps) and every 16 iterations of one, and what
 // it throws ends the solve.
