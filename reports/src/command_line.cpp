@@ -22,8 +22,11 @@
 #include <ccm/reports/report_files.hpp>
 #include <ccm/reports/report_folder.hpp>
 #include <ccm/reports/report_json.hpp>
+#include <ccm/reports/report_merge.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/reports/shard_manifest.hpp>
+#include <ccm/reports/shard_plan.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <chrono>
@@ -60,6 +63,14 @@ struct RunArguments {
   bool fail_on_checks = false;
   std::string cache_dir;
   bool no_cache = false;
+  std::string shard;  // "K/N": only that part of the matrix (shard_plan.hpp)
+};
+
+struct MergeArguments {
+  std::vector<std::string> parts;
+  std::string out;
+  bool force = false;
+  bool allow_missing = false;
 };
 
 struct SingleJobArguments {
@@ -129,6 +140,12 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
   // From here on SIGINT/SIGTERM only set a flag; the run checks it between frames and stages.
   const InterruptHandlers interrupt_handlers;
   const auto start = std::chrono::steady_clock::now();
+  std::optional<ShardSpec> shard;
+  if (!args.shard.empty()) {
+    shard = parse_shard_spec(args.shard);
+    if (!args.bench_file.empty())
+      throw UsageError("--bench cannot be combined with --shard: give it to a single run");
+  }
   const Scenario scenario = scenario_for(args.scenario_file, args.rig_file);
   std::vector<BenchPoint> bench;
   if (!args.bench_file.empty()) bench = read_deformer_throughput(args.bench_file);
@@ -152,6 +169,9 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
                                     ? validators::ReferenceCache::default_folder()
                                     : std::filesystem::path(args.cache_dir);
     options.before_frame_stage = hooks.before_frame_stage;
+    ShardManifest manifest;
+    options.shard = shard;
+    if (shard) options.shard_manifest = &manifest;
     Report run = run_matrix(scenario, options, progress);
     run.suite_version = report.suite_version;
     run.git_revision = report.git_revision;
@@ -159,16 +179,18 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     run.machine = report.machine;
     report = std::move(run);
     report.bench = bench;
-    // Claims first: the summary opens with them.
-    report.checks = evaluate_claims(report, scenario.claims);
-    for (CheckRecord& check : evaluate_checks(report, scenario.checks))
-      report.checks.push_back(std::move(check));
-    const auto write_start = std::chrono::steady_clock::now();
-    if (args.no_images && report.bench.empty()) {
-      // Plots are still wanted without images; they need gnuplot either way.
+    // A shard has some methods of some scenes: its checks, claims and plots would judge a
+    // part as if it were the whole; `merge` makes them over every shard's runs.
+    if (!shard) {
+      // Claims first: the summary opens with them.
+      report.checks = evaluate_claims(report, scenario.claims);
+      for (CheckRecord& check : evaluate_checks(report, scenario.checks))
+        report.checks.push_back(std::move(check));
     }
+    const auto write_start = std::chrono::steady_clock::now();
     throw_if_interrupted();
-    write_report_plots(report, folder.staging());
+    // Plots are still wanted without images; they need gnuplot either way.
+    if (!shard) write_report_plots(report, folder.staging());
     throw_if_interrupted();
     const double plots_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
@@ -176,6 +198,12 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     report.times.total_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_report_files(report, folder.staging());
+    if (shard) {
+      manifest.suite_version = report.suite_version;
+      manifest.git_revision = report.git_revision;
+      write_text_atomically(folder.staging() / kShardManifestFile,
+                            shard_manifest_to_json_text(manifest), Overwrite::kYes);
+    }
     // The last check: once committed, the new report is complete and in place.
     throw_if_interrupted();
     folder.commit();
@@ -232,6 +260,11 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
                .dump(1)
         << "\n";
   } else if (!global.quiet) {
+    if (shard)
+      out << fmt::format(
+          "ccm-suite run: shard {} of {} (scenario {}): {} units; merge every shard with "
+          "`ccm-suite merge`\n",
+          shard->index, shard->count, report.shard->scenario_hash, report.runs.size());
     out << fmt::format(
         "ccm-suite run: report written to {} ({} runs, {} frames, {} failed; {} checks: {} "
         "pass, {} fail, {} expected failures, {} unexpected passes, {} skipped)\n",
@@ -323,6 +356,47 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
         result.metrics_compared, result.images_compared, current_dir);
   }
   return result.regressed() ? 1 : 0;
+}
+
+int command_merge(const MergeArguments& args, const GlobalOptions& global, std::ostream& out,
+                  std::ostream& err) {
+  // SIGINT/SIGTERM only set a flag: the staging folder is removed, the target untouched.
+  const InterruptHandlers interrupt_handlers;
+  ReportFolder folder(args.out, args.force);  // refuses an existing folder before any work
+  MergeOptions options;
+  for (const std::string& part : args.parts) options.parts.emplace_back(part);
+  options.allow_missing = args.allow_missing;
+  MergeResult merged;
+  try {
+    merged = merge_shard_reports(options, folder.staging());
+    write_report_files(merged.report, folder.staging());
+    throw_if_interrupted();
+    folder.commit();
+  } catch (const Interrupted&) {
+    folder.discard();
+    throw;
+  }
+  const Report& report = merged.report;
+  const bool incomplete = report.status == "incomplete";
+  if (global.json_output) {
+    out << json{{"status", report.status},    {"report", folder.target().string()},
+                {"runs", report.runs.size()}, {"missing_units", report.missing_units},
+                {"notes", merged.notes},      {"frames_failed", report.failed_frame_count()}}
+               .dump(1)
+        << "\n";
+  } else if (!global.quiet) {
+    out << fmt::format("ccm-suite merge: report written to {} ({} runs, {} frames failed)\n",
+                       folder.target().string(), report.runs.size(), report.failed_frame_count());
+  }
+  if (incomplete) {
+    err << fmt::format("ccm-suite merge: INCOMPLETE: {} units missing:",
+                       report.missing_units.size());
+    for (const std::string& unit : report.missing_units) err << " " << unit;
+    err << "\n";
+    for (const std::string& note : merged.notes) err << "ccm-suite merge:   " << note << "\n";
+    return kExitIncomplete;
+  }
+  return report.failed_frame_count() ? kExitFramesFailed : kExitSuccess;
 }
 
 // One scene, method and frame: the deform / render / validate commands.
@@ -541,6 +615,9 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
                 "Solve every reference frame, neither reading nor writing the cache");
   run->add_flag("--print-default", run_args.print_default,
                 "Print the built-in default scenario and exit");
+  run->add_option("--shard", run_args.shard,
+                  "K/N: run only shard K of N of the (scene, method, animation) units, dealt by "
+                  "cost (vertices x frames), into a partial report folder for `merge`");
 
   run->footer(global_footer);
   std::string baseline_dir, current_dir, tolerances_file;
@@ -556,6 +633,19 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       ->check(CLI::ExistingFile);
 
   compare->footer(global_footer);
+  MergeArguments merge_args;
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "Merge the shard folders of `run --shard K/N` into one report: exit 0, 6 failed frames, "
+      "9 incomplete (shards missing: the report is marked and compare refuses it), 5 parts "
+      "that do not belong together");
+  merge->add_option("PART", merge_args.parts, "Shard report folders (each shard once)")->required();
+  merge->add_option("--out,-o", merge_args.out, "Report folder to write")->required();
+  merge->add_flag("--force", merge_args.force, "Replace an existing report folder");
+  merge->add_flag("--allow-missing", merge_args.allow_missing,
+                  "A PART that does not exist or failed is a missing shard (report marked "
+                  "incomplete, exit 9) instead of an error");
+  merge->footer(global_footer);
   CLI::App* baseline = app.add_subcommand("baseline", "Manage baselines");
   baseline->require_subcommand(1);
   std::string update_current, update_baseline_dir;
@@ -594,6 +684,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   const std::string command = app.get_subcommands().front()->get_name();
   try {
     if (command == "run") return command_run(run_args, global, out, err, err_is_terminal, hooks);
+    if (command == "merge") return command_merge(merge_args, global, out, err);
     if (command == "compare")
       return command_compare(baseline_dir, current_dir, tolerances_file, global, out);
     if (command == "baseline") {

@@ -19,6 +19,7 @@
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/reports/shard_plan.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <chrono>
@@ -26,17 +27,17 @@
 #include <set>
 #include <tuple>
 
+#include "animation_sheets.hpp"
 #include "contact_sheet_builder.hpp"
 #include "frame_record_from_metrics.hpp"
 #include "reference_provider.hpp"
+#include "thumbnail_file.hpp"
 
 namespace ccm::reports {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Contact sheet cells: small enough that a 16-pose sweep of 4 methods stays readable.
-constexpr int kThumbnailSize = 160;
 // Room around the reference shapes for methods that bulge or fold outside them.
 constexpr double kFramingMargin = 0.12;
 
@@ -178,6 +179,18 @@ void add_reference_metrics(const detail::ReferenceFrame& reference,
       reference.reason.empty() ? "this kind of reference has no volume mesh" : reference.reason);
 }
 
+// What makes two shards parts of the same run: the scenario text, the scenes it expanded
+// to, the methods and whether images were rendered.
+std::string matrix_fingerprint(const Scenario& scenario, const std::vector<std::string>& methods,
+                               const std::vector<const SceneSpec*>& specs, bool render) {
+  std::string text = scenario.text;
+  text += fmt::format("\nmethods={}\nrender={}\n", fmt::join(methods, ","), render);
+  for (const SceneSpec* spec : specs)
+    text += fmt::format("scene={} rig={} animation={}\n", spec->name, spec->rig_path.string(),
+                        spec->rig_animation);
+  return fingerprint(text);
+}
+
 }  // namespace
 
 Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress& progress) {
@@ -193,28 +206,81 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       scenario.reference.kind == "elastic" ? options.reference_cache : std::filesystem::path());
   report.reference_cache.folder = cache.folder().string();
 
-  // Build the scenes first: bad input fails before any long computation, and the progress
-  // total is known.
+  // Every run-wide warning goes through here, with where it came from: a shard's manifest
+  // keeps the source, so that `merge` counts what two shards both did (build a scene) once.
+  const auto add_warning = [&](const std::string& scene, const std::string& source,
+                               const std::string& key, std::size_t count) {
+    report.warnings[key] += count;
+    if (options.shard_manifest)
+      options.shard_manifest->warning_sources[scene][source][key] += count;
+  };
+
+  // Build the scenes first: bad input fails before any long computation, the units of the
+  // matrix (and a shard's part of them) and the progress total are known.
   std::vector<Scene> scenes;
-  std::size_t total_steps = 0;
-  for (const SceneSpec* spec : specs) {
-    WarningLog import_warnings;
-    scenes.push_back(build_scene(*spec, &import_warnings));
-    for (const auto& [kind, count] : import_warnings.counts()) report.warnings[kind] += count;
+  std::vector<WarningLog> import_warnings(specs.size());
+  std::vector<WorkUnit> units;  // in report order: scene, animation, method
+  for (std::size_t s = 0; s < specs.size(); ++s) {
+    const SceneSpec* spec = specs[s];
+    scenes.push_back(build_scene(*spec, &import_warnings[s]));
     for (const std::string& name : animation_names(*spec, scenes.back())) {
       const Animation* animation = scenes.back().find_animation(name);
       if (!animation)
         throw InputError(fmt::format("scene '{}': no animation named '{}'", spec->name, name));
-      total_steps += animation->frames.size() *
-                     (1 + 2 * methods.size() + (options.render ? methods.size() : 0));
+      for (const std::string& method : methods)
+        units.push_back({scenes.back().name, method, name,
+                         scenes.back().rig.bind_mesh.vertex_count(), animation->frames.size()});
     }
   }
+  std::set<std::string> selected;  // unit keys this run computes
+  if (options.shard) {
+    if (!options.shard_manifest)
+      throw std::invalid_argument("run_matrix: a shard run needs a shard manifest");
+    assign_shards(units, options.shard->count);
+    ShardManifest& manifest = *options.shard_manifest;
+    manifest.index = options.shard->index;
+    manifest.count = options.shard->count;
+    manifest.scenario_hash = matrix_fingerprint(scenario, methods, specs, options.render);
+    manifest.render = options.render;
+    manifest.methods = methods;
+    manifest.views = scenario.images.views;
+    manifest.units = units;
+    report.shard = ShardMark{manifest.index, manifest.count, manifest.scenario_hash};
+  }
+  std::size_t total_steps = 0;
+  for (const WorkUnit& unit : units) {
+    if (options.shard && unit.shard != options.shard->index) continue;
+    selected.insert(unit.key());
+    total_steps += unit.frames * (2 + (options.render ? 1 : 0));
+  }
+  // The reference step of each scene and animation a run computes.
+  std::set<std::string> selected_animations;
+  for (const WorkUnit& unit : units)
+    if (selected.count(unit.key()) &&
+        selected_animations.insert(unit.scene + "/" + unit.animation).second)
+      total_steps += unit.frames;
   progress.begin(total_steps);
+  const auto is_selected = [&](const std::string& scene, const std::string& method,
+                               const std::string& animation) {
+    return selected.count(scene + "/" + method + "/" + animation) > 0;
+  };
 
   for (std::size_t s = 0; s < specs.size(); ++s) {
     const SceneSpec& spec = *specs[s];
     const Scene& scene = scenes[s];
     const Rig& rig = scene.rig;
+    // The methods of this scene that the run computes (all of them, unless it is a shard).
+    std::vector<std::string> scene_methods;
+    for (const std::string& method : methods)
+      for (const WorkUnit& unit : units)
+        if (unit.scene == scene.name && unit.method == method &&
+            is_selected(unit.scene, unit.method, unit.animation)) {
+          scene_methods.push_back(method);
+          break;
+        }
+    if (scene_methods.empty()) continue;  // another shard's scene
+    for (const auto& [kind, count] : import_warnings[s].counts())
+      add_warning(scene.name, "import", kind, count);
     std::unique_ptr<validators::FrameValidator> validator;
     throw_if_interrupted();
     // Builds nothing yet (the solver is set up on the first cache miss); "meshes" are read
@@ -224,7 +290,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
       StageTimer timer(times.validate_s);
       validator = std::make_unique<validators::FrameValidator>(rig);
       for (const auto& [kind, count] : validator->bind_warnings().counts())
-        report.warnings[fmt::format("{}/{}", scene.name, kind)] += count;
+        add_warning(scene.name, "bind", fmt::format("{}/{}", scene.name, kind), count);
     }
     const ReferenceShapeFunction reference = [&](const Pose& pose) {
       StageTimer timer(times.reference_s);
@@ -232,20 +298,41 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     };
 
     // Methods bind once per scene (binding is part of the deform stage).
-    std::vector<MethodInstance> instances;
-    for (const std::string& method : methods) {
+    // The reference's warnings of each call, without those of building its solver (which
+    // happens once, in whichever call needs it first).
+    const auto add_reference_warnings =
+        [&](const std::string& source, const std::map<std::string, std::size_t>& before,
+            const std::map<std::string, std::size_t>& build_before) {
+          for (const auto& [kind, count] : provider.warnings().counts()) {
+            const std::size_t build = provider.build_warnings().count(kind) -
+                                      (build_before.count(kind) ? build_before.at(kind) : 0);
+            const std::size_t earlier = before.count(kind) ? before.at(kind) : 0;
+            if (count > earlier + build)
+              add_warning(scene.name, source, fmt::format("{}/{}", scene.name, kind),
+                          count - earlier - build);
+          }
+        };
+    std::map<std::string, MethodInstance> instances;
+    for (const std::string& method : scene_methods) {
       throw_if_interrupted();
       // Binding solves the sample shapes; that time belongs to the reference stage only.
       const double reference_before = times.reference_s;
+      const auto warnings_before = provider.warnings().counts();
+      const auto build_before = provider.build_warnings().counts();
       const Clock::time_point start = Clock::now();
-      instances.push_back(make_method(method, scene, scenario, reference));
+      instances.emplace(method, make_method(method, scene, scenario, reference));
       times.deform_s += seconds_since(start) - (times.reference_s - reference_before);
+      add_reference_warnings("sample:" + method, warnings_before, build_before);
     }
 
     for (const std::string& animation_name : animation_names(spec, scene)) {
       const Animation& animation = *scene.find_animation(animation_name);
       const std::size_t frame_count = animation.frames.size();
       const std::string where = fmt::format("{}/{}", scene.name, animation_name);
+      std::vector<std::string> run_methods;  // those of this animation the run computes
+      for (const std::string& method : scene_methods)
+        if (is_selected(scene.name, method, animation_name)) run_methods.push_back(method);
+      if (run_methods.empty()) continue;
 
       // Reference shapes of every frame, in order (the elastic solve warm-starts each frame
       // from the previous one; the disk cache keys on the whole sequence).
@@ -256,7 +343,10 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         StageTimer timer(times.reference_s);
         // Solved as one sequence (not frame by frame): a fault a test injects into a frame's
         // reference stage fails that frame only, after the sequence is solved.
+        const auto warnings_before = provider.warnings().counts();
+        const auto build_before = provider.build_warnings().counts();
         solved = provider.frames(animation);
+        add_reference_warnings("animation:" + animation_name, warnings_before, build_before);
         for (std::size_t f = 0; f < frame_count; ++f)
           guard_stage(reference_records[f], FrameStage::kReference, [&] {
             enter_stage(options, {scene.name, animation_name, "", f, FrameStage::kReference});
@@ -282,21 +372,21 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         });
       }
 
-      std::vector<MethodFrames> runs(methods.size());
-      for (std::size_t m = 0; m < methods.size(); ++m) {
+      std::vector<MethodFrames> runs(run_methods.size());
+      for (std::size_t m = 0; m < run_methods.size(); ++m) {
         MethodFrames& run = runs[m];
-        run.method = methods[m];
+        run.method = run_methods[m];
+        const MethodInstance& instance = instances.at(run.method);
         RunRecord& record = run.record;
         record.scene = scene.name;
-        record.method = methods[m];
+        record.method = run.method;
         record.animation = animation_name;
         record.vertex_count = rig.bind_mesh.vertex_count();
         record.triangle_count = rig.bind_mesh.triangle_count();
-        record.sample_vertices = instances[m].sample_vertices;
-        for (const auto& [kind, count] : instances[m].deformer->warnings().counts())
+        record.sample_vertices = instance.sample_vertices;
+        for (const auto& [kind, count] : instance.deformer->warnings().counts())
           record.warnings[kind] += count;
-        for (const auto& [kind, count] : instances[m].warnings.counts())
-          record.warnings[kind] += count;
+        for (const auto& [kind, count] : instance.warnings.counts()) record.warnings[kind] += count;
         run.positions.assign(frame_count, std::vector<Vec3>(rig.bind_mesh.vertex_count()));
         record.frames.resize(frame_count);
         std::size_t non_finite_frames = 0;
@@ -307,9 +397,9 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           frame.angle_deg = animation.frames[f].angle_deg;
           frame.time_s = animation.frames[f].time_s;
           guard_stage(frame, FrameStage::kDeform, [&] {
-            enter_stage(options, {scene.name, animation_name, methods[m], f, FrameStage::kDeform});
+            enter_stage(options, {scene.name, animation_name, run.method, f, FrameStage::kDeform});
             const Clock::time_point start = Clock::now();
-            instances[m].deformer->deform(animation.frames[f].pose, run.positions[f]);
+            instance.deformer->deform(animation.frames[f].pose, run.positions[f]);
             const double elapsed = seconds_since(start);
             frame.frame_ms = 1000.0 * elapsed;
             times.deform_s += elapsed;
@@ -319,7 +409,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
             if (!finite) ++non_finite_frames;
           });
           progress.step(
-              fmt::format("{}/{} frame {}/{} deform", where, methods[m], f + 1, frame_count));
+              fmt::format("{}/{} frame {}/{} deform", where, run.method, f + 1, frame_count));
         }
         if (non_finite_frames) record.warnings["non_finite_frames"] += non_finite_frames;
 
@@ -329,7 +419,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
           tbb::parallel_for(std::size_t{0}, frame_count, [&](std::size_t f) {
             guard_stage(record.frames[f], FrameStage::kValidate, [&] {
               enter_stage(options,
-                          {scene.name, animation_name, methods[m], f, FrameStage::kValidate});
+                          {scene.name, animation_name, run.method, f, FrameStage::kValidate});
               run.metrics[f] =
                   validator->measure(animation.frames[f].pose, run.positions[f], references[f]);
             });
@@ -347,7 +437,7 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         }
         for (std::size_t f = 0; f < frame_count; ++f)
           progress.step(
-              fmt::format("{}/{} frame {}/{} validate", where, methods[m], f + 1, frame_count));
+              fmt::format("{}/{} frame {}/{} validate", where, run.method, f + 1, frame_count));
       }
 
       if (options.render) {
@@ -369,56 +459,25 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         render::RenderOptions render_options;
         render_options.width = scenario.images.width;
         render_options.height = scenario.images.height;
+        std::vector<std::string> column_labels;
+        std::vector<double> angles;
+        const bool clip = is_clip(animation);
+        for (const Frame& frame : animation.frames) {
+          column_labels.push_back(frame_label(frame.angle_deg, frame.time_s, clip));
+          angles.push_back(frame.angle_deg);
+        }
+        if (options.shard_manifest) options.shard_manifest->column_labels[where] = column_labels;
         for (const std::string& view_name : scenario.images.views) {
           const render::Camera camera =
               render::frame_camera(render::parse_view(view_name), bounds, scenario.images.width,
                                    scenario.images.height, /*orthographic=*/true, kFramingMargin);
-          std::vector<std::string> column_labels;
-          const bool clip = is_clip(animation);
-          for (const Frame& frame : animation.frames)
-            column_labels.push_back(frame_label(frame.angle_deg, frame.time_s, clip));
-          detail::ContactSheetBuilder sheet(
-              fmt::format("{} / {} / {}", scene.name, animation_name, view_name), methods,
-              column_labels, kThumbnailSize);
-          // The paper's figures, on the side view of a bend: Fig. 2 compares LBS, PSD and CCM
-          // across the bend; Fig. 3 is CCM alone (its biceps bulge). Every 30 degrees, as far
-          // as the sweep has such frames.
-          const bool paper_figures = animation_name == "bend" && view_name == "side";
-          std::vector<std::size_t> figure_frames;
-          std::vector<std::string> figure_labels;
-          for (std::size_t f = 0; f < frame_count; ++f) {
-            const double a = animation.frames[f].angle_deg;
-            if (std::abs(a / 30.0 - std::round(a / 30.0)) < 1e-9) {
-              figure_frames.push_back(f);
-              figure_labels.push_back(column_labels[f]);
-            }
-          }
-          const auto figure_row = [&](const std::vector<std::string>& rows,
-                                      const std::string& method) {
-            const auto it = std::find(rows.begin(), rows.end(), method);
-            return it == rows.end() ? -1 : static_cast<int>(it - rows.begin());
-          };
-          std::vector<std::string> fig2_rows, fig3_rows;
-          for (const char* wanted : {"lbs", "psd", "ccm"})
-            if (std::find(methods.begin(), methods.end(), wanted) != methods.end())
-              fig2_rows.push_back(wanted);
-          // Fig. 2 is without bulging (CCM's default); Fig. 3 shows the bulge when the run
-          // has ccm_bulge, else plain CCM.
-          for (const char* wanted : {"ccm_bulge", "ccm"})
-            if (fig3_rows.empty() &&
-                std::find(methods.begin(), methods.end(), wanted) != methods.end())
-              fig3_rows.push_back(wanted);
-          detail::ContactSheetBuilder fig2(
-              fmt::format("{}: the paper's Fig. 2 (LBS | PSD | CCM, side view)", scene.name),
-              fig2_rows, figure_labels, kThumbnailSize);
-          detail::ContactSheetBuilder fig3(
-              fmt::format("{}: the paper's Fig. 3 (CCM with the biceps bulge)", scene.name),
-              fig3_rows, figure_labels, kThumbnailSize);
+          // Per method and frame (empty: no picture, the frame failed).
+          std::vector<std::vector<render::Image>> thumbnails(
+              runs.size(), std::vector<render::Image>(frame_count));
           for (std::size_t m = 0; m < runs.size(); ++m) {
             MethodFrames& run = runs[m];
             for (std::size_t f = 0; f < frame_count; ++f) {
               FrameRecord& record = run.record.frames[f];
-              // A failed frame leaves its contact sheet cells blank.
               guard_stage(record, FrameStage::kRender, [&] {
                 enter_stage(options,
                             {scene.name, animation_name, run.method, f, FrameStage::kRender});
@@ -438,45 +497,36 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
                 }
                 StageTimer timer(times.render_s);
                 record.images[view_name] = relative;
-                sheet.add(m, f, image, record);
-                const auto column = std::find(figure_frames.begin(), figure_frames.end(), f);
-                if (paper_figures && column != figure_frames.end()) {
-                  const auto c = static_cast<std::size_t>(column - figure_frames.begin());
-                  if (const int r = figure_row(fig2_rows, run.method); r >= 0)
-                    fig2.add(static_cast<std::size_t>(r), c, image, record);
-                  if (const int r = figure_row(fig3_rows, run.method); r >= 0)
-                    fig3.add(static_cast<std::size_t>(r), c, image, record);
-                }
+                thumbnails[m][f] = detail::downscale(image, detail::kThumbnailSize);
+                if (options.shard)
+                  detail::write_thumbnail(
+                      thumbnails[m][f], options.folder / detail::thumbnail_path(
+                                                             scene.name, animation_name, run.method,
+                                                             view_name, static_cast<int>(f)));
               });
               if (view_name == scenario.images.views.front())
                 progress.step(
                     fmt::format("{}/{} frame {}/{} render", where, run.method, f + 1, frame_count));
             }
           }
-          const std::string sheet_path = fmt::format("images/{}/{}/contact_sheet_{}.png",
-                                                     scene.name, animation_name, view_name);
           throw_if_interrupted();
-          // A sheet whose every frame failed has nothing to show (and none is listed).
-          if (!sheet.empty()) {
-            StageTimer timer(times.render_s);
-            sheet.write(options.folder / sheet_path);
-            report.contact_sheets.push_back({scene.name, animation_name, view_name, sheet_path});
-          }
-          if (paper_figures && !figure_frames.empty()) {
-            for (const auto& [builder, rows, name] :
-                 {std::tuple{&fig2, &fig2_rows, "paper_fig2"},
-                  std::tuple{&fig3, &fig3_rows, "paper_fig3"}}) {
-              if (rows->empty() || builder->empty()) continue;
-              const std::string path = fmt::format("images/{}/{}/{}_{}.png", scene.name,
-                                                   animation_name, name, view_name);
-              {
-                StageTimer timer(times.render_s);
-                builder->write(options.folder / path);
-              }
-              report.contact_sheets.push_back(
-                  {scene.name, animation_name, fmt::format("{} {}", name, view_name), path});
-            }
-          }
+          // A shard lacks the other shards' rows: `merge` writes the sheets.
+          if (options.shard) continue;
+          StageTimer timer(times.render_s);
+          detail::AnimationSheetInput sheets;
+          sheets.scene = scene.name;
+          sheets.animation = animation_name;
+          sheets.view = view_name;
+          sheets.methods = methods;
+          sheets.column_labels = column_labels;
+          sheets.angles_deg = angles;
+          sheets.thumbnail = [&](std::size_t m, std::size_t f) -> const render::Image* {
+            return thumbnails[m][f].empty() ? nullptr : &thumbnails[m][f];
+          };
+          sheets.record = [&](std::size_t m, std::size_t f) -> const FrameRecord& {
+            return runs[m].record.frames[f];
+          };
+          detail::write_animation_sheets(sheets, options.folder, report.contact_sheets);
         }
       }
       for (MethodFrames& run : runs) {
@@ -484,8 +534,8 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
         report.runs.push_back(std::move(run.record));
       }
     }
-    for (const auto& [kind, count] : provider.warnings().counts())
-      report.warnings[fmt::format("{}/{}", scene.name, kind)] += count;
+    for (const auto& [kind, count] : provider.build_warnings().counts())
+      add_warning(scene.name, "reference_build", fmt::format("{}/{}", scene.name, kind), count);
     times.reference_mesh_s += provider.cost().mesh_s;
     times.reference_solve_s += provider.cost().solve_s;
     report.reference_cache.hits += provider.cost().cache_hits;

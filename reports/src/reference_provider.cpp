@@ -111,11 +111,12 @@ std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& 
         const Clock::time_point mesh_start = Clock::now();
         elastic_ = std::make_unique<validators::ElasticReference>(rig, options);
         cost_.mesh_s += seconds_since(mesh_start);
-        warnings_.merge(elastic_->warnings());
+        build_warnings_.merge(elastic_->warnings());
       } catch (const InputError& error) {
         problem_ = fmt::format("no reference: {}", error.what());
-        warnings_.add("reference_unavailable", problem_);
+        build_warnings_.add("reference_unavailable", problem_);
       }
+      warnings_.merge(build_warnings_);
     }
     if (!elastic_) return unavailable(poses.size(), problem_);
     const Clock::time_point solve_start = Clock::now();
@@ -159,11 +160,12 @@ std::vector<ReferenceFrame> ReferenceProvider::surface_arap(const std::vector<Po
     built_ = true;
     try {
       const validators::ArapReference probe(rig);  // the rig's problems, once
-      warnings_.merge(probe.warnings());
+      build_warnings_.merge(probe.warnings());
     } catch (const InputError& error) {
       problem_ = fmt::format("no reference: {}", error.what());
-      warnings_.add("reference_unavailable", problem_);
+      build_warnings_.add("reference_unavailable", problem_);
     }
+    warnings_.merge(build_warnings_);
   }
   if (!problem_.empty()) return unavailable(poses.size(), problem_);
   const Clock::time_point start = Clock::now();

@@ -42,7 +42,9 @@ class ReferenceProvider {
   // The reference of one pose (a sample shape): empty when unavailable.
   std::vector<Vec3> shape(const Pose& pose);
 
+  // Every warning so far; of those, the ones of building the solver (at most once).
   const WarningLog& warnings() const { return warnings_; }
+  const WarningLog& build_warnings() const { return build_warnings_; }
   const ReferenceCost& cost() const { return cost_; }
 
  private:
@@ -58,6 +60,7 @@ class ReferenceProvider {
   std::string problem_;  // non-empty: the reference cannot be built (why)
   bool built_ = false;
   WarningLog warnings_;
+  WarningLog build_warnings_;
   ReferenceCost cost_;
 };
 

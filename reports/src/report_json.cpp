@@ -25,6 +25,11 @@ std::string report_to_json_text(const Report& report) {
   root["schema_version"] = report.schema_version;
   root["status"] = report.status;
   if (!report.error.empty()) root["error"] = report.error;
+  if (!report.missing_units.empty()) root["missing_units"] = report.missing_units;
+  if (report.shard)
+    root["shard"] = {{"index", report.shard->index},
+                     {"count", report.shard->count},
+                     {"scenario_hash", report.shard->scenario_hash}};
   root["failed_frames"] = report.failed_frame_count();
   root["suite"] = {{"name", "ccm-suite"},
                    {"version", report.suite_version},
@@ -146,6 +151,12 @@ Report parse_report(std::string_view text, const std::string& source) {
   report.schema_version = root["schema_version"];
   report.status = root["status"];
   report.error = root.value("error", "");
+  if (root.contains("missing_units"))
+    report.missing_units = root["missing_units"].get<std::vector<std::string>>();
+  if (root.contains("shard")) {
+    const json& shard = root["shard"];
+    report.shard = ShardMark{shard["index"], shard["count"], shard["scenario_hash"]};
+  }
   report.suite_version = root["suite"]["version"];
   report.git_revision = root["suite"]["git_revision"];
   report.created_utc = root["created_utc"];
@@ -270,6 +281,22 @@ Report read_report_folder(const std::filesystem::path& folder) {
   std::ostringstream text;
   text << in.rdbuf();
   Report report = report_from_json_text(text.str(), path.string());
+  if (report.status == "incomplete") {
+    std::string missing;
+    for (std::size_t i = 0; i < report.missing_units.size() && i < 10; ++i)
+      missing += (i ? ", " : "") + report.missing_units[i];
+    if (report.missing_units.size() > 10)
+      missing += fmt::format(" and {} more", report.missing_units.size() - 10);
+    throw ReportError(fmt::format(
+        "{}: the report is INCOMPLETE: a merge of shards that lacks {} units ({}); it cannot "
+        "be compared or become a baseline",
+        path.string(), report.missing_units.size(), missing));
+  }
+  if (report.shard)
+    throw ReportError(fmt::format(
+        "{}: a partial report (shard {} of {}); merge the shards (ccm-suite merge) and compare "
+        "the merged report",
+        path.string(), report.shard->index, report.shard->count));
   if (report.status != "complete")
     throw ReportError(fmt::format("{}: the run failed ({}); it cannot be compared", path.string(),
                                   report.error.empty() ? "no reason" : report.error));

@@ -16,6 +16,7 @@ enum ExitCode : int {
   kExitFramesFailed = 6,   // the run completed, but some frames failed (marked in the report)
   kExitInternal = 7,       // an unexpected internal error: a bug, reported with its message
   kExitChecksFailed = 8,   // run --fail-on-checks: a check or claim had an unexpected result
+  kExitIncomplete = 9,     // merge wrote a report marked incomplete: some shards are missing
   kExitInterrupted = 128,  // plus the signal number (130 for SIGINT, 143 for SIGTERM)
 };
 

@@ -5,7 +5,9 @@
 #include <ccm/reports/progress.hpp>
 #include <ccm/reports/report.hpp>
 #include <ccm/reports/scenario.hpp>
+#include <ccm/reports/shard_manifest.hpp>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,12 @@ struct RunOptions {
   // ReferenceCache::default_folder(); --no-cache). Empty: no cache, every run solves.
   std::filesystem::path reference_cache;
   FrameStageHook before_frame_stage;  // test seam for fault injection (empty: none)
+  // Only shard K of N of the (scene, method, animation) units (shard_plan.hpp). The report
+  // is then partial (Report::shard is set), has no contact sheets (they span methods), and
+  // *shard_manifest (required) receives the plan, and what `merge` needs to build the rest;
+  // the sheets' thumbnails are written below `folder` (kShardThumbnailFolder).
+  std::optional<ShardSpec> shard;
+  ShardManifest* shard_manifest = nullptr;
 };
 
 // Throws InputError on a bad scene, method or restriction, before any frame is computed.

@@ -85,10 +85,22 @@ struct BenchPoint {
   double vertices_per_second = 0.0;
 };
 
+// A partial report written by `run --shard K/N` (shard_plan.hpp): which part of the matrix
+// it holds, and of which scenario, so that `merge` refuses parts that do not belong together.
+struct ShardMark {
+  int index = 0;  // K, 1-based
+  int count = 0;  // N
+  std::string scenario_hash;
+};
+
 struct Report {
   int schema_version = kReportSchemaVersion;
-  std::string status = "complete";  // "complete" or "failed"
-  std::string error;                // why a failed run failed
+  // "complete", "failed", or "incomplete": a merge of shards that lacks some units (named in
+  // missing_units); `compare` and `baseline update` refuse it.
+  std::string status = "complete";
+  std::string error;                       // why a failed run failed
+  std::vector<std::string> missing_units;  // "scene/method/animation", status "incomplete"
+  std::optional<ShardMark> shard;          // set on a shard's partial report only
   std::string suite_version;
   std::string git_revision;
   std::string created_utc;
