@@ -66,6 +66,15 @@ struct RunArguments {
   std::string shard;  // "K/N": only that part of the matrix (shard_plan.hpp)
 };
 
+struct PlanArguments {
+  std::string scenario_file;
+  std::string rig_file;
+  std::vector<std::string> methods;
+  std::vector<std::string> scenes;
+  int shards = 1;
+  bool sbatch_hints = false;
+};
+
 struct MergeArguments {
   std::vector<std::string> parts;
   std::string out;
@@ -358,6 +367,57 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
   return result.regressed() ? 1 : 0;
 }
 
+// The deal of `run --shard K/N` without running it, and the scheduler hints of its shards.
+int command_plan(const PlanArguments& args, const GlobalOptions& global, std::ostream& out) {
+  const Scenario scenario = scenario_for(args.scenario_file, args.rig_file);
+  RunOptions options;
+  options.methods = args.methods;
+  options.scenes = args.scenes;
+  std::vector<WorkUnit> units = matrix_units(scenario, options);
+  assign_shards(units, args.shards);
+  std::vector<ShardResources> shards;
+  ShardResources largest;
+  for (int k = 1; k <= args.shards; ++k) {
+    shards.push_back(estimate_shard_resources(units, k));
+    largest.memory_mib = std::max(largest.memory_mib, shards.back().memory_mib);
+    largest.time_minutes = std::max(largest.time_minutes, shards.back().time_minutes);
+  }
+  if (args.sbatch_hints) {
+    // One line for sbatch: every task of an array job gets the same resources.
+    out << fmt::format("--mem={:.0f}M --time={:.0f}\n", largest.memory_mib, largest.time_minutes);
+    return kExitSuccess;
+  }
+  if (global.json_output) {
+    json shard_json = json::array();
+    for (std::size_t k = 0; k < shards.size(); ++k)
+      shard_json.push_back({{"index", k + 1},
+                            {"units", shards[k].units},
+                            {"cost", shards[k].cost},
+                            {"memory_mib", shards[k].memory_mib},
+                            {"time_minutes", shards[k].time_minutes}});
+    json unit_json = json::array();
+    for (const WorkUnit& unit : units)
+      unit_json.push_back({{"unit", unit.key()},
+                           {"vertices", unit.vertices},
+                           {"frames", unit.frames},
+                           {"cost", unit.cost()},
+                           {"shard", unit.shard}});
+    out << json{{"shards", shard_json}, {"units", unit_json}}.dump(1) << "\n";
+    return kExitSuccess;
+  }
+  for (std::size_t k = 0; k < shards.size(); ++k) {
+    out << fmt::format(
+        "shard {}/{}: {} units, cost {:.0f} vertex-frames, hints {:.0f} MiB, {:.0f} min\n", k + 1,
+        shards.size(), shards[k].units, shards[k].cost, shards[k].memory_mib,
+        shards[k].time_minutes);
+    for (const WorkUnit& unit : units)
+      if (unit.shard == static_cast<int>(k) + 1)
+        out << fmt::format("  {} ({} vertices x {} frames)\n", unit.key(), unit.vertices,
+                           unit.frames);
+  }
+  return kExitSuccess;
+}
+
 int command_merge(const MergeArguments& args, const GlobalOptions& global, std::ostream& out,
                   std::ostream& err) {
   // SIGINT/SIGTERM only set a flag: the staging folder is removed, the target untouched.
@@ -633,6 +693,18 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       ->check(CLI::ExistingFile);
 
   compare->footer(global_footer);
+  PlanArguments plan_args;
+  CLI::App* plan = app.add_subcommand(
+      "plan", "Print how `run --shard K/N` deals the units to N shards, with scheduler hints");
+  plan->add_option("--scenario", plan_args.scenario_file, "Scenario file (TOML)")
+      ->check(CLI::ExistingFile);
+  plan->add_option("--rig", plan_args.rig_file, "As for run")->check(CLI::ExistingFile);
+  plan->add_option("--methods", plan_args.methods, "As for run")->delimiter(',');
+  plan->add_option("--scenes", plan_args.scenes, "As for run")->delimiter(',');
+  plan->add_option("--shards", plan_args.shards, "N")->required()->check(CLI::Range(1, 100000));
+  plan->add_flag("--sbatch-hints", plan_args.sbatch_hints,
+                 "Print only the largest shard's hints as sbatch options (--mem, --time)");
+  plan->footer(global_footer);
   MergeArguments merge_args;
   CLI::App* merge = app.add_subcommand(
       "merge",
@@ -684,6 +756,7 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   const std::string command = app.get_subcommands().front()->get_name();
   try {
     if (command == "run") return command_run(run_args, global, out, err, err_is_terminal, hooks);
+    if (command == "plan") return command_plan(plan_args, global, out);
     if (command == "merge") return command_merge(merge_args, global, out, err);
     if (command == "compare")
       return command_compare(baseline_dir, current_dir, tolerances_file, global, out);

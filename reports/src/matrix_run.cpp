@@ -193,6 +193,23 @@ std::string matrix_fingerprint(const Scenario& scenario, const std::vector<std::
 
 }  // namespace
 
+std::vector<WorkUnit> matrix_units(const Scenario& scenario, const RunOptions& options) {
+  const std::vector<std::string> methods = selected_methods(scenario, options);
+  std::vector<WorkUnit> units;
+  for (const SceneSpec* spec : selected_scenes(scenario, options)) {
+    const Scene scene = build_scene(*spec);
+    for (const std::string& name : animation_names(*spec, scene)) {
+      const Animation* animation = scene.find_animation(name);
+      if (!animation)
+        throw InputError(fmt::format("scene '{}': no animation named '{}'", spec->name, name));
+      for (const std::string& method : methods)
+        units.push_back({scene.name, method, name, scene.rig.bind_mesh.vertex_count(),
+                         animation->frames.size()});
+    }
+  }
+  return units;
+}
+
 Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress& progress) {
   const Clock::time_point run_start = Clock::now();
   const std::vector<std::string> methods = selected_methods(scenario, options);

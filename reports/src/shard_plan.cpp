@@ -5,6 +5,7 @@
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/shard_plan.hpp>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
@@ -55,6 +56,37 @@ std::vector<double> shard_costs(const std::vector<WorkUnit>& units, int count) {
     if (unit.shard >= 1 && unit.shard <= count)
       costs[static_cast<std::size_t>(unit.shard - 1)] += unit.cost();
   return costs;
+}
+
+namespace {
+
+// The hints' constants. Memory: the suite's per-vertex state (run_memory_estimate.cpp) plus
+// the elastic reference's tets and factorisation, doubled, on top of the program and its
+// libraries. Time: a generous rate of vertex-frames per minute for one (method, animation)
+// unit on two cores, so a task is not killed for running on a slow or busy node.
+constexpr double kBaseMemoryMib = 1024.0;
+constexpr double kBytesPerVertex = 2.0 * (8192.0 + 16384.0);
+constexpr double kFrameBytesPerVertex = 2.0 * 3.0 * sizeof(double) * 2.0;
+constexpr double kVertexFramesPerMinute = 5.0e5;
+constexpr double kBaseMinutes = 5.0;
+
+}  // namespace
+
+ShardResources estimate_shard_resources(const std::vector<WorkUnit>& units, int shard) {
+  ShardResources resources;
+  double largest_bytes = 0.0;
+  for (const WorkUnit& unit : units) {
+    if (unit.shard != shard) continue;
+    ++resources.units;
+    resources.cost += unit.cost();
+    const double vertices = static_cast<double>(unit.vertices);
+    largest_bytes =
+        std::max(largest_bytes, vertices * kBytesPerVertex + vertices * kFrameBytesPerVertex *
+                                                                 static_cast<double>(unit.frames));
+  }
+  resources.memory_mib = std::ceil(kBaseMemoryMib + largest_bytes / (1024.0 * 1024.0));
+  resources.time_minutes = std::ceil(kBaseMinutes + resources.cost / kVertexFramesPerMinute);
+  return resources;
 }
 
 std::string fingerprint(std::string_view text) {

@@ -38,4 +38,9 @@ struct RunOptions {
 // Timings of the deform, reference, validate, render and (image) write stages are filled in.
 Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress& progress);
 
+// The matrix's units in report order (scene, animation, method), shards not yet assigned:
+// builds every selected scene (a rig is imported) to learn its vertices and animations.
+// Same errors as run_matrix before its first frame.
+std::vector<WorkUnit> matrix_units(const Scenario& scenario, const RunOptions& options);
+
 }  // namespace ccm::reports

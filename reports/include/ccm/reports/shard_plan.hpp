@@ -40,6 +40,17 @@ void assign_shards(std::vector<WorkUnit>& units, int count);
 // The summed cost of each shard (index 0 is shard 1).
 std::vector<double> shard_costs(const std::vector<WorkUnit>& units, int count);
 
+// Scheduler hints for one shard (every task of an array job gets the largest): memory for
+// its largest unit, wall time for the sum of its units, both with a wide margin, since a
+// task that runs out of either is killed and its units are then missing from the report.
+struct ShardResources {
+  double cost = 0.0;
+  std::size_t units = 0;
+  double memory_mib = 0.0;
+  double time_minutes = 0.0;
+};
+ShardResources estimate_shard_resources(const std::vector<WorkUnit>& units, int shard);
+
 // 64-bit FNV-1a of `text`, as 16 hex digits: the scenario fingerprint shards carry.
 std::string fingerprint(std::string_view text);
 
