@@ -6,7 +6,7 @@ REPORT_DIR ?= out/report
 CMAKE_FLAGS ?=
 SANITIZE_BUILD_DIR ?= build-sanitize
 
-.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test test-sanitize bench fuzz format clean
+.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test test-slurm test-sanitize bench fuzz format clean
 
 all: build
 
@@ -39,6 +39,12 @@ report: deps
 test: deps-test
 	$(MAKE) build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
+
+# Only the single-node Slurm cluster test (tests/slurm/local_cluster_test.sh; part of `make
+# test` as well): a nightly of 3 shards through scripts/slurm/ccm-nightly, merged.
+test-slurm: deps-test
+	$(MAKE) build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -L slurm
 
 # Every test again on an ASan + UBSan build of the whole project (cmake/CcmSanitizers.cmake):
 # any sanitizer finding fails its test. Its own folder: the flags differ from build/'s.

@@ -16,7 +16,8 @@ build_pkgs=(
   gnuplot-nox
 )
 # assimp-testmodels: real skinned files (X, Collada, glTF 2.0, MD5, ...) for trying `--rig`.
-test_pkgs=(chromium assimp-testmodels)
+# slurm-wlm, munge, python3: the single-node Slurm cluster of tests/slurm/local_cluster_test.sh.
+test_pkgs=(chromium assimp-testmodels slurm-wlm munge python3)
 bench_pkgs=(libbenchmark-tools python3-scipy)
 # make fuzz: clang with libFuzzer and the sanitizer runtimes, llvm-symbolizer for the traces.
 fuzz_pkgs=(clang libclang-rt-14-dev llvm)

@@ -41,6 +41,16 @@ add_test(NAME kernel_has_no_forbidden_includes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/kernel
           -P ${PROJECT_SOURCE_DIR}/cmake/CheckKernelIncludes.cmake)
 
+# A real single-node Slurm cluster runs scripts/slurm/ccm-nightly (docs/slurm.md); exit 77
+# (skipped) where Slurm or munge is not installed. Not in the sanitizer build: it tests the
+# scheduler scripts, and its ccm-suite runs are covered there by the reports tests.
+if(TARGET ccm-suite AND NOT CCM_SANITIZE)
+  add_test(NAME slurm_local_cluster
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/slurm/local_cluster_test.sh $<TARGET_FILE:ccm-suite>)
+  set_tests_properties(slurm_local_cluster PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm)
+endif()
+
 # The sanitizer build checks that its sanitizers catch what they should (tests/sanitizers).
 if(CCM_SANITIZE)
   add_subdirectory(sanitizers)
