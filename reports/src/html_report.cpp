@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <ccm/reports/frame_label.hpp>
@@ -370,6 +371,18 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
   html += fmt::format("<title>ccm-suite report: {}</title>\n", escape(report.scenario_name));
   html += fmt::format("<style>{}</style>\n<script>{}</script>\n</head><body>\n", kStyle, kScript);
   html += fmt::format("<h1>ccm-suite report: {}</h1>\n", escape(report.scenario_name));
+  // A merge that lacks shards must not pass for the whole matrix (docs/slurm.md).
+  if (report.status == "incomplete")
+    html += fmt::format(
+        "<p class=\"fail\"><strong>INCOMPLETE</strong>: {} units are missing (their shards did "
+        "not finish): {}. Checks and claims cover only the units present.</p>\n",
+        report.missing_units.size(),
+        escape(fmt::format("{}", fmt::join(report.missing_units, ", "))));
+  if (report.shard)
+    html += fmt::format(
+        "<p><strong>Shard {} of {}</strong> (scenario {}): a partial report; merge the shards "
+        "with <code>ccm-suite merge</code>.</p>\n",
+        report.shard->index, report.shard->count, escape(report.shard->scenario_hash));
   html += fmt::format(
       "<p>ccm-suite {} ({}), created {}; scenario <code>{}</code>; {} cores, {} threads; {}; {}."
       "</p>\n",

@@ -27,6 +27,9 @@ std::string render_junit_xml(const Report& report) {
     failures += check.unexpected();
     skipped += !check.unexpected() && check.outcome != CheckOutcome::kPass;
   }
+  // An incomplete merge is one failing test case per missing unit, so a CI dashboard shows it.
+  tests += report.missing_units.size();
+  failures += report.missing_units.size();
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   xml += fmt::format(
       "<testsuites name=\"ccm-suite {}\" tests=\"{}\" failures=\"{}\" skipped=\"{}\" "
@@ -80,6 +83,18 @@ std::string render_junit_xml(const Report& report) {
           break;
       }
     }
+    xml += "  </testsuite>\n";
+  }
+  if (!report.missing_units.empty()) {
+    xml += fmt::format(
+        "  <testsuite name=\"missing shards\" tests=\"{0}\" failures=\"{0}\" errors=\"0\" "
+        "skipped=\"0\">\n",
+        report.missing_units.size());
+    for (const std::string& unit : report.missing_units)
+      xml += fmt::format(
+          "    <testcase classname=\"missing\" name=\"{}\"><failure message=\"the unit's shard "
+          "did not finish: the report is incomplete\"/></testcase>\n",
+          xml_escape(unit));
     xml += "  </testsuite>\n";
   }
   xml += "</testsuites>\n";

@@ -158,6 +158,11 @@ TEST(ShardMerge, AMissingShardMakesAnIncompleteReportThatCompareRefuses) {
   EXPECT_EQ(missing, expected);
   for (const std::string& unit : expected)
     EXPECT_NE(merge.err.find(unit), std::string::npos) << unit;
+  const std::string html = read_text(merged / "index.html");
+  EXPECT_NE(html.find("INCOMPLETE"), std::string::npos);
+  const std::string junit = read_text(merged / "junit.xml");
+  for (const std::string& unit : expected)
+    EXPECT_NE(junit.find("name=\"" + unit + "\"><failure"), std::string::npos) << unit;
 
   const auto compare = ccm_suite({"compare", runs.single.string(), merged.string()});
   EXPECT_EQ(compare.exit_code, kExitBadReport);
