@@ -296,7 +296,10 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
             "ccm-suite run: {} {} {}/{} ({}): {}\n",
             check.outcome == CheckOutcome::kUnexpectedPass ? "UNEXPECTED PASS" : "FAILED",
             to_string(check.kind), check.scene, check.method, check.check, check.message);
-  if (failed_frames) return kExitFramesFailed;
+  for (const FailedSceneRecord& scene : report.failed_scenes)
+    err << fmt::format("ccm-suite run: FAILED scene {} ({}): {}\n", scene.scene, scene.path,
+                       scene.reason);
+  if (failed_frames || !report.failed_scenes.empty()) return kExitFramesFailed;
   if (args.fail_on_checks && tally.unexpected()) return kExitChecksFailed;
   return kExitSuccess;
 }
@@ -456,7 +459,8 @@ int command_merge(const MergeArguments& args, const GlobalOptions& global, std::
     for (const std::string& note : merged.notes) err << "ccm-suite merge:   " << note << "\n";
     return kExitIncomplete;
   }
-  return report.failed_frame_count() ? kExitFramesFailed : kExitSuccess;
+  return report.failed_frame_count() || !report.failed_scenes.empty() ? kExitFramesFailed
+                                                                      : kExitSuccess;
 }
 
 // One scene, method and frame: the deform / render / validate commands.

@@ -378,6 +378,11 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
         "not finish): {}. Checks and claims cover only the units present.</p>\n",
         report.missing_units.size(),
         escape(fmt::format("{}", fmt::join(report.missing_units, ", "))));
+  for (const FailedSceneRecord& scene : report.failed_scenes)
+    html += fmt::format(
+        "<p class=\"fail\">FAILED scene <strong>{}</strong> (<code>{}</code>): {}; the other "
+        "scenes ran.</p>\n",
+        escape(scene.scene), escape(scene.path), escape(scene.reason));
   if (report.shard)
     html += fmt::format(
         "<p><strong>Shard {} of {}</strong> (scenario {}): a partial report; merge the shards "

@@ -28,8 +28,8 @@ std::string render_junit_xml(const Report& report) {
     skipped += !check.unexpected() && check.outcome != CheckOutcome::kPass;
   }
   // An incomplete merge is one failing test case per missing unit, so a CI dashboard shows it.
-  tests += report.missing_units.size();
-  failures += report.missing_units.size();
+  tests += report.missing_units.size() + report.failed_scenes.size();
+  failures += report.missing_units.size() + report.failed_scenes.size();
   std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   xml += fmt::format(
       "<testsuites name=\"ccm-suite {}\" tests=\"{}\" failures=\"{}\" skipped=\"{}\" "
@@ -83,6 +83,17 @@ std::string render_junit_xml(const Report& report) {
           break;
       }
     }
+    xml += "  </testsuite>\n";
+  }
+  if (!report.failed_scenes.empty()) {
+    xml += fmt::format(
+        "  <testsuite name=\"failed scenes\" tests=\"{0}\" failures=\"{0}\" errors=\"0\" "
+        "skipped=\"0\">\n",
+        report.failed_scenes.size());
+    for (const FailedSceneRecord& scene : report.failed_scenes)
+      xml += fmt::format(
+          "    <testcase classname=\"{}\" name=\"scene\"><failure message=\"{}\"/></testcase>\n",
+          xml_escape(scene.scene), xml_escape(scene.reason));
     xml += "  </testsuite>\n";
   }
   if (!report.missing_units.empty()) {

@@ -197,8 +197,16 @@ std::vector<WorkUnit> matrix_units(const Scenario& scenario, const RunOptions& o
   const std::vector<std::string> methods = selected_methods(scenario, options);
   std::vector<WorkUnit> units;
   for (const SceneSpec* spec : selected_scenes(scenario, options)) {
-    const Scene scene = build_scene(*spec);
-    for (const std::string& name : animation_names(*spec, scene)) {
+    Scene scene;
+    std::vector<std::string> animations;
+    try {
+      scene = build_scene(*spec);
+      animations = animation_names(*spec, scene);
+    } catch (const InputError&) {
+      if (spec->library.empty()) throw;
+      continue;  // a failed scene of the library: no units
+    }
+    for (const std::string& name : animations) {
       const Animation* animation = scene.find_animation(name);
       if (!animation)
         throw InputError(fmt::format("scene '{}': no animation named '{}'", spec->name, name));
@@ -236,11 +244,26 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
   // matrix (and a shard's part of them) and the progress total are known.
   std::vector<Scene> scenes;
   std::vector<WarningLog> import_warnings(specs.size());
-  std::vector<WorkUnit> units;  // in report order: scene, animation, method
+  std::vector<WorkUnit> units;          // in report order: scene, animation, method
+  std::vector<const SceneSpec*> built;  // the scenes that could be built, as `scenes`
   for (std::size_t s = 0; s < specs.size(); ++s) {
     const SceneSpec* spec = specs[s];
-    scenes.push_back(build_scene(*spec, &import_warnings[s]));
-    for (const std::string& name : animation_names(*spec, scenes.back())) {
+    // A library's rig that cannot be read is a failed scene; the others run. A scene named
+    // on its own fails the run instead (the scenario is wrong).
+    std::vector<std::string> animations;
+    try {
+      WarningLog warnings;
+      Scene scene = build_scene(*spec, &warnings);
+      animations = animation_names(*spec, scene);
+      scenes.push_back(std::move(scene));
+      import_warnings[built.size()] = warnings;
+      built.push_back(spec);
+    } catch (const InputError& error) {
+      if (spec->library.empty()) throw;
+      report.failed_scenes.push_back({spec->name, spec->rig_path.string(), error.what()});
+      continue;
+    }
+    for (const std::string& name : animations) {
       const Animation* animation = scenes.back().find_animation(name);
       if (!animation)
         throw InputError(fmt::format("scene '{}': no animation named '{}'", spec->name, name));
@@ -282,8 +305,8 @@ Report run_matrix(const Scenario& scenario, const RunOptions& options, Progress&
     return selected.count(scene + "/" + method + "/" + animation) > 0;
   };
 
-  for (std::size_t s = 0; s < specs.size(); ++s) {
-    const SceneSpec& spec = *specs[s];
+  for (std::size_t s = 0; s < built.size(); ++s) {
+    const SceneSpec& spec = *built[s];
     const Scene& scene = scenes[s];
     const Rig& rig = scene.rig;
     // The methods of this scene that the run computes (all of them, unless it is a shard).

@@ -26,6 +26,12 @@ std::string report_to_json_text(const Report& report) {
   root["status"] = report.status;
   if (!report.error.empty()) root["error"] = report.error;
   if (!report.missing_units.empty()) root["missing_units"] = report.missing_units;
+  if (!report.failed_scenes.empty()) {
+    json failed = json::array();
+    for (const FailedSceneRecord& scene : report.failed_scenes)
+      failed.push_back({{"scene", scene.scene}, {"path", scene.path}, {"reason", scene.reason}});
+    root["failed_scenes"] = failed;
+  }
   if (report.shard)
     root["shard"] = {{"index", report.shard->index},
                      {"count", report.shard->count},
@@ -153,6 +159,9 @@ Report parse_report(std::string_view text, const std::string& source) {
   report.error = root.value("error", "");
   if (root.contains("missing_units"))
     report.missing_units = root["missing_units"].get<std::vector<std::string>>();
+  if (root.contains("failed_scenes"))
+    for (const json& scene : root["failed_scenes"])
+      report.failed_scenes.push_back({scene["scene"], scene["path"], scene["reason"]});
   if (root.contains("shard")) {
     const json& shard = root["shard"];
     report.shard = ShardMark{shard["index"], shard["count"], shard["scenario_hash"]};

@@ -183,6 +183,8 @@ MergeResult merge_shard_reports(const MergeOptions& options, const fs::path& fol
   report.scenario_source = first.report.scenario_source;
   report.scenario_text = first.report.scenario_text;
   report.machine = first.report.machine;
+  // Every shard tries to build every scene (for the plan): each has the same failed ones.
+  report.failed_scenes = first.report.failed_scenes;
   report.reference_cache.folder = first.report.reference_cache.folder;
   for (int k = 1; k <= plan.count; ++k)
     if (!parts.count(k))

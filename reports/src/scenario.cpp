@@ -10,6 +10,7 @@
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/limb_layout_options.hpp>
+#include <ccm/reports/rig_library.hpp>
 #include <ccm/reports/run_memory_estimate.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm_reports_embedded_texts.hpp>
@@ -241,24 +242,46 @@ SceneSpec read_scene(const toml::table& table, std::size_t index, const std::str
     scene.kind = SceneKind::kArm;
     scene.rings = 96;
     scene.animations = {"bend", "twist"};
-  } else if (kind == "rig") {
+  } else if (kind == "rig" || kind == "rig_library") {
     scene.kind = SceneKind::kRig;
     scene.animations = {};
   } else {
     reader.fail(*reader.find("kind"), reader.key_path("kind"),
-                fmt::format("'{}' is not a scene kind (cylinder, arm, rig)", kind));
+                fmt::format("'{}' is not a scene kind (cylinder, arm, rig, rig_library)", kind));
   }
   scene.name = kind;
-  reader.get_string("name", scene.name);
-  require(reader, "name", !scene.name.empty() && scene.name.find('/') == std::string::npos,
-          "must be a non-empty name without '/'");
-  if (scene.kind == SceneKind::kRig) {
+  if (kind != "rig_library") {
+    reader.get_string("name", scene.name);
+    require(reader, "name", !scene.name.empty() && scene.name.find('/') == std::string::npos,
+            "must be a non-empty name without '/'");
+  }
+  const auto relative_to_scenario = [&](const std::string& path) {
+    std::filesystem::path result(path);
+    if (result.is_relative() && source != kBuiltInSource)
+      result = std::filesystem::path(source).parent_path() / result;
+    return result;
+  };
+  if (kind == "rig_library") {
+    // The library's own keys; the expansion into one scene per rig is the caller's.
+    std::string folder, list, pattern, prefix;
+    const bool has_folder = reader.get_string("folder", folder);
+    const bool has_list = reader.get_string("list", list);
+    if (has_folder == has_list)
+      reader.fail_here("a rig_library needs exactly one of 'folder' and 'list'");
+    if (reader.get_string("pattern", pattern) && !has_folder)
+      reader.fail(*reader.find("pattern"), reader.key_path("pattern"), "only with 'folder'");
+    reader.get_string("prefix", prefix);
+    scene.library =
+        has_folder ? relative_to_scenario(folder).string() : relative_to_scenario(list).string();
+    scene.library_is_list = has_list;
+    scene.rig_path = pattern;  // while parsing: the folder's glob
+    scene.name = prefix;
+  } else if (scene.kind == SceneKind::kRig) {
     std::string path;
     if (!reader.get_string("path", path)) reader.fail_here("missing key 'path' (kind = rig)");
-    std::filesystem::path rig_path(path);
-    if (rig_path.is_relative() && source != kBuiltInSource)
-      rig_path = std::filesystem::path(source).parent_path() / rig_path;
-    scene.rig_path = rig_path;
+    scene.rig_path = relative_to_scenario(path);
+  }
+  if (scene.kind == SceneKind::kRig) {
     reader.get_string("animation", scene.rig_animation);
     reader.get_string("mesh", scene.rig_mesh);
     reader.get_strings("joints", scene.rig_joints);
@@ -610,8 +633,14 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
   }
   if (const toml::array* scenes = reader.get_array_of_tables("scene")) {
     std::set<std::string> names;
+    std::vector<std::pair<std::size_t, SceneSpec>> libraries;  // expanded after the others
     for (std::size_t i = 0; i < scenes->size(); ++i) {
       SceneSpec scene = read_scene(*(*scenes)[i].as_table(), i, source);
+      if (!scene.library.empty()) {
+        libraries.emplace_back(i, std::move(scene));
+        scenario.scenes.emplace_back();  // its place, in the order written
+        continue;
+      }
       check_run_size(*(*scenes)[i].as_table(), scene, i, scenario.methods.size(), max_run_bytes,
                      source);
       if (!names.insert(scene.name).second)
@@ -619,6 +648,37 @@ Scenario parse_scenario(std::string_view text, const std::string& source) {
                                         where(source, (*scenes)[i].source()), i, scene.name));
       scenario.scenes.push_back(std::move(scene));
     }
+    // Each library rig becomes a scene named after its file, in name order, where the
+    // library entry was written; a scene of the same name defined on its own (a rig with its
+    // own options) replaces it.
+    std::vector<SceneSpec> expanded;
+    std::size_t next_library = 0;
+    for (SceneSpec& scene : scenario.scenes) {
+      if (!scene.name.empty()) {
+        expanded.push_back(std::move(scene));
+        continue;
+      }
+      const auto& [index, library] = libraries[next_library++];
+      std::vector<std::filesystem::path> rigs;
+      try {
+        rigs = library.library_is_list
+                   ? read_rig_list(library.library)
+                   : list_rig_folder(library.library, library.rig_path.string());
+      } catch (const InputError& error) {
+        throw ScenarioError(fmt::format("{}: key 'scene[{}]': {}",
+                                        where(source, (*scenes)[index].source()), index,
+                                        error.what()));
+      }
+      const std::vector<std::string> rig_names = rig_scene_names(rigs, library.name);
+      for (std::size_t r = 0; r < rigs.size(); ++r) {
+        if (!names.insert(rig_names[r]).second) continue;  // defined on its own
+        SceneSpec rig = library;
+        rig.name = rig_names[r];
+        rig.rig_path = rigs[r];
+        expanded.push_back(std::move(rig));
+      }
+    }
+    scenario.scenes = std::move(expanded);
   }
   if (scenario.scenes.empty()) reader.fail_here("no [[scene]] defined");
 

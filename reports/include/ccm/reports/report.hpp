@@ -87,6 +87,14 @@ struct BenchPoint {
 
 // A partial report written by `run --shard K/N` (shard_plan.hpp): which part of the matrix
 // it holds, and of which scenario, so that `merge` refuses parts that do not belong together.
+// A rig of a library (scenario `kind = "rig_library"`) that could not be read or has no
+// animation: it has no runs, and the reason is kept; the other scenes ran.
+struct FailedSceneRecord {
+  std::string scene;
+  std::string path;
+  std::string reason;
+};
+
 struct ShardMark {
   int index = 0;  // K, 1-based
   int count = 0;  // N
@@ -101,6 +109,7 @@ struct Report {
   std::string error;                       // why a failed run failed
   std::vector<std::string> missing_units;  // "scene/method/animation", status "incomplete"
   std::optional<ShardMark> shard;          // set on a shard's partial report only
+  std::vector<FailedSceneRecord> failed_scenes;
   std::string suite_version;
   std::string git_revision;
   std::string created_utc;

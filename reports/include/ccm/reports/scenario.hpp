@@ -42,6 +42,11 @@ struct SceneSpec {
   std::vector<std::string> rig_joints;  // kind = rig: joints of the generated sweep (all)
   double rig_scale = 1.0;
   double rig_frame_rate = 30.0;
+  // kind = rig from a `kind = "rig_library"` entry: the library's folder or list file. Such
+  // a rig that cannot be read is a failed scene of the report (with the reason); the rest
+  // run. Empty: a scene of its own, whose failure fails the run.
+  std::string library;
+  bool library_is_list = false;  // while parsing: `list` (else `folder`)
   // Generated scenes: the half-width of every joint's weight blend zone; 0 keeps the scene's
   // own default (cylinder 0.35, arm 0.3).
   double blend_half_width = 0.0;
