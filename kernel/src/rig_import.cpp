@@ -222,21 +222,33 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     throw InputError(fmt::format("{}: mesh {} is empty (no vertices or triangles)", source,
                                  mesh_label(uses.front().mesh, uses.front().node)));
 
-  // Bones: every aiBone must name a node of the hierarchy.
+  // Bones: an aiBone names a node of the hierarchy. One that no node carries (X files
+  // exported by some tools name such bones) has nothing to move it: its vertices stay static
+  // under the mesh's own node, as other importers treat them, with a counted warning.
   std::map<const aiNode*, bool> needed;
   for (const MeshUse& u : usable) {
     mark_with_ancestors(u.node, needed);
     for (unsigned b = 0; b < u.mesh->mNumBones; ++b) {
       const aiBone* bone = u.mesh->mBones[b];
       const aiNode* node = ai->mRootNode->FindNode(bone->mName);
-      if (!node)
-        throw InputError(
-            fmt::format("{}: mesh {}: bone '{}' is referenced but no node of the "
-                        "hierarchy carries it",
-                        source, mesh_label(u.mesh, u.node), bone->mName.C_Str()));
+      if (!node) {
+        if (warnings)
+          warnings->add("bone_without_node",
+                        fmt::format("{}: mesh {}: bone '{}' is referenced but no node of the "
+                                    "hierarchy carries it; its {} weights stay static under the "
+                                    "mesh's node '{}'",
+                                    source, mesh_label(u.mesh, u.node), bone->mName.C_Str(),
+                                    bone->mNumWeights, u.node->mName.C_Str()));
+        continue;
+      }
       mark_with_ancestors(node, needed);
     }
   }
+  // The node that moves a bone's vertices: its own, or the mesh's (a bone without a node).
+  const auto bone_node = [&](const aiBone* bone, const aiNode* mesh_node) {
+    const aiNode* node = ai->mRootNode->FindNode(bone->mName);
+    return node ? node : mesh_node;
+  };
   NodeTable table;
   collect_needed(ai->mRootNode, -1, needed, table);
   const std::size_t bone_count = table.nodes.size();
@@ -249,6 +261,8 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     const Affine mesh_global = global_rest(u.node);
     for (unsigned b = 0; b < u.mesh->mNumBones; ++b) {
       const aiBone* bone = u.mesh->mBones[b];
+      // A bone without a node has no bind of its own: the mesh's node keeps its rest one.
+      if (!ai->mRootNode->FindNode(bone->mName)) continue;
       const int i = table.index.at(ai->mRootNode->FindNode(bone->mName));
       const Affine offset = detail::to_affine(bone->mOffsetMatrix);
       if (std::abs(offset.linear().determinant()) < 1e-12)
@@ -293,8 +307,7 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
     std::vector<std::vector<Influence>> local(m->mNumVertices);
     for (unsigned b = 0; b < m->mNumBones; ++b) {
       const aiBone* bone = m->mBones[b];
-      const auto i =
-          static_cast<std::uint32_t>(table.index.at(ai->mRootNode->FindNode(bone->mName)));
+      const auto i = static_cast<std::uint32_t>(table.index.at(bone_node(bone, u.node)));
       for (unsigned k = 0; k < bone->mNumWeights; ++k) {
         const aiVertexWeight& w = bone->mWeights[k];
         if (w.mVertexId >= m->mNumVertices)

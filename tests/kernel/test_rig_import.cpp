@@ -406,12 +406,52 @@ TEST(RigImport, WeightsNotSummingToOneAreNormalisedAndCounted) {
   fs::remove_all(dir);
 }
 
-TEST(RigImport, BoneWithoutNodeIsAClearError) {
+TEST(RigImport, BoneWithoutNodeStaysStaticUnderTheMeshNodeWithAWarning) {
   const fs::path dir = scratch_folder("ghost");
   const fs::path file = write_strip(dir / "ghost.assbin", {.ghost_bone = true});
-  const std::string message = error_of(file);
-  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
-  EXPECT_NE(message.find("'ghost'"), std::string::npos) << message;
+  WarningLog warnings;
+  const Scene s = import_rig_scene(file, {}, &warnings);
+  EXPECT_EQ(warnings.count("bone_without_node"), 1u);
+  ASSERT_FALSE(warnings.examples().empty());
+  EXPECT_NE(warnings.examples().front().find("'ghost'"), std::string::npos);
+  const Rig& rig = s.rig;
+  EXPECT_LT(rig.skeleton.find("ghost"), 0);
+  const int mesh_node = rig.skeleton.find("strip_node");
+  ASSERT_GE(mesh_node, 0);
+  // The ghost's vertices (the tip end) follow the mesh's node: whatever the pose of the
+  // file's bones, they stay where they are.
+  EXPECT_EQ(rig.weights.dominant(5).bone, static_cast<std::uint32_t>(mesh_node));
+  ASSERT_FALSE(s.animations.empty());
+  for (const Frame& frame : s.animations.front().frames) {
+    const auto moved = lbs_positions(rig, frame.pose);
+    EXPECT_LT((moved[5] - rig.bind_mesh.positions[5]).norm(), 1e-9);
+    for (const Vec3& p : moved) EXPECT_TRUE(p.allFinite());
+  }
+  fs::remove_all(dir);
+}
+
+// A DirectX .x file, written as such tools write it: the mesh's SkinWeights name a frame
+// ("Ghost") that the hierarchy does not have.
+TEST(RigImport, XFileWithABoneNoFrameCarriesImports) {
+  const fs::path dir = scratch_folder("ghost_x");
+  const fs::path file = dir / "ghost.x";
+  const char* identity = "1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0,0.0,0.0,0.0,0.0,1.0;;";
+  std::ofstream(file) << "xof 0303txt 0032\n"
+                      << "Frame Root {\n FrameTransformMatrix { " << identity << " }\n"
+                      << " Frame Bone1 {\n  FrameTransformMatrix { " << identity << " }\n }\n"
+                      << " Mesh Tet {\n  4;\n  0.0;0.0;0.0;,\n  1.0;0.0;0.0;,\n  0.0;1.0;0.0;,\n"
+                      << "  0.0;0.0;1.0;;\n  4;\n  3;0,2,1;,\n  3;0,1,3;,\n  3;0,3,2;,\n"
+                      << "  3;1,2,3;;\n  XSkinMeshHeader { 2; 4; 2; }\n"
+                      << "  SkinWeights {\n   \"Bone1\";\n   2;\n   0,1;\n   1.0,1.0;\n   "
+                      << identity << "\n  }\n"
+                      << "  SkinWeights {\n   \"Ghost\";\n   2;\n   2,3;\n   1.0,1.0;\n   "
+                      << identity << "\n  }\n }\n}\n";
+  WarningLog warnings;
+  const Scene s = import_rig_scene(file, {}, &warnings);
+  EXPECT_EQ(warnings.count("bone_without_node"), 1u);
+  EXPECT_EQ(s.rig.bind_mesh.vertex_count(), 4u);
+  EXPECT_GE(s.rig.skeleton.find("Bone1"), 0);
+  EXPECT_LT(s.rig.skeleton.find("Ghost"), 0);
   fs::remove_all(dir);
 }
 

@@ -30,10 +30,11 @@ struct RigImportOptions {
 };
 
 // Throws InputError naming the file when it is missing or unreadable, has no mesh (or none
-// called `mesh_name`), an empty mesh, a bone that no node of the hierarchy carries, or bad
-// weights under WeightPolicy::kStrict. Joints come from estimate_joints, the layout from
-// build_auto_ccm_layout(options.layout). Counted warnings: "weights_normalised",
-// "bind_mismatch" (meshes that disagree on a bone's bind), "ccm_lbs_fallback".
+// called `mesh_name`), an empty mesh, or bad weights under WeightPolicy::kStrict. Joints
+// come from estimate_joints, the layout from build_auto_ccm_layout(options.layout). Counted
+// warnings: "weights_normalised", "bind_mismatch" (meshes that disagree on a bone's bind),
+// "ccm_lbs_fallback", "bone_without_node" (a bone no node of the hierarchy carries: its
+// vertices stay static under the mesh's node).
 Scene import_rig_scene(const std::filesystem::path& file, const RigImportOptions& options = {},
                        WarningLog* warnings = nullptr);
 
