@@ -69,7 +69,8 @@ struct ShardedRuns {
   fs::path folder, single, shard1, shard2;
 };
 
-ShardedRuns run_single_and_two_shards() {
+// `extra`: options of all three runs (the error-path tests run a cheaper matrix).
+ShardedRuns run_single_and_two_shards(const std::vector<std::string>& extra = {}) {
   ShardedRuns runs;
   runs.folder = fresh_folder();
   const std::string scenario = testing::smoke_scenario().string();
@@ -81,6 +82,7 @@ ShardedRuns run_single_and_two_shards() {
         std::pair{runs.shard2, std::string("2/2")}}) {
     std::vector<std::string> args{"--quiet", "run", "--scenario", scenario, "--out", out.string()};
     if (!shard.empty()) args.insert(args.end(), {"--shard", shard});
+    args.insert(args.end(), extra.begin(), extra.end());
     const auto result = ccm_suite(args);
     EXPECT_EQ(result.exit_code, 0) << result.err;
   }
@@ -141,7 +143,7 @@ TEST(ShardMerge, TwoShardsMergedAreTheSingleRun) {
 }
 
 TEST(ShardMerge, AMissingShardMakesAnIncompleteReportThatCompareRefuses) {
-  const ShardedRuns runs = run_single_and_two_shards();
+  const ShardedRuns runs = run_single_and_two_shards({"--methods", "lbs,dqs,ccm"});
   const fs::path merged = runs.folder / "merged";
   // Only shard 1 given: the units of shard 2 are named missing.
   const auto merge = ccm_suite({"merge", runs.shard1.string(), "--out", merged.string()});
@@ -186,7 +188,7 @@ TEST(ShardMerge, AMissingShardMakesAnIncompleteReportThatCompareRefuses) {
 }
 
 TEST(ShardMerge, PartsThatDoNotBelongTogetherAreRefused) {
-  const ShardedRuns runs = run_single_and_two_shards();
+  const ShardedRuns runs = run_single_and_two_shards({"--methods", "lbs,dqs", "--no-images"});
   const fs::path out = runs.folder / "merged";
   // The same shard twice.
   const auto twice =
@@ -202,7 +204,7 @@ TEST(ShardMerge, PartsThatDoNotBelongTogetherAreRefused) {
   const fs::path other = runs.folder / "other";
   const auto run =
       ccm_suite({"--quiet", "run", "--scenario", testing::smoke_scenario().string(), "--methods",
-                 "lbs,dqs,psd", "--no-images", "--shard", "2/2", "--out", other.string()});
+                 "lbs", "--no-images", "--shard", "2/2", "--out", other.string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto mixed =
       ccm_suite({"merge", runs.shard1.string(), other.string(), "--out", out.string()});
