@@ -185,6 +185,17 @@ TEST(ShardMerge, AMissingShardMakesAnIncompleteReportThatCompareRefuses) {
                                   "--out", (runs.folder / "m3").string()});
   EXPECT_EQ(allowed.exit_code, kExitIncomplete) << allowed.err;
   EXPECT_NE(allowed.err.find(absent.string()), std::string::npos) << allowed.err;
+
+  // A shard whose run failed left <folder>.failed (ReportFolder) and no folder: named so.
+  fs::rename(runs.shard2, runs.shard2.string() + ".failed");
+  const auto failed = ccm_suite({"merge", runs.shard1.string(), runs.shard2.string(),
+                                 "--allow-missing", "--out", (runs.folder / "m4").string()});
+  EXPECT_EQ(failed.exit_code, kExitIncomplete) << failed.err;
+  EXPECT_NE(failed.err.find("the shard failed"), std::string::npos) << failed.err;
+  const auto strict = ccm_suite({"merge", runs.shard1.string(), runs.shard2.string(), "--out",
+                                 (runs.folder / "m5").string()});
+  EXPECT_EQ(strict.exit_code, kExitBadReport) << strict.err;
+  EXPECT_NE(strict.err.find("--allow-missing"), std::string::npos) << strict.err;
 }
 
 TEST(ShardMerge, PartsThatDoNotBelongTogetherAreRefused) {
