@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <ccm/kernel/atomic_file.hpp>
 #include <ccm/kernel/mesh_io.hpp>
+#include <ccm/kernel/rig_export.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
@@ -421,6 +422,27 @@ int command_plan(const PlanArguments& args, const GlobalOptions& global, std::os
   return kExitSuccess;
 }
 
+// A scene of the scenario as a rig file (glTF, Collada, FBX) with its skinning and animations:
+// to try the generated limbs in other tools, or to make a rig library for tests.
+int command_export_rig(const std::string& scenario_file, const std::string& scene_name,
+                       const std::string& out_file, bool force, const GlobalOptions& global,
+                       std::ostream& out) {
+  const Scenario scenario = scenario_for(scenario_file, "");
+  const SceneSpec* spec = &scenario.scenes.front();
+  if (!scene_name.empty()) {
+    spec = nullptr;
+    for (const SceneSpec& s : scenario.scenes)
+      if (s.name == scene_name) spec = &s;
+    if (!spec)
+      throw UsageError(
+          fmt::format("--scene: no scene named '{}' in {}", scene_name, scenario.source));
+  }
+  export_rig_scene(out_file, build_scene(*spec), spec->rig_frame_rate, force);
+  if (!global.quiet)
+    out << fmt::format("ccm-suite export-rig: scene {} written to {}\n", spec->name, out_file);
+  return kExitSuccess;
+}
+
 int command_merge(const MergeArguments& args, const GlobalOptions& global, std::ostream& out,
                   std::ostream& err) {
   // SIGINT/SIGTERM only set a flag: the staging folder is removed, the target untouched.
@@ -697,6 +719,16 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       ->check(CLI::ExistingFile);
 
   compare->footer(global_footer);
+  std::string export_scenario, export_scene, export_out;
+  bool export_force = false;
+  CLI::App* export_rig = app.add_subcommand(
+      "export-rig", "Write a scene as a rig file (.gltf, .glb, .dae, .fbx) with its animations");
+  export_rig->add_option("--scenario", export_scenario, "Scenario file (default: built-in)")
+      ->check(CLI::ExistingFile);
+  export_rig->add_option("--scene", export_scene, "Scene name (default: the scenario's first)");
+  export_rig->add_option("--out,-o", export_out, "Rig file to write")->required();
+  export_rig->add_flag("--force", export_force, "Replace an existing file");
+  export_rig->footer(global_footer);
   PlanArguments plan_args;
   CLI::App* plan = app.add_subcommand(
       "plan", "Print how `run --shard K/N` deals the units to N shards, with scheduler hints");
@@ -760,6 +792,9 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   const std::string command = app.get_subcommands().front()->get_name();
   try {
     if (command == "run") return command_run(run_args, global, out, err, err_is_terminal, hooks);
+    if (command == "export-rig")
+      return command_export_rig(export_scenario, export_scene, export_out, export_force, global,
+                                out);
     if (command == "plan") return command_plan(plan_args, global, out);
     if (command == "merge") return command_merge(merge_args, global, out, err);
     if (command == "compare")

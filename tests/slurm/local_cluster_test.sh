@@ -3,8 +3,10 @@
 # slurmctld and slurmd run as this test's own processes, with a generated munge key, a
 # slurm.conf of one node (2 CPUs) and every state, spool, socket and log file in a temporary
 # folder, on non-default ports; nothing of the system's configuration is read or touched.
-# Then a small library (the smoke scenario: generated scenes) runs as 3 shards, and the merged
-# report must equal a single-process run (report.json but timings, every image byte); a
+# Then a small library (the smoke scenario's generated scenes, and a rig library of their
+# glTF exports plus a broken file) runs as 3 shards, and the merged report must equal a
+# single-process run (report.json but timings, every image byte, the broken rig a failed
+# scene in both); a
 # second submission whose task 3 is cancelled must give a report marked incomplete that
 # names that shard's units, which compare refuses.
 #
@@ -112,15 +114,28 @@ done
 [[ "$state" == idle ]] || fail "the node is '$state', not idle, after 30 s"
 echo "cluster up in $((SECONDS - start_s)) s ($host, ports $port-$((port + 1)))"
 
-scenario="$root/tests/reports/data/smoke.toml"
+# The library: the smoke scenes, and their exports as rig files beside a file that is no rig.
+mkdir -p "$tmp/library/rigs"
+smoke="$root/tests/reports/data/smoke.toml"
+"$ccm" --quiet export-rig --scenario "$smoke" --scene arm --out "$tmp/library/rigs/arm.gltf" ||
+  fail "export-rig arm"
+"$ccm" --quiet export-rig --scenario "$smoke" --scene cylinder --out "$tmp/library/rigs/tube.glb" ||
+  fail "export-rig cylinder"
+echo "not a rig" > "$tmp/library/rigs/broken.glb"
+scenario="$tmp/library/library.toml"
+{
+  cat "$smoke"
+  printf '\n[[scene]]\nkind = "rig_library"\nfolder = "rigs"\nprefix = "rig_"\n'
+} > "$scenario"
 cache="$tmp/cache"
 # 1. Three shards through the driver; every task succeeds, the afterok merge writes it.
 "$root/scripts/slurm/ccm-nightly" --work "$tmp/work" --shards 3 --cpus 1 --scenario "$scenario" \
   --ccm-suite "$ccm" --cache-dir "$cache" --wait || fail "the nightly did not complete (exit $?)"
 grep -q "merge-task" "$tmp/work/logs/merge-any.out" ||
   fail "the fallback merge did not run after the complete merge"
-"$ccm" --quiet run --scenario "$scenario" --out "$tmp/single" --cache-dir "$cache" ||
-  fail "the single-process run failed"
+# Exit 6: the broken rig is a failed scene; the others ran.
+"$ccm" --quiet run --scenario "$scenario" --out "$tmp/single" --cache-dir "$cache" 2>/dev/null ||
+  [[ $? -eq 6 ]] || fail "the single-process run failed"
 python3 - "$tmp/single" "$tmp/work/report" <<'PY' || fail "the merged report differs from the single run"
 import json, os, sys
 single, merged = sys.argv[1], sys.argv[2]
@@ -150,6 +165,10 @@ for f in sorted(fa & fb):
     if open(os.path.join(single, f), "rb").read() != open(os.path.join(merged, f), "rb").read():
         bad.append(f)
 print("compared report.json and %d images and plots" % images)
+if [s["scene"] for s in b.get("failed_scenes", [])] != ["rig_broken"]:
+    bad.append("failed_scenes: %s" % b.get("failed_scenes"))
+if not any(r["scene"] == "rig_arm" for r in b["runs"]):
+    bad.append("no run of the exported arm")
 if bad or images < 40:
     print("differs:", bad)
     sys.exit(1)
