@@ -115,5 +115,28 @@ TEST(RigLibrary, BadLibraryEntriesAreScenarioErrors) {
             (std::vector<std::string>{"p_x.glb", "p_x.fbx", "p_y"}));
 }
 
+TEST(ExportRig, WritesAScenesRigThatImportsAndKeepsWhatExists) {
+  const fs::path folder = fresh_folder();
+  const fs::path rig = folder / "tube.glb";
+  const std::string scenario = testing::smoke_scenario().string();
+  const auto first = ccm_suite({"--quiet", "export-rig", "--scenario", scenario, "--scene",
+                                "cylinder", "--out", rig.string()});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  write_text(folder / "rig.toml",
+             "methods = [\"lbs\"]\n[[scene]]\nkind = \"rig\"\npath = "
+             "\"tube.glb\"\n" +
+                 kSettings);
+  const auto run = ccm_suite({"--quiet", "run", "--scenario", (folder / "rig.toml").string(),
+                              "--no-images", "--out", (folder / "report").string()});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  const auto again = ccm_suite({"export-rig", "--scenario", scenario, "--out", rig.string()});
+  EXPECT_EQ(again.exit_code, kExitBadInput) << again.err;
+  EXPECT_NE(again.err.find(rig.string()), std::string::npos) << again.err;
+  const auto none =
+      ccm_suite({"export-rig", "--scene", "nope", "--out", (folder / "x.gltf").string()});
+  EXPECT_EQ(none.exit_code, kExitUsage);
+  EXPECT_FALSE(fs::exists(folder / "x.gltf"));
+}
+
 }  // namespace
 }  // namespace ccm::reports
