@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <ccm/kernel/atomic_file.hpp>
 #include <ccm/kernel/mesh_io.hpp>
+#include <ccm/kernel/rig_export.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
@@ -22,8 +23,11 @@
 #include <ccm/reports/report_files.hpp>
 #include <ccm/reports/report_folder.hpp>
 #include <ccm/reports/report_json.hpp>
+#include <ccm/reports/report_merge.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/reports/shard_manifest.hpp>
+#include <ccm/reports/shard_plan.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <chrono>
@@ -60,6 +64,23 @@ struct RunArguments {
   bool fail_on_checks = false;
   std::string cache_dir;
   bool no_cache = false;
+  std::string shard;  // "K/N": only that part of the matrix (shard_plan.hpp)
+};
+
+struct PlanArguments {
+  std::string scenario_file;
+  std::string rig_file;
+  std::vector<std::string> methods;
+  std::vector<std::string> scenes;
+  int shards = 1;
+  bool sbatch_hints = false;
+};
+
+struct MergeArguments {
+  std::vector<std::string> parts;
+  std::string out;
+  bool force = false;
+  bool allow_missing = false;
 };
 
 struct SingleJobArguments {
@@ -129,6 +150,12 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
   // From here on SIGINT/SIGTERM only set a flag; the run checks it between frames and stages.
   const InterruptHandlers interrupt_handlers;
   const auto start = std::chrono::steady_clock::now();
+  std::optional<ShardSpec> shard;
+  if (!args.shard.empty()) {
+    shard = parse_shard_spec(args.shard);
+    if (!args.bench_file.empty())
+      throw UsageError("--bench cannot be combined with --shard: give it to a single run");
+  }
   const Scenario scenario = scenario_for(args.scenario_file, args.rig_file);
   std::vector<BenchPoint> bench;
   if (!args.bench_file.empty()) bench = read_deformer_throughput(args.bench_file);
@@ -152,6 +179,9 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
                                     ? validators::ReferenceCache::default_folder()
                                     : std::filesystem::path(args.cache_dir);
     options.before_frame_stage = hooks.before_frame_stage;
+    ShardManifest manifest;
+    options.shard = shard;
+    if (shard) options.shard_manifest = &manifest;
     Report run = run_matrix(scenario, options, progress);
     run.suite_version = report.suite_version;
     run.git_revision = report.git_revision;
@@ -159,16 +189,18 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     run.machine = report.machine;
     report = std::move(run);
     report.bench = bench;
-    // Claims first: the summary opens with them.
-    report.checks = evaluate_claims(report, scenario.claims);
-    for (CheckRecord& check : evaluate_checks(report, scenario.checks))
-      report.checks.push_back(std::move(check));
-    const auto write_start = std::chrono::steady_clock::now();
-    if (args.no_images && report.bench.empty()) {
-      // Plots are still wanted without images; they need gnuplot either way.
+    // A shard has some methods of some scenes: its checks, claims and plots would judge a
+    // part as if it were the whole; `merge` makes them over every shard's runs.
+    if (!shard) {
+      // Claims first: the summary opens with them.
+      report.checks = evaluate_claims(report, scenario.claims);
+      for (CheckRecord& check : evaluate_checks(report, scenario.checks))
+        report.checks.push_back(std::move(check));
     }
+    const auto write_start = std::chrono::steady_clock::now();
     throw_if_interrupted();
-    write_report_plots(report, folder.staging());
+    // Plots are still wanted without images; they need gnuplot either way.
+    if (!shard) write_report_plots(report, folder.staging());
     throw_if_interrupted();
     const double plots_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
@@ -176,6 +208,12 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
     report.times.total_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     write_report_files(report, folder.staging());
+    if (shard) {
+      manifest.suite_version = report.suite_version;
+      manifest.git_revision = report.git_revision;
+      write_text_atomically(folder.staging() / kShardManifestFile,
+                            shard_manifest_to_json_text(manifest), Overwrite::kYes);
+    }
     // The last check: once committed, the new report is complete and in place.
     throw_if_interrupted();
     folder.commit();
@@ -232,6 +270,11 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
                .dump(1)
         << "\n";
   } else if (!global.quiet) {
+    if (shard)
+      out << fmt::format(
+          "ccm-suite run: shard {} of {} (scenario {}): {} units; merge every shard with "
+          "`ccm-suite merge`\n",
+          shard->index, shard->count, report.shard->scenario_hash, report.runs.size());
     out << fmt::format(
         "ccm-suite run: report written to {} ({} runs, {} frames, {} failed; {} checks: {} "
         "pass, {} fail, {} expected failures, {} unexpected passes, {} skipped)\n",
@@ -254,7 +297,10 @@ int command_run(const RunArguments& args, const GlobalOptions& global, std::ostr
             "ccm-suite run: {} {} {}/{} ({}): {}\n",
             check.outcome == CheckOutcome::kUnexpectedPass ? "UNEXPECTED PASS" : "FAILED",
             to_string(check.kind), check.scene, check.method, check.check, check.message);
-  if (failed_frames) return kExitFramesFailed;
+  for (const FailedSceneRecord& scene : report.failed_scenes)
+    err << fmt::format("ccm-suite run: FAILED scene {} ({}): {}\n", scene.scene, scene.path,
+                       scene.reason);
+  if (failed_frames || !report.failed_scenes.empty()) return kExitFramesFailed;
   if (args.fail_on_checks && tally.unexpected()) return kExitChecksFailed;
   return kExitSuccess;
 }
@@ -323,6 +369,120 @@ int command_compare(const std::string& baseline_dir, const std::string& current_
         result.metrics_compared, result.images_compared, current_dir);
   }
   return result.regressed() ? 1 : 0;
+}
+
+// The deal of `run --shard K/N` without running it, and the scheduler hints of its shards.
+int command_plan(const PlanArguments& args, const GlobalOptions& global, std::ostream& out) {
+  const Scenario scenario = scenario_for(args.scenario_file, args.rig_file);
+  RunOptions options;
+  options.methods = args.methods;
+  options.scenes = args.scenes;
+  std::vector<WorkUnit> units = matrix_units(scenario, options);
+  assign_shards(units, args.shards);
+  std::vector<ShardResources> shards;
+  ShardResources largest;
+  for (int k = 1; k <= args.shards; ++k) {
+    shards.push_back(estimate_shard_resources(units, k));
+    largest.memory_mib = std::max(largest.memory_mib, shards.back().memory_mib);
+    largest.time_minutes = std::max(largest.time_minutes, shards.back().time_minutes);
+  }
+  if (args.sbatch_hints) {
+    // One line for sbatch: every task of an array job gets the same resources.
+    out << fmt::format("--mem={:.0f}M --time={:.0f}\n", largest.memory_mib, largest.time_minutes);
+    return kExitSuccess;
+  }
+  if (global.json_output) {
+    json shard_json = json::array();
+    for (std::size_t k = 0; k < shards.size(); ++k)
+      shard_json.push_back({{"index", k + 1},
+                            {"units", shards[k].units},
+                            {"cost", shards[k].cost},
+                            {"memory_mib", shards[k].memory_mib},
+                            {"time_minutes", shards[k].time_minutes}});
+    json unit_json = json::array();
+    for (const WorkUnit& unit : units)
+      unit_json.push_back({{"unit", unit.key()},
+                           {"vertices", unit.vertices},
+                           {"frames", unit.frames},
+                           {"cost", unit.cost()},
+                           {"shard", unit.shard}});
+    out << json{{"shards", shard_json}, {"units", unit_json}}.dump(1) << "\n";
+    return kExitSuccess;
+  }
+  for (std::size_t k = 0; k < shards.size(); ++k) {
+    out << fmt::format(
+        "shard {}/{}: {} units, cost {:.0f} vertex-frames, hints {:.0f} MiB, {:.0f} min\n", k + 1,
+        shards.size(), shards[k].units, shards[k].cost, shards[k].memory_mib,
+        shards[k].time_minutes);
+    for (const WorkUnit& unit : units)
+      if (unit.shard == static_cast<int>(k) + 1)
+        out << fmt::format("  {} ({} vertices x {} frames)\n", unit.key(), unit.vertices,
+                           unit.frames);
+  }
+  return kExitSuccess;
+}
+
+// A scene of the scenario as a rig file (glTF, Collada, FBX) with its skinning and animations:
+// to try the generated limbs in other tools, or to make a rig library for tests.
+int command_export_rig(const std::string& scenario_file, const std::string& scene_name,
+                       const std::string& out_file, bool force, const GlobalOptions& global,
+                       std::ostream& out) {
+  const Scenario scenario = scenario_for(scenario_file, "");
+  const SceneSpec* spec = &scenario.scenes.front();
+  if (!scene_name.empty()) {
+    spec = nullptr;
+    for (const SceneSpec& s : scenario.scenes)
+      if (s.name == scene_name) spec = &s;
+    if (!spec)
+      throw UsageError(
+          fmt::format("--scene: no scene named '{}' in {}", scene_name, scenario.source));
+  }
+  export_rig_scene(out_file, build_scene(*spec), spec->rig_frame_rate, force);
+  if (!global.quiet)
+    out << fmt::format("ccm-suite export-rig: scene {} written to {}\n", spec->name, out_file);
+  return kExitSuccess;
+}
+
+int command_merge(const MergeArguments& args, const GlobalOptions& global, std::ostream& out,
+                  std::ostream& err) {
+  // SIGINT/SIGTERM only set a flag: the staging folder is removed, the target untouched.
+  const InterruptHandlers interrupt_handlers;
+  ReportFolder folder(args.out, args.force);  // refuses an existing folder before any work
+  MergeOptions options;
+  for (const std::string& part : args.parts) options.parts.emplace_back(part);
+  options.allow_missing = args.allow_missing;
+  MergeResult merged;
+  try {
+    merged = merge_shard_reports(options, folder.staging());
+    write_report_files(merged.report, folder.staging());
+    throw_if_interrupted();
+    folder.commit();
+  } catch (const Interrupted&) {
+    folder.discard();
+    throw;
+  }
+  const Report& report = merged.report;
+  const bool incomplete = report.status == "incomplete";
+  if (global.json_output) {
+    out << json{{"status", report.status},    {"report", folder.target().string()},
+                {"runs", report.runs.size()}, {"missing_units", report.missing_units},
+                {"notes", merged.notes},      {"frames_failed", report.failed_frame_count()}}
+               .dump(1)
+        << "\n";
+  } else if (!global.quiet) {
+    out << fmt::format("ccm-suite merge: report written to {} ({} runs, {} frames failed)\n",
+                       folder.target().string(), report.runs.size(), report.failed_frame_count());
+  }
+  if (incomplete) {
+    err << fmt::format("ccm-suite merge: INCOMPLETE: {} units missing:",
+                       report.missing_units.size());
+    for (const std::string& unit : report.missing_units) err << " " << unit;
+    err << "\n";
+    for (const std::string& note : merged.notes) err << "ccm-suite merge:   " << note << "\n";
+    return kExitIncomplete;
+  }
+  return report.failed_frame_count() || !report.failed_scenes.empty() ? kExitFramesFailed
+                                                                      : kExitSuccess;
 }
 
 // `--method reference`: the reference shape instead of a deformer's (deform, render,
@@ -562,6 +722,9 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
                 "Solve every reference frame, neither reading nor writing the cache");
   run->add_flag("--print-default", run_args.print_default,
                 "Print the built-in default scenario and exit");
+  run->add_option("--shard", run_args.shard,
+                  "K/N: run only shard K of N of the (scene, method, animation) units, dealt by "
+                  "cost (vertices x frames), into a partial report folder for `merge`");
 
   run->footer(global_footer);
   std::string baseline_dir, current_dir, tolerances_file;
@@ -577,6 +740,41 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
       ->check(CLI::ExistingFile);
 
   compare->footer(global_footer);
+  std::string export_scenario, export_scene, export_out;
+  bool export_force = false;
+  CLI::App* export_rig = app.add_subcommand(
+      "export-rig", "Write a scene as a rig file (.gltf, .glb, .dae, .fbx) with its animations");
+  export_rig->add_option("--scenario", export_scenario, "Scenario file (default: built-in)")
+      ->check(CLI::ExistingFile);
+  export_rig->add_option("--scene", export_scene, "Scene name (default: the scenario's first)");
+  export_rig->add_option("--out,-o", export_out, "Rig file to write")->required();
+  export_rig->add_flag("--force", export_force, "Replace an existing file");
+  export_rig->footer(global_footer);
+  PlanArguments plan_args;
+  CLI::App* plan = app.add_subcommand(
+      "plan", "Print how `run --shard K/N` deals the units to N shards, with scheduler hints");
+  plan->add_option("--scenario", plan_args.scenario_file, "Scenario file (TOML)")
+      ->check(CLI::ExistingFile);
+  plan->add_option("--rig", plan_args.rig_file, "As for run")->check(CLI::ExistingFile);
+  plan->add_option("--methods", plan_args.methods, "As for run")->delimiter(',');
+  plan->add_option("--scenes", plan_args.scenes, "As for run")->delimiter(',');
+  plan->add_option("--shards", plan_args.shards, "N")->required()->check(CLI::Range(1, 100000));
+  plan->add_flag("--sbatch-hints", plan_args.sbatch_hints,
+                 "Print only the largest shard's hints as sbatch options (--mem, --time)");
+  plan->footer(global_footer);
+  MergeArguments merge_args;
+  CLI::App* merge = app.add_subcommand(
+      "merge",
+      "Merge the shard folders of `run --shard K/N` into one report: exit 0, 6 failed frames, "
+      "9 incomplete (shards missing: the report is marked and compare refuses it), 5 parts "
+      "that do not belong together");
+  merge->add_option("PART", merge_args.parts, "Shard report folders (each shard once)")->required();
+  merge->add_option("--out,-o", merge_args.out, "Report folder to write")->required();
+  merge->add_flag("--force", merge_args.force, "Replace an existing report folder");
+  merge->add_flag("--allow-missing", merge_args.allow_missing,
+                  "A PART that does not exist or failed is a missing shard (report marked "
+                  "incomplete, exit 9) instead of an error");
+  merge->footer(global_footer);
   CLI::App* baseline = app.add_subcommand("baseline", "Manage baselines");
   baseline->require_subcommand(1);
   std::string update_current, update_baseline_dir;
@@ -615,6 +813,11 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
   const std::string command = app.get_subcommands().front()->get_name();
   try {
     if (command == "run") return command_run(run_args, global, out, err, err_is_terminal, hooks);
+    if (command == "export-rig")
+      return command_export_rig(export_scenario, export_scene, export_out, export_force, global,
+                                out);
+    if (command == "plan") return command_plan(plan_args, global, out);
+    if (command == "merge") return command_merge(merge_args, global, out, err);
     if (command == "compare")
       return command_compare(baseline_dir, current_dir, tolerances_file, global, out);
     if (command == "baseline") {
