@@ -34,8 +34,6 @@
 #include "reference_provider.hpp"
 #include "sheet_views.hpp"
 #include "thumbnail_file.hpp"
-#include "viewer_assets.hpp"
-#include "viewer_data.hpp"
 
 namespace ccm::reports {
 namespace {

@@ -165,6 +165,17 @@ TEST(ShardMerge, AMissingShardMakesAnIncompleteReportThatCompareRefuses) {
   EXPECT_EQ(missing, expected);
   for (const std::string& unit : expected)
     EXPECT_NE(merge.err.find(unit), std::string::npos) << unit;
+  // An animation with a missing unit has no close-ups, heat maps or viewer (they need every
+  // row); its contact sheets are drawn with that row blank.
+  EXPECT_FALSE(report["contact_sheets"].empty());
+  for (const json& unit : part2["runs"]) {
+    const std::string scene = unit["scene"], animation = unit["animation"];
+    EXPECT_FALSE(fs::exists(merged / "images" / scene / animation / "contact_sheet_closeup.png"))
+        << scene << "/" << animation;
+    for (const json& viewer : report["viewers"])
+      EXPECT_FALSE(viewer["scene"] == scene && viewer["animation"] == animation)
+          << scene << "/" << animation;
+  }
   const std::string html = read_text(merged / "index.html");
   EXPECT_NE(html.find("INCOMPLETE"), std::string::npos);
   const std::string junit = read_text(merged / "junit.xml");
