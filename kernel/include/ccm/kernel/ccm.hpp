@@ -6,16 +6,16 @@
 // or in world space with the offset carried by their blended DQS rotation (kWorld).
 //
 // Binding (once): per chain segment its four knot indices; per free vertex and chain the
-// nearest parameter u on the bind spline, stored as its four Hermite basis weights, and the
-// offset v0 - C_bind(u). A frame: one pass over the cluster vertices, one over the chain
-// segments (a few per chain) and one over the free vertices, the last two once more for the
+// nearest parameter u on the bind spline and the offset v0 - C_bind(u) (kept only where it is
+// not zero). A frame: one pass over the cluster vertices, one over the chain segments that
+// some free vertex reads and one over the free vertices, the last two once more for the
 // chains whose end knots are free vertices (SplineChain::derived_end_knots). Knot parameters
 // t are recomputed every frame from the knots (the paper's intent: with chord length the
-// parameterisation follows the deformed shape); u stays fixed, which is what lets the basis
-// weights be precomputed.
+// parameterisation follows the deformed shape); u stays fixed.
 #include <array>
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/deformer.hpp>
+#include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/dual_quaternion.hpp>
 #include <ccm/kernel/pose_space_samples.hpp>
 #include <ccm/kernel/procedural_bulge.hpp>
@@ -24,6 +24,7 @@
 #include <mutex>
 #include <optional>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace ccm {
@@ -107,11 +108,24 @@ class ControlClusterMethod final : public Deformer {
   const CcmParams& params() const { return params_; }
 
  private:
-  // One free vertex on one chain.
+  // One free vertex on one chain, as a frame reads it (16 bytes): the Hermite basis is
+  // evaluated from u in registers (HermiteBasis::at, the arithmetic binding used), and the
+  // offset is kept apart, only where it is not zero. On a limb the chains run through their
+  // vertices, so nearly every offset is zero, and adding a zero offset changes no bit (the
+  // sums it would be added to are never -0).
+  static constexpr std::uint32_t kNoOffset = 0xffffffffu;
   struct FreeBinding {
     std::uint32_t segment = 0;
-    HermiteBasis basis;
-    Vec3 offset = Vec3::Zero();  // in the bind frame; rotated by the vertex's DQS rotation
+    std::uint32_t offset = kNoOffset;  // index into detail_offsets_, or kNoOffset
+    double u = 0.0;
+  };
+
+  // One chain segment a frame builds: the four knots its Hermite form reads, knots[1] and
+  // knots[2] its ends, the outer ones replaced by phantom knots at a chain's ends.
+  struct SegmentJob {
+    std::array<std::uint32_t, 4> knots{};
+    std::uint32_t slot = 0;  // in the frame's segment buffer
+    bool phantom_before = false, phantom_after = false;
   };
 
   // The Hermite segments of spline chain `c` through `positions`, one per pair of consecutive
@@ -122,17 +136,24 @@ class ControlClusterMethod final : public Deformer {
     std::vector<double> intervals;  // between consecutive entries of `knots`
     std::vector<Vec3> tangents;     // m_k of the real knots
   };
-  // Segment s goes to out[s], or to out[slots[s]] when `slots` is given.
+  // Segment s goes to out[s].
   void build_chain_segments(std::size_t c, std::span<const Vec3> positions, HermiteSegment* out,
-                            const std::uint32_t* slots, ChainScratch& scratch) const;
+                            ChainScratch& scratch) const;
+  // The segment of `job` through `positions`: the same arithmetic as build_chain_segments
+  // (cardinal_segment), so a frame reproduces the bind segments to the last bit.
+  HermiteSegment job_segment(const SegmentJob& job, std::span<const Vec3> positions) const;
   void bind_free_vertices();
   void bind_collapse_blend(const ShapeSample& sample);
   // Pass 3 of a frame for free_vertices_[first, last): each placed by its chains, in world
   // space or (SplineFrame::kBone) in rest space then by its own blended DQS transform.
+  // `shared` holds the frame's blended DQS transform of each shared_frame_rows_ entry.
   void place_free_vertices(std::size_t first, std::size_t last,
                            std::span<const HermiteSegment> segments,
-                           std::span<const DualQuaternion> bone_dqs, std::span<Vec3> out,
-                           Vec3* rest) const;
+                           std::span<const DualQuaternion> bone_dqs,
+                           std::span<const DualQuaternionSkinning::Frame> shared,
+                           std::span<Vec3> out, Vec3* rest) const;
+  // SplineFrame::kBone: shared_frame_of_ and shared_frame_rows_ when they pay.
+  void bind_shared_frames();
 
   const Rig& rig_;
   CcmLayout layout_;  // rig_.layout, or the ablation's layout
@@ -140,7 +161,11 @@ class ControlClusterMethod final : public Deformer {
   std::size_t sample_cluster_size_ = 0;
 
   std::vector<std::uint32_t> lbs_vertices_;  // LBS clusters and every fallback
-  PoseSpaceSamples sample_cluster_;          // displaced sample-cluster vertices
+  // lbs_vertices_ as runs of consecutive vertices [first, last), none longer than a parallel
+  // task: pass 1 walks them as LBS walks the mesh, without an index per vertex (a limb's
+  // LBS vertices are whole rings, so runs are long).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> lbs_runs_;
+  PoseSpaceSamples sample_cluster_;  // displaced sample-cluster vertices
   // SampleBlend::kCollapse, per row of sample_cluster_.vertices(): the sample's correction
   // in the frame of the vertex's blended DQS rotation at the sample pose, and the vertex's
   // collapse there. Empty under kPoseSpaceRbf; a collapse of 0 (a vertex LBS does not
@@ -159,19 +184,27 @@ class ControlClusterMethod final : public Deformer {
   // segment chain_knot_offsets_[c] - c + s.
   std::vector<std::uint32_t> chain_knots_;
   std::vector<std::uint32_t> chain_knot_offsets_{0};
-  // Spline chains whose knots are all cluster vertices (level 0) and those with derived end
-  // knots (level 1, SplineChain::derived_end_knots), built after the level-0 free vertices.
-  std::vector<std::uint32_t> level0_chains_, level1_chains_;
+  // The segments some free vertex reads, in slot order: of chains whose knots are all
+  // cluster vertices (level 0), and of those with derived end knots (level 1,
+  // SplineChain::derived_end_knots), built after the level-0 free vertices. A frame builds
+  // only these: between the knot rings of a limb most segments place no free vertex (those
+  // move rigidly with their bone, see bind_free_vertices), and building them all was the
+  // largest part of a frame.
+  std::vector<SegmentJob> level0_segments_, level1_segments_;
+  std::size_t read_segment_count_ = 0;  // slots [0, read_segment_count_) are read
   // free_vertices_[0, level1_begin_) have every binding on level-0 chains; the rest have at
   // least one on a level-1 chain and are placed after.
   std::size_t level1_begin_ = 0;
-  // SplineFrame::kBone: cluster vertices (and LBS fallbacks) that are knots of some chain,
-  // taken back to rest space each frame.
+  // SplineFrame::kBone: cluster vertices (and LBS fallbacks) that are knots of a segment a
+  // frame builds, taken back to rest space each frame.
   std::vector<std::uint32_t> rest_knots_;
   std::size_t segment_count_ = 0;
   std::vector<std::uint32_t> free_vertices_;
   std::vector<std::uint32_t> binding_offsets_;  // bindings of free_vertices_[i]: [o_i, o_i+1)
   std::vector<FreeBinding> bindings_;           // FreeBinding::segment is a slot of segment_buffer_
+  // The non-zero offsets v0 - C_bind(u), in the bind frame (under SplineFrame::kWorld rotated
+  // by the vertex's blended DQS rotation).
+  std::vector<Vec3> detail_offsets_;
   // Slot in the frame's segment buffer of chain segment chain_knot_offsets_[c] - c + s, in
   // the order the free-vertex pass first reads them. Chains run across the vertex order (a
   // cylinder's chains run along it, its vertices ring by ring), so in chain order each free
@@ -179,6 +212,15 @@ class ControlClusterMethod final : public Deformer {
   // other and the chain pass scatters its writes instead, once per segment.
   std::vector<std::uint32_t> segment_slot_;
   std::vector<std::uint8_t> needs_frame_;  // per free vertex: any offset non-zero
+  // SplineFrame::kBone, free vertices with several influences: where many share one
+  // influence row (bitwise: the same bones and weights), that row's blended DQS transform is
+  // computed once per frame and applied to each of them, which gives the bits their own
+  // blend would (the same operations on the same numbers) without a normalisation per
+  // vertex. Generated limbs weight by the position along the limb, so a ring shares a row;
+  // painted weights rarely repeat, and then (fewer than four vertices per row) both are
+  // empty and every vertex blends its own.
+  std::vector<std::uint32_t> shared_frame_of_;    // per free vertex: its row's frame
+  std::vector<std::uint32_t> shared_frame_rows_;  // per shared frame: a vertex of that row
   // The per-frame chain segments, kept between frames so a frame does not allocate and zero
   // them again (at 1M vertices that single-threaded fill was a third of the frame). A
   // concurrent deform() that finds the buffer taken uses its own.
