@@ -51,6 +51,7 @@ class Reader {
   }
   void take(void* out, std::size_t size) {
     if (blob_.size() - at_ < size) damaged();
+    if (size == 0) return;  // an empty list's data() may be null, which memcpy may not take
     std::memcpy(out, blob_.data() + at_, size);
     at_ += size;
   }
