@@ -103,14 +103,22 @@ std::vector<DeformerMethod> make_methods() {
                      [](const Scene& s) { dqs_samples(s, kPsdSampleBends); }});
 #endif
 #ifdef CCM_BENCH_HAVE_CCM
-  methods.push_back({"ccm",
-                     [](const Scene& s) {
-                       return std::make_unique<ControlClusterMethod>(
-                           s.rig, CcmParams{}, dqs_samples(s, kCcmSampleBends));
-                     },
-                     [](const Scene& s, const Deformer& d, const Pose& pose,
-                        std::span<const Vec3> out) { return check_by_properties(s, d, pose, out); },
-                     [](const Scene& s) { dqs_samples(s, kCcmSampleBends); }});
+  // "ccm" is the CCM the default report runs (scenarios/default.toml: no bulge, the paper's
+  // Fig. 2); "ccm_bulge" adds the Fig. 3 biceps bulge at the kernel's default amplitude.
+  for (const bool bulge : {false, true}) {
+    CcmParams params;
+    if (!bulge) params.bulge_amplitude = 0.0;
+    methods.push_back({bulge ? "ccm_bulge" : "ccm",
+                       [params](const Scene& s) {
+                         return std::make_unique<ControlClusterMethod>(
+                             s.rig, params, dqs_samples(s, kCcmSampleBends));
+                       },
+                       [](const Scene& s, const Deformer& d, const Pose& pose,
+                          std::span<const Vec3> out) {
+                         return check_by_properties(s, d, pose, out);
+                       },
+                       [](const Scene& s) { dqs_samples(s, kCcmSampleBends); }});
+  }
 #endif
   return methods;
 }

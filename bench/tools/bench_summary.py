@@ -23,11 +23,11 @@ import tempfile
 
 UNIT_SECONDS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 
-FRAME = re.compile(r"^(?P<method>[a-z]+)/tbb_threads:(?P<threads>\d+)/vertices:(?P<n>\d+)/real_time$")
+FRAME = re.compile(r"^(?P<method>[a-z_]+)/tbb_threads:(?P<threads>\d+)/vertices:(?P<n>\d+)/real_time$")
 BASELINE = re.compile(r"^baseline_lbs/vertices:(?P<n>\d+)/real_time$")
-BIND = re.compile(r"^(?P<method>[a-z]+)_bind/vertices:(?P<n>\d+)/real_time$")
+BIND = re.compile(r"^(?P<method>[a-z_]+)_bind/vertices:(?P<n>\d+)/real_time$")
 STREAM = re.compile(r"^stream_(?P<kind>copy|triad)/tbb_threads:(?P<threads>\d+)/real_time$")
-FIT = re.compile(r"^(?P<method>[a-z]+)/tbb_threads:(?P<threads>\d+)/real_time_(?P<what>BigO|RMS)$")
+FIT = re.compile(r"^(?P<method>[a-z_]+)/tbb_threads:(?P<threads>\d+)/real_time_(?P<what>BigO|RMS)$")
 RENDER_TARGET = "render_frame_with_refit/tbb_threads:2/vertices:10000/pixels:512/real_time"
 
 # The targets of issue 7 (measured as ratios in one run, on 2 cores).
@@ -119,8 +119,8 @@ def summarise(data):
             else:
                 fits.setdefault(key, {})["rms"] = b["rms"]
 
-    methods = sorted({k[0] for k in frames}, key=lambda m: ["lbs", "dqs", "psd", "ccm"].index(m)
-                     if m in ("lbs", "dqs", "psd", "ccm") else 99)
+    order = ["lbs", "dqs", "psd", "ccm", "ccm_bulge"]
+    methods = sorted({k[0] for k in frames}, key=lambda m: order.index(m) if m in order else 99)
     sizes = sorted({k[2] for k in frames})
     thread_counts = sorted({k[1] for k in frames})
     checks = []
