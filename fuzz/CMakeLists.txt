@@ -20,6 +20,12 @@ include(${PROJECT_SOURCE_DIR}/cmake/CcmEmbeddedTexts.cmake)
 ccm_generate_embedded_texts(${generated_dir})
 # The sources scenario.cpp needs; a link error here means it gained a dependency.
 add_library(ccm_fuzz_scenario_parser STATIC ${PROJECT_SOURCE_DIR}/reports/src/scenario.cpp
+  ${PROJECT_SOURCE_DIR}/reports/src/scenario_scenes.cpp
+  ${PROJECT_SOURCE_DIR}/reports/src/scenario_settings.cpp
+  ${PROJECT_SOURCE_DIR}/reports/src/scenario_checks.cpp
+  ${PROJECT_SOURCE_DIR}/reports/src/scenario_tolerances.cpp
+  ${PROJECT_SOURCE_DIR}/reports/src/method_table.cpp
+  ${PROJECT_SOURCE_DIR}/reports/src/rig_library.cpp
   ${PROJECT_SOURCE_DIR}/reports/src/toml_text_check.cpp
   ${PROJECT_SOURCE_DIR}/reports/src/run_memory_estimate.cpp)
 target_include_directories(ccm_fuzz_scenario_parser

@@ -1,14 +1,14 @@
 #include <fmt/format.h>
 
 #include <ccm/kernel/animation.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <cmath>
-#include <stdexcept>
 
 namespace ccm {
 
 std::vector<double> angle_sweep(double first_deg, double last_deg, double step_deg) {
   if (!(step_deg > 0.0) || !std::isfinite(first_deg) || !std::isfinite(last_deg))
-    throw std::invalid_argument("angle sweep: step must be positive and bounds finite");
+    throw InputError("angle sweep: step must be positive and bounds finite");
   std::vector<double> angles;
   // Integer stepping so that 0..150 by 10 gives exactly 0, 10, ..., 150.
   for (int k = 0;; ++k) {
@@ -23,15 +23,15 @@ std::vector<double> angle_sweep(double first_deg, double last_deg, double step_d
 Animation rotation_sweep(const std::string& name, const Skeleton& skeleton, int bone,
                          const Vec3& axis, const std::vector<double>& angles_deg) {
   if (bone < 0 || static_cast<std::size_t>(bone) >= skeleton.bone_count())
-    throw std::invalid_argument(fmt::format("rotation sweep '{}': bone {} of a {}-bone skeleton",
-                                            name, bone, skeleton.bone_count()));
+    throw InputError(fmt::format("rotation sweep '{}': bone {} of a {}-bone skeleton", name, bone,
+                                 skeleton.bone_count()));
   if (!(axis.norm() > 0.0) || !axis.allFinite())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("rotation sweep '{}': the axis must be finite and non-zero", name));
   for (std::size_t k = 0; k < angles_deg.size(); ++k)
     if (!std::isfinite(angles_deg[k]))
-      throw std::invalid_argument(fmt::format(
-          "rotation sweep '{}': frame {}: angle {} is not finite", name, k, angles_deg[k]));
+      throw InputError(fmt::format("rotation sweep '{}': frame {}: angle {} is not finite", name, k,
+                                   angles_deg[k]));
   Animation anim{name, {}};
   for (const double a : angles_deg) {
     Frame f;

@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <cmath>
-#include <stdexcept>
 
 #include "limb_tube.hpp"
 
@@ -20,9 +20,9 @@ Scene make_arm_scene(const ArmParams& p) {
   const double wrist = p.upper_length + p.forearm_length;
   const double length = wrist + p.hand_length;
   if (!(p.upper_length > 0 && p.forearm_length > 0 && p.hand_length > 0))
-    throw std::invalid_argument("arm: bone lengths must be positive");
+    throw InputError("arm: bone lengths must be positive");
   if (!(p.ellipticity > 0.0 && p.ellipticity <= 1.0))
-    throw std::invalid_argument("arm: ellipticity must be in (0, 1]");
+    throw InputError("arm: ellipticity must be in (0, 1]");
 
   detail::LimbSpec spec;
   spec.name = "arm";
@@ -50,7 +50,7 @@ Scene make_arm_scene(const ArmParams& p) {
   spec.joints = {{"elbow", 0, 1, elbow, p.elbow_blend_half_width, p.elbow_radius},
                  {"wrist", 1, 2, wrist, p.wrist_blend_half_width, p.wrist_radius}};
   if (elbow + p.elbow_blend_half_width >= wrist - p.wrist_blend_half_width)
-    throw std::invalid_argument("arm: the elbow and wrist blend zones overlap");
+    throw InputError("arm: the elbow and wrist blend zones overlap");
   spec.layout = p.layout;
   spec.biceps_x0 = biceps_x0;
   spec.biceps_x1 = std::min(biceps_x1, elbow - p.elbow_blend_half_width);

@@ -1,17 +1,17 @@
 #include <fmt/format.h>
 
 #include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <cmath>
-#include <stdexcept>
 
 #include "limb_tube.hpp"
 
 namespace ccm {
 
 Scene make_cylinder_scene(const CylinderParams& p) {
-  if (!(p.radius > 0.0)) throw std::invalid_argument("cylinder: radius must be positive");
+  if (!(p.radius > 0.0)) throw InputError("cylinder: radius must be positive");
   if (!(p.blend_half_width > 0.0 && p.blend_half_width < p.length / 2.0))
-    throw std::invalid_argument("cylinder: blend_half_width must be in (0, length / 2)");
+    throw InputError("cylinder: blend_half_width must be in (0, length / 2)");
   detail::LimbSpec spec;
   spec.name = "cylinder";
   spec.rings = p.rings;

@@ -6,7 +6,6 @@
 #include <ccm/kernel/errors.hpp>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 namespace ccm::detail {
 namespace {
@@ -41,27 +40,25 @@ double segment_angle(int j, int segments) {
 }
 
 Rig build_limb_rig(const LimbSpec& spec) {
-  if (spec.rings < 4) throw std::invalid_argument(fmt::format("{}: rings must be >= 4", spec.name));
-  if (spec.segments < 4)
-    throw std::invalid_argument(fmt::format("{}: segments must be >= 4", spec.name));
+  if (spec.rings < 4) throw InputError(fmt::format("{}: rings must be >= 4", spec.name));
+  if (spec.segments < 4) throw InputError(fmt::format("{}: segments must be >= 4", spec.name));
   if (spec.layout.lbs_ring_stride < 1)
-    throw std::invalid_argument(fmt::format("{}: lbs_ring_stride must be >= 1", spec.name));
+    throw InputError(fmt::format("{}: lbs_ring_stride must be >= 1", spec.name));
   if (!(spec.layout.knot_min_weight > 0.5 && spec.layout.knot_min_weight <= 1.0))
-    throw std::invalid_argument(fmt::format("{}: knot_min_weight must be in (0.5, 1]", spec.name));
+    throw InputError(fmt::format("{}: knot_min_weight must be in (0.5, 1]", spec.name));
   if (spec.layout.ring_chain_reach < 0)
-    throw std::invalid_argument(fmt::format("{}: ring_chain_reach must be >= 0", spec.name));
-  if (!(spec.length > 0.0))
-    throw std::invalid_argument(fmt::format("{}: length must be positive", spec.name));
+    throw InputError(fmt::format("{}: ring_chain_reach must be >= 0", spec.name));
+  if (!(spec.length > 0.0)) throw InputError(fmt::format("{}: length must be positive", spec.name));
   for (const auto& j : spec.joints)
     if (!(j.blend_half_width > 0.0))
-      throw std::invalid_argument(
+      throw InputError(
           fmt::format("{}: blend half width of joint '{}' must be positive", spec.name, j.name));
 
   const int R = spec.rings, S = spec.segments;
   const std::size_t n = static_cast<std::size_t>(R) * S + 2;
   // Triangles index vertices with 32 bits.
   if (n > std::numeric_limits<std::uint32_t>::max())
-    throw std::invalid_argument(
+    throw InputError(
         fmt::format("{}: {} rings x {} segments = {} vertices, more than 32-bit indices address",
                     spec.name, R, S, n));
   Rig rig;

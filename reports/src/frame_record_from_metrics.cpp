@@ -1,5 +1,8 @@
 #include "frame_record_from_metrics.hpp"
 
+#include <ccm/reports/metric_table.hpp>
+#include <string>
+
 namespace ccm::reports::detail {
 namespace {
 
@@ -11,21 +14,12 @@ void put(FrameRecord& frame, const std::string& name, const validators::Metric& 
 }  // namespace
 
 void add_frame_metrics(const validators::FrameMetrics& m, FrameRecord& frame) {
-  put(frame, "volume", m.volume);
-  put(frame, "volume_ratio", m.volume_ratio);
-  put(frame, "self_intersections", m.self_intersections);
-  put(frame, "rms_to_reference", m.rms_to_reference);
-  put(frame, "max_to_reference", m.max_to_reference);
-  put(frame, "hausdorff_to_reference", m.hausdorff_to_reference);
-  put(frame, "joint_min_distance_ratio", m.joint_min_distance_ratio);
-  put(frame, "max_dihedral_deg", m.max_dihedral_deg);
-  put(frame, "edge_strain_max", m.edge_strain_max);
-  put(frame, "edge_strain_rms", m.edge_strain_rms);
+  for (const FrameMetricInfo& info : frame_metric_table())
+    put(frame, std::string(info.name), m.*info.value);
   // Per joint too, so the wrist's candy wrapper is not hidden behind the elbow's value.
-  for (const validators::JointMetrics& joint : m.joints) {
-    put(frame, joint.name + "_min_distance_ratio", joint.min_distance_ratio);
-    put(frame, joint.name + "_max_dihedral_deg", joint.max_dihedral_deg);
-  }
+  for (const validators::JointMetrics& joint : m.joints)
+    for (const JointMetricInfo& info : joint_metric_table())
+      put(frame, joint.name + "_" + std::string(info.suffix), joint.*info.value);
 }
 
 }  // namespace ccm::reports::detail

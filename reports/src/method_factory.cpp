@@ -6,6 +6,7 @@
 #include <ccm/kernel/limb_layout_options.hpp>
 #include <ccm/kernel/psd.hpp>
 #include <ccm/reports/method_factory.hpp>
+#include <ccm/reports/method_table.hpp>
 #include <ccm/reports/scene_factory.hpp>
 
 namespace ccm::reports {
@@ -44,7 +45,7 @@ std::vector<ShapeSample> sample_shapes(const Scene& scene, const std::vector<dou
 // The generated limbs' layout as the scenario's [ccm] keys say.
 LimbLayoutOptions layout_options(const CcmSettings& ccm) {
   LimbLayoutOptions options;
-  options.knot_rule = *knot_rule_from_string(ccm.knot_rule);
+  options.knot_rule = ccm.knot_rule;
   options.knot_min_weight = ccm.knot_min_weight;
   options.lbs_ring_stride = ccm.lbs_ring_stride;
   options.ring_chain_reach = ccm.ring_chain_reach;
@@ -52,69 +53,77 @@ LimbLayoutOptions layout_options(const CcmSettings& ccm) {
 }
 
 // The layout a CCM method runs on: for a generated scene rebuilt from its spec with the
-// scenario's layout keys, the ablation overriding one of them ("ccm_no_sample": the sample
-// vertices free; "ccm_no_free_joint": knot rings through the blend zone); an imported rig
-// keeps its own layout (without the sample cluster for "ccm_no_sample").
-CcmLayout ccm_layout(const std::string& method, const Scene& scene, const Scenario& scenario) {
+// scenario's layout keys, the variant overriding one of them (sample vertices free, or knot
+// rings through the blend zone); an imported rig keeps its own layout (with the sample
+// cluster's vertices free when the variant frees them).
+CcmLayout ccm_layout(const MethodInfo& method, const Scene& scene, const Scenario& scenario) {
+  const CcmVariantOverrides& variant = method.ccm;
   LimbLayoutOptions options = layout_options(scenario.ccm);
-  if (method == "ccm_no_sample") options.sample_cluster = false;
-  if (method == "ccm_no_free_joint") options.knot_rule = KnotRule::kBlendRings;
+  if (variant.sample_vertices_free) options.sample_cluster = false;
+  if (variant.knot_rule) options.knot_rule = *variant.knot_rule;
   for (const SceneSpec& spec : scenario.scenes) {
     if (spec.name != scene.name || spec.kind == SceneKind::kRig) continue;
     Scene rebuilt = build_scene(spec, options);
     if (rebuilt.rig.bind_mesh.vertex_count() == scene.rig.bind_mesh.vertex_count())
       return std::move(rebuilt.rig.layout);
   }
-  if (method == "ccm_no_free_joint")
+  if (variant.knot_rule)
     throw InputError(fmt::format("scene '{}': method '{}' needs a generated scene (cylinder, arm)",
-                                 scene.name, method));
+                                 scene.name, method.name));
   CcmLayout layout = scene.rig.layout;
-  if (method == "ccm_no_sample")
+  if (variant.sample_vertices_free)
     for (ClusterKind& kind : layout.kind)
       if (kind == ClusterKind::kSample) kind = ClusterKind::kFree;
   return layout;
+}
+
+// The scenario's [ccm] settings with the variant's overrides.
+CcmParams ccm_params(const MethodInfo& method, const CcmSettings& ccm) {
+  const CcmVariantOverrides& variant = method.ccm;
+  CcmParams params;
+  params.alpha = variant.alpha.value_or(ccm.alpha);
+  params.tension = ccm.tension;
+  params.tangent_rule = ccm.tangent_rule;
+  params.bulge_amplitude = variant.fig3_bulge ? ccm.fig3_bulge_amplitude : ccm.bulge_amplitude;
+  params.sample_blend = ccm.sample_blend;
+  params.spline_frame = variant.spline_frame.value_or(ccm.spline_frame);
+  return params;
 }
 
 }  // namespace
 
 MethodInstance make_method(const std::string& method, const Scene& scene, const Scenario& scenario,
                            const ReferenceShapeFunction& reference) {
-  MethodInstance instance;
-  if (method == "lbs") {
-    instance.deformer = std::make_unique<LinearBlendSkinning>(scene.rig);
-  } else if (method == "dqs") {
-    instance.deformer = std::make_unique<DualQuaternionSkinning>(scene.rig);
-  } else if (method == "psd") {
-    auto psd = std::make_unique<PoseSpaceDeformation>(
-        scene.rig, sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference, method,
-                                 instance.warnings));
-    instance.sample_vertices = psd->sample_vertices();
-    instance.deformer = std::move(psd);
-  } else if (method == "ccm" || method.rfind("ccm_", 0) == 0) {
-    CcmParams params;
-    // The paper's parameterisation comparison: the scenario's CCM with centripetal or
-    // uniform knot intervals in place of its alpha.
-    params.alpha = method == "ccm_centripetal" ? 0.5
-                   : method == "ccm_uniform"   ? 0.0
-                                               : scenario.ccm.alpha;
-    params.tension = scenario.ccm.tension;
-    params.tangent_rule = *tangent_rule_from_string(scenario.ccm.tangent_rule);
-    params.bulge_amplitude =
-        method == "ccm_bulge" ? scenario.ccm.fig3_bulge_amplitude : scenario.ccm.bulge_amplitude;
-    params.sample_blend = *sample_blend_from_string(scenario.ccm.sample_blend);
-    params.spline_frame = method == "ccm_world"
-                              ? SplineFrame::kWorld
-                              : *spline_frame_from_string(scenario.ccm.spline_frame);
-    auto ccm = std::make_unique<ControlClusterMethod>(
-        scene.rig, params,
-        sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method,
-                      instance.warnings),
-        ccm_layout(method, scene, scenario));
-    instance.sample_vertices = ccm->sample_vertices();
-    instance.deformer = std::move(ccm);
-  } else {
+  const MethodInfo* info = find_method(method);
+  if (!info)
     throw InputError(
         fmt::format("scene '{}': method '{}' is not available in this build", scene.name, method));
+  MethodInstance instance;
+  switch (info->kind) {
+    case MethodKind::kLbs:
+      instance.deformer = std::make_unique<LinearBlendSkinning>(scene.rig);
+      break;
+    case MethodKind::kDqs:
+      instance.deformer = std::make_unique<DualQuaternionSkinning>(scene.rig);
+      break;
+    case MethodKind::kPsd: {
+      auto psd = std::make_unique<PoseSpaceDeformation>(
+          scene.rig, sample_shapes(scene, scenario.psd.sample_bends_deg, scenario, reference,
+                                   method, instance.warnings));
+      instance.sample_vertices = psd->sample_vertices();
+      instance.deformer = std::move(psd);
+      break;
+    }
+    case MethodKind::kCcm: {
+      auto ccm = std::make_unique<ControlClusterMethod>(
+          scene.rig, ccm_params(*info, scenario.ccm),
+          sample_shapes(scene, {scenario.ccm.sample_bend_deg}, scenario, reference, method,
+                        instance.warnings),
+          ccm_layout(*info, scene, scenario));
+      instance.sample_vertices = ccm->sample_vertices();
+      instance.deformer = std::move(ccm);
+      break;
+    }
   }
   return instance;
 }

@@ -4,15 +4,19 @@
 #include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/gnuplot_svg.hpp>
 #include <ccm/reports/metric_plots.hpp>
+#include <ccm/reports/metric_table.hpp>
 #include <map>
 
 namespace ccm::reports {
 
 const std::vector<std::string>& plotted_metrics() {
-  static const std::vector<std::string> metrics{
-      "volume_ratio",     "self_intersections",     "rms_to_reference",
-      "max_to_reference", "hausdorff_to_reference", "joint_min_distance_ratio",
-      "max_dihedral_deg", "edge_strain_max",        "frame_ms"};
+  static const std::vector<std::string> metrics = [] {
+    std::vector<std::string> names;
+    for (const FrameMetricInfo& info : frame_metric_table())
+      if (info.plotted) names.emplace_back(info.name);
+    names.emplace_back(metric::kFrameMs);
+    return names;
+  }();
   return metrics;
 }
 
@@ -21,16 +25,17 @@ namespace {
 // The reference's value of a plotted metric, where the report has one: its own figures, and 0
 // for the distances to it. Nothing for metrics the reference is not measured by.
 std::optional<double> reference_value(const FrameRecord& frame, const std::string& metric) {
-  if (metric == "rms_to_reference" || metric == "max_to_reference" ||
-      metric == "hausdorff_to_reference") {
-    const auto it = frame.metrics.find(metric);
-    return it != frame.metrics.end() && it->second ? std::optional(0.0) : std::nullopt;
-  }
-  for (const char* own : {"volume_ratio", "self_intersections", "joint_min_distance_ratio"})
-    if (metric == own) {
-      const auto it = frame.metrics.find(std::string("reference_") + own);
+  for (const FrameMetricInfo& info : frame_metric_table()) {
+    if (info.name != metric) continue;
+    if (info.distance_to_reference) {
+      const auto it = frame.metrics.find(metric);
+      return it != frame.metrics.end() && it->second ? std::optional(0.0) : std::nullopt;
+    }
+    if (info.reference_has_own) {
+      const auto it = frame.metrics.find("reference_" + metric);
       return it == frame.metrics.end() ? std::nullopt : it->second;
     }
+  }
   return std::nullopt;
 }
 
@@ -62,7 +67,7 @@ void write_report_plots(Report& report, const std::filesystem::path& folder) {
         series.label = run.method;
         for (const FrameRecord& frame : run.frames) {
           std::optional<double> value;
-          if (metric == "frame_ms") {
+          if (metric == metric::kFrameMs) {
             value = frame.frame_ms;
           } else if (auto it = frame.metrics.find(metric); it != frame.metrics.end()) {
             value = it->second;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/frame_range.hpp>
+#include <ccm/reports/metric_table.hpp>
 #include <ccm/reports/quality_checks.hpp>
 #include <cmath>
 #include <map>
@@ -89,7 +90,7 @@ CheckRecord limit_record(const std::string& scene, const std::string& method,
 }
 
 std::optional<double> volume_loss(const FrameRecord& frame) {
-  const std::optional<double> ratio = frame_metric(frame, "volume_ratio");
+  const std::optional<double> ratio = frame_metric(frame, metric::kVolumeRatio);
   if (!ratio) return std::nullopt;
   return std::abs(*ratio - 1.0);
 }
@@ -173,7 +174,7 @@ std::vector<CheckRecord> evaluate_checks(const Report& report, const CheckSettin
     if (const LimitCheck& limit = settings.self_intersection_frames; limit.max) {
       const Worst worst = worst_over(runs, limit.range, "self_intersections",
                                      [](const RunRecord&, const FrameRecord& f) {
-                                       return frame_metric(f, "self_intersections");
+                                       return frame_metric(f, metric::kSelfIntersections);
                                      });
       const double frames_over = static_cast<double>(worst.count_over);
       checks.push_back(limit_record(
@@ -185,7 +186,7 @@ std::vector<CheckRecord> evaluate_checks(const Report& report, const CheckSettin
     if (const LimitCheck& limit = settings.distance_to_reference; limit.max) {
       const Worst worst = worst_over(runs, limit.range, "rms_to_reference",
                                      [](const RunRecord&, const FrameRecord& f) {
-                                       return frame_metric(f, "rms_to_reference");
+                                       return frame_metric(f, metric::kRmsToReference);
                                      });
       checks.push_back(limit_record(
           scene, method, "distance_to_reference", CheckKind::kRelative, limit, worst, worst.value,
@@ -226,7 +227,7 @@ std::vector<CheckRecord> evaluate_checks(const Report& report, const CheckSettin
       const Worst worst =
           worst_over(runs, limit.range, "reference_self_intersections",
                      [](const RunRecord&, const FrameRecord& f) -> std::optional<double> {
-                       const auto own = frame_metric(f, "self_intersections");
+                       const auto own = frame_metric(f, metric::kSelfIntersections);
                        const auto reference = frame_metric(f, "reference_self_intersections");
                        if (!own || !reference) return std::nullopt;
                        return *own - *reference;

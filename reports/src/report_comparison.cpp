@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <ccm/kernel/errors.hpp>
 #include <ccm/renderers/image_comparison.hpp>
+#include <ccm/reports/metric_table.hpp>
 #include <ccm/reports/report_comparison.hpp>
 #include <ccm/reports/report_json.hpp>
 #include <cmath>
@@ -63,20 +64,21 @@ bool is_timing_metric(const std::string& metric) {
 
 MetricTolerance tolerance_for(const Tolerances& tolerances, const std::string& metric) {
   if (auto it = tolerances.metrics.find(metric); it != tolerances.metrics.end()) return it->second;
-  for (const char* suffix : {"min_distance_ratio", "max_dihedral_deg"}) {
-    if (ends_with(metric, std::string("_") + suffix)) {
-      const std::string all_joints =
-          std::string(suffix) == "min_distance_ratio" ? "joint_min_distance_ratio" : suffix;
-      if (auto it = tolerances.metrics.find(all_joints); it != tolerances.metrics.end())
+  // A joint's own value is judged as the metric over all joints is.
+  for (const JointMetricInfo& joint : joint_metric_table()) {
+    std::string suffix(1, '_');  // "_" + suffix, spelled so that GCC 12 sees no overlap
+    suffix.append(joint.suffix);
+    if (ends_with(metric, suffix)) {
+      if (auto it = tolerances.metrics.find(std::string(joint.all_joints));
+          it != tolerances.metrics.end())
         return it->second;
     }
   }
   // The reference's own figures are judged as the methods' same metrics are.
-  for (const auto& [own, as] : {std::pair{"reference_volume_ratio", "volume_ratio"},
-                                {"reference_self_intersections", "self_intersections"},
-                                {"reference_joint_min_distance_ratio", "joint_min_distance_ratio"}})
-    if (metric == own)
-      if (auto it = tolerances.metrics.find(as); it != tolerances.metrics.end()) return it->second;
+  for (const FrameMetricInfo& info : frame_metric_table())
+    if (info.reference_has_own && metric == "reference_" + std::string(info.name))
+      if (auto it = tolerances.metrics.find(std::string(info.name)); it != tolerances.metrics.end())
+        return it->second;
   // How the solver got there is no quality: more iterations or a residual that differs within
   // the tolerance is no regression (the shapes' metrics say whether the reference changed).
   if (metric == "reference_iterations" || metric == "reference_residual")

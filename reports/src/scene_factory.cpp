@@ -6,7 +6,6 @@
 #include <ccm/kernel/rig_import.hpp>
 #include <ccm/reports/scene_factory.hpp>
 #include <map>
-#include <stdexcept>
 #include <utility>
 
 namespace ccm::reports {
@@ -34,6 +33,58 @@ void reject_non_manifold_edges(const Mesh& mesh, const std::string& source) {
   }
 }
 
+// The generators' parameters as the scene's spec sets them; the rest keep their defaults.
+CylinderParams cylinder_params(const SceneSpec& spec, const LimbLayoutOptions& layout) {
+  CylinderParams params;
+  params.rings = spec.rings;
+  params.segments = spec.segments;
+  params.bend_first_deg = spec.bend.first_deg;
+  params.bend_last_deg = spec.bend.last_deg;
+  params.bend_step_deg = spec.bend.step_deg;
+  if (spec.blend_half_width > 0.0) params.blend_half_width = spec.blend_half_width;
+  params.layout = layout;
+  return params;
+}
+
+ArmParams arm_params(const SceneSpec& spec, const LimbLayoutOptions& layout) {
+  ArmParams params;
+  params.rings = spec.rings;
+  params.segments = spec.segments;
+  params.bend_first_deg = spec.bend.first_deg;
+  params.bend_last_deg = spec.bend.last_deg;
+  params.bend_step_deg = spec.bend.step_deg;
+  params.twist_first_deg = spec.twist.first_deg;
+  params.twist_last_deg = spec.twist.last_deg;
+  params.twist_step_deg = spec.twist.step_deg;
+  if (spec.blend_half_width > 0.0)
+    params.elbow_blend_half_width = params.wrist_blend_half_width = spec.blend_half_width;
+  params.layout = layout;
+  return params;
+}
+
+RigImportOptions rig_import_options(const SceneSpec& spec) {
+  RigImportOptions options;
+  options.mesh_name = spec.rig_mesh;
+  options.scale = spec.rig_scale;
+  options.frame_rate = spec.rig_frame_rate;
+  options.sweep.joints = spec.rig_joints;
+  options.sweep.first_deg = spec.bend.first_deg;
+  options.sweep.last_deg = spec.bend.last_deg;
+  options.sweep.step_deg = spec.bend.step_deg;
+  return options;
+}
+
+// A generator's refusal of its parameters names the parameter, not the scene: add the
+// scene's name. (An imported rig's errors name its file already.)
+template <typename Generate>
+Scene generated_scene(const SceneSpec& spec, Generate generate) {
+  try {
+    return generate();
+  } catch (const InputError& error) {
+    throw InputError(fmt::format("scene '{}': {}", spec.name, error.what()));
+  }
+}
+
 }  // namespace
 
 Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
@@ -41,61 +92,29 @@ Scene build_scene(const SceneSpec& spec, WarningLog* warnings) {
 }
 
 Scene build_scene(const SceneSpec& spec, const LimbLayoutOptions& layout, WarningLog* warnings) {
-  try {
-    Scene scene;
-    switch (spec.kind) {
-      case SceneKind::kCylinder: {
-        CylinderParams params;
-        params.rings = spec.rings;
-        params.segments = spec.segments;
-        params.bend_first_deg = spec.bend.first_deg;
-        params.bend_last_deg = spec.bend.last_deg;
-        params.bend_step_deg = spec.bend.step_deg;
-        if (spec.blend_half_width > 0.0) params.blend_half_width = spec.blend_half_width;
-        params.layout = layout;
-        scene = make_cylinder_scene(params);
-        break;
-      }
-      case SceneKind::kArm: {
-        ArmParams params;
-        params.rings = spec.rings;
-        params.segments = spec.segments;
-        params.bend_first_deg = spec.bend.first_deg;
-        params.bend_last_deg = spec.bend.last_deg;
-        params.bend_step_deg = spec.bend.step_deg;
-        params.twist_first_deg = spec.twist.first_deg;
-        params.twist_last_deg = spec.twist.last_deg;
-        params.twist_step_deg = spec.twist.step_deg;
-        if (spec.blend_half_width > 0.0)
-          params.elbow_blend_half_width = params.wrist_blend_half_width = spec.blend_half_width;
-        params.layout = layout;
-        scene = make_arm_scene(params);
-        break;
-      }
-      case SceneKind::kRig: {
-        RigImportOptions options;
-        options.mesh_name = spec.rig_mesh;
-        options.scale = spec.rig_scale;
-        options.frame_rate = spec.rig_frame_rate;
-        options.sweep.joints = spec.rig_joints;
-        options.sweep.first_deg = spec.bend.first_deg;
-        options.sweep.last_deg = spec.bend.last_deg;
-        options.sweep.step_deg = spec.bend.step_deg;
-        scene = import_rig_scene(spec.rig_path, options, warnings);
-        // The ARAP reference every run measures against cannot deform a non-manifold mesh:
-        // say so here, naming the file, rather than from deep inside the run.
-        reject_non_manifold_edges(scene.rig.bind_mesh, spec.rig_path.string());
-        // A generated sweep asked for by name, even though the file has clips of its own.
-        if (spec.rig_animation == "bend" && !scene.find_animation("bend"))
-          scene.animations.push_back(joint_bend_sweep(scene.rig, options.sweep));
-        break;
-      }
+  Scene scene;
+  switch (spec.kind) {
+    case SceneKind::kCylinder:
+      scene =
+          generated_scene(spec, [&] { return make_cylinder_scene(cylinder_params(spec, layout)); });
+      break;
+    case SceneKind::kArm:
+      scene = generated_scene(spec, [&] { return make_arm_scene(arm_params(spec, layout)); });
+      break;
+    case SceneKind::kRig: {
+      const RigImportOptions options = rig_import_options(spec);
+      scene = import_rig_scene(spec.rig_path, options, warnings);
+      // The ARAP reference every run measures against cannot deform a non-manifold mesh:
+      // say so here, naming the file, rather than from deep inside the run.
+      reject_non_manifold_edges(scene.rig.bind_mesh, spec.rig_path.string());
+      // A generated sweep asked for by name, even though the file has clips of its own.
+      if (spec.rig_animation == "bend" && !scene.find_animation("bend"))
+        scene.animations.push_back(joint_bend_sweep(scene.rig, options.sweep));
+      break;
     }
-    scene.name = spec.name;
-    return scene;
-  } catch (const std::invalid_argument& error) {
-    throw InputError(fmt::format("scene '{}': {}", spec.name, error.what()));
   }
+  scene.name = spec.name;
+  return scene;
 }
 
 Pose bend_pose(const Scene& scene, double angle_deg) {

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <ccm/kernel/animation.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <cmath>
-#include <stdexcept>
 
 namespace ccm {
 namespace {
@@ -20,7 +20,7 @@ TEST(AngleSweep, KeepsTheLastAngleWhenTheStepDoesNotDivide) {
 }
 
 TEST(AngleSweep, RejectsNonPositiveStep) {
-  EXPECT_THROW(angle_sweep(0, 10, 0), std::invalid_argument);
+  EXPECT_THROW(angle_sweep(0, 10, 0), ccm::InputError);
 }
 
 TEST(RotationSweep, RotatesOnlyTheChosenBone) {
@@ -34,9 +34,9 @@ TEST(RotationSweep, RotatesOnlyTheChosenBone) {
 TEST(RotationSweep, RejectsAMissingBoneAndAZeroAxis) {
   // A bone index past the skeleton wrote out of bounds; a zero axis gave NaN poses.
   const Skeleton sk({Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine::Identity()}});
-  EXPECT_THROW(rotation_sweep("bend", sk, 2, Vec3::UnitZ(), {0, 90}), std::invalid_argument);
-  EXPECT_THROW(rotation_sweep("bend", sk, -1, Vec3::UnitZ(), {0, 90}), std::invalid_argument);
-  EXPECT_THROW(rotation_sweep("bend", sk, 1, Vec3::Zero(), {0, 90}), std::invalid_argument);
+  EXPECT_THROW(rotation_sweep("bend", sk, 2, Vec3::UnitZ(), {0, 90}), ccm::InputError);
+  EXPECT_THROW(rotation_sweep("bend", sk, -1, Vec3::UnitZ(), {0, 90}), ccm::InputError);
+  EXPECT_THROW(rotation_sweep("bend", sk, 1, Vec3::Zero(), {0, 90}), ccm::InputError);
 }
 
 TEST(RotationSweep, RejectsANanAngleNamingTheFrame) {
@@ -45,11 +45,11 @@ TEST(RotationSweep, RejectsANanAngleNamingTheFrame) {
   try {
     rotation_sweep("bend", sk, 1, Vec3::UnitZ(), {0, std::nan(""), 90});
     FAIL() << "no error for a NaN angle";
-  } catch (const std::invalid_argument& e) {
+  } catch (const ccm::InputError& e) {
     EXPECT_STREQ(e.what(), "rotation sweep 'bend': frame 1: angle nan is not finite");
   }
-  EXPECT_THROW(rotation_sweep("bend", sk, 1, Vec3::UnitZ(), {HUGE_VAL}), std::invalid_argument);
-  EXPECT_THROW(angle_sweep(0, std::nan(""), 10), std::invalid_argument);
+  EXPECT_THROW(rotation_sweep("bend", sk, 1, Vec3::UnitZ(), {HUGE_VAL}), ccm::InputError);
+  EXPECT_THROW(angle_sweep(0, std::nan(""), 10), ccm::InputError);
 }
 
 }  // namespace

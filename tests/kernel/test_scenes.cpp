@@ -6,6 +6,7 @@
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/mesh_topology.hpp>
 #include <ccm/kernel/psd.hpp>
@@ -106,8 +107,8 @@ TEST(CylinderScene, ScalesToAMillionVertices) {
 }
 
 TEST(CylinderScene, RejectsImpossibleParameters) {
-  EXPECT_THROW(make_cylinder_scene({.rings = 2}), std::invalid_argument);
-  EXPECT_THROW(make_cylinder_scene({.radius = -1.0}), std::invalid_argument);
+  EXPECT_THROW(make_cylinder_scene({.rings = 2}), ccm::InputError);
+  EXPECT_THROW(make_cylinder_scene({.radius = -1.0}), ccm::InputError);
 }
 
 TEST(CylinderScene, BendAnimationSweepsZeroToOneFiftyByTen) {

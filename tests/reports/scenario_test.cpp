@@ -48,8 +48,8 @@ TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   // The paper's Fig. 2 comparison is without bulging; the CCM layout keys (issue 15).
   EXPECT_DOUBLE_EQ(scenario.ccm.bulge_amplitude, 0.0);
   EXPECT_DOUBLE_EQ(scenario.ccm.fig3_bulge_amplitude, 0.15);
-  EXPECT_EQ(scenario.ccm.spline_frame, "bone");
-  EXPECT_EQ(scenario.ccm.knot_rule, "rigid");
+  EXPECT_STREQ(to_string(scenario.ccm.spline_frame), "bone");
+  EXPECT_STREQ(to_string(scenario.ccm.knot_rule), "rigid");
   EXPECT_DOUBLE_EQ(scenario.ccm.knot_min_weight, 0.99);
   EXPECT_EQ(scenario.ccm.ring_chain_reach, 6);
   EXPECT_DOUBLE_EQ(scenario.scenes[0].blend_half_width, 0.35);
@@ -67,7 +67,7 @@ TEST(Scenario, ParameterisationComparisonIsShippedAndValid) {
     EXPECT_NE(std::find(scenario.methods.begin(), scenario.methods.end(), method),
               scenario.methods.end())
         << method;
-  EXPECT_EQ(scenario.ccm.spline_frame, "world");
+  EXPECT_STREQ(to_string(scenario.ccm.spline_frame), "world");
   EXPECT_DOUBLE_EQ(scenario.ccm.alpha, 1.0);
   EXPECT_DOUBLE_EQ(scenario.ccm.bulge_amplitude, 0.0);
 }

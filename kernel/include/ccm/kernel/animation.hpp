@@ -18,11 +18,11 @@ struct Animation {
 };
 
 // Sweep of angles from `first_deg` to `last_deg` inclusive in `step_deg` steps (last kept
-// even when the step does not divide the range). Throws std::invalid_argument on step <= 0.
+// even when the step does not divide the range). Throws InputError on step <= 0.
 std::vector<double> angle_sweep(double first_deg, double last_deg, double step_deg);
 
 // Rotates `bone` about `axis` (in the bone's local frame) by each angle; other bones rest.
-// Throws std::invalid_argument for a bone outside the skeleton or a zero or non-finite axis.
+// Throws InputError for a bone outside the skeleton or a zero or non-finite axis.
 Animation rotation_sweep(const std::string& name, const Skeleton& skeleton, int bone,
                          const Vec3& axis, const std::vector<double>& angles_deg);
 

@@ -20,7 +20,8 @@ struct ArmParams {
   double twist_first_deg = 0.0, twist_last_deg = 180.0, twist_step_deg = 15.0;
 };
 
-// Animations: "bend" (elbow), "twist" (wrist), "bend+twist" (both, in step).
+// Animations: "bend" (elbow), "twist" (wrist), "bend+twist" (both, in step). Throws
+// InputError on impossible parameters, naming the parameter (a scenario can set them).
 Scene make_arm_scene(const ArmParams& params = {});
 
 }  // namespace ccm

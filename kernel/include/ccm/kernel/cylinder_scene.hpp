@@ -20,7 +20,7 @@ struct CylinderParams {
 };
 
 // Vertex index of ring i, segment j is i * segments + j; the two cap centres follow.
-// Throws std::invalid_argument on impossible parameters, naming the parameter.
+// Throws InputError on impossible parameters, naming the parameter (a scenario can set them).
 Scene make_cylinder_scene(const CylinderParams& params = {});
 
 }  // namespace ccm

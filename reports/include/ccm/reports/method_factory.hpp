@@ -1,10 +1,7 @@
 #pragma once
 // Builds the deformer a scenario names for a scene, with the sample shapes PSD and CCM need
-// taken from the reference shapes. Besides "lbs", "dqs", "psd" and "ccm", the CCM variants:
-// "ccm_no_sample" (the sample cluster's vertices free), "ccm_no_free_joint" (knot rings
-// through the blend zone), "ccm_world" (the paper's world-space splines) and "ccm_bulge"
-// (the Fig. 3 biceps bulge, [ccm] fig3_bulge_amplitude), "ccm_centripetal" and
-// "ccm_uniform" (alpha 0.5 and 0: the paper's parameterisation comparison).
+// taken from the reference shapes. The methods, CCM's variants among them, and what each
+// variant overrides are the rows of method_table.hpp.
 #include <ccm/kernel/deformer.hpp>
 #include <ccm/kernel/scene.hpp>
 #include <ccm/kernel/warnings.hpp>

@@ -2,7 +2,10 @@
 // A scenario: which scenes, methods, poses and images a run covers, and the thresholds that
 // judge it. Read from TOML (toml++), where every node carries its source line, so that an
 // error names the file, the line and the key.
+#include <ccm/kernel/cardinal_spline.hpp>
+#include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/limb_layout_options.hpp>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -52,25 +55,27 @@ struct SceneSpec {
   double blend_half_width = 0.0;
 };
 
+// The [ccm] table, its names already parsed into the kernel's enums (scenario.cpp refuses a
+// name they do not know, at its line), so the method factory only copies them.
 struct CcmSettings {
   double alpha = 1.0;
   double tension = -0.5;
-  std::string tangent_rule = "non_uniform";  // or "paper": eq. 1 as printed (see ccm.hpp)
+  TangentRule tangent_rule = TangentRule::kNonUniform;  // or kPaper: eq. 1 as printed (ccm.hpp)
   // 0: the paper's Fig. 2 comparison is without bulging; method "ccm_bulge" (the Fig. 3
   // sheet) uses fig3_bulge_amplitude.
   double bulge_amplitude = 0.0;
   double fig3_bulge_amplitude = 0.15;
   double sample_bend_deg = 90.0;
-  std::string spline_frame = "bone";  // or "world": the paper's literal construction
+  SplineFrame spline_frame = SplineFrame::kBone;  // or kWorld: the paper's literal construction
   // The generated limbs' layout (limb_layout_options.hpp): knot rule "rigid" (LBS knots where
   // the largest weight is >= knot_min_weight, the joint free) or "blend_rings".
-  std::string knot_rule = "rigid";
+  KnotRule knot_rule = KnotRule::kRigid;
   double knot_min_weight = 0.99;
   int lbs_ring_stride = 4;
   int ring_chain_reach = 6;  // 0: column chains only
   // How the sample cluster's correction follows the pose: "collapse" (scaled by LBS's
   // collapse of each vertex) or "rbf" (PSD's pose-space RBF); see SampleBlend in ccm.hpp.
-  std::string sample_blend = "collapse";
+  SampleBlend sample_blend = SampleBlend::kCollapse;
 };
 
 // Where the sample shapes of PSD and of CCM's sample cluster come from (the shapes an artist
@@ -157,7 +162,7 @@ struct CheckSettings {
 
 // The limit checks by name, as [checks.<name>] and [[checks.expected]] spell them.
 const std::vector<std::string>& limit_check_names();
-// Throws std::invalid_argument for a name not in limit_check_names().
+// Throws LogicError for a name not in limit_check_names() (the caller's names come from it).
 LimitCheck& limit_check(CheckSettings& settings, std::string_view name);
 const LimitCheck& limit_check(const CheckSettings& settings, std::string_view name);
 
@@ -233,7 +238,7 @@ struct Scenario {
 
 inline constexpr std::string_view kBuiltInSource = "<built-in default>";
 
-// The methods the suite knows, in report order.
+// The methods the suite knows, in report order: method_names() of method_table.hpp.
 const std::vector<std::string>& known_methods();
 
 // Parses TOML text; `source` names it in errors. Throws ScenarioError.
