@@ -7,13 +7,46 @@
 #include <ccm/reports/interrupt.hpp>
 #include <chrono>
 #include <cmath>
-#include <tuple>
 
 #include "contact_sheet_builder.hpp"
+#include "paper_sheets.hpp"
 #include "viewer_assets.hpp"
 #include "viewer_data.hpp"
 
 namespace ccm::reports::detail {
+
+namespace {
+
+// One of the paper's figures (paper_sheets.hpp) of this view of this animation, from the same
+// thumbnails as the main sheet. Writes nothing when the run has none of its methods, the
+// animation none of its poses, or every frame of it failed.
+void write_paper_sheet(const PaperSheet& paper, const AnimationSheetInput& input,
+                       const std::filesystem::path& folder,
+                       std::vector<ContactSheetRecord>& sheets) {
+  const std::vector<std::size_t> frames = paper_sheet_frames(paper, input.angles_deg);
+  const std::vector<std::string> rows = paper_sheet_rows(paper, input.methods);
+  if (frames.empty() || rows.empty()) return;
+  std::vector<std::string> labels;
+  for (const std::size_t f : frames) labels.push_back(input.column_labels[f]);
+  ContactSheetBuilder builder(fmt::format("{}: {}", input.scene, paper.title), rows, labels,
+                              kThumbnailSize);
+  for (std::size_t m = 0; m < input.methods.size(); ++m) {
+    const auto row = std::find(rows.begin(), rows.end(), input.methods[m]);
+    if (row == rows.end()) continue;
+    for (std::size_t c = 0; c < frames.size(); ++c)
+      if (const render::Image* image = input.thumbnail(m, frames[c]))
+        builder.add(static_cast<std::size_t>(row - rows.begin()), c, *image,
+                    input.record(m, frames[c]));
+  }
+  if (builder.empty()) return;
+  const std::string path =
+      fmt::format("images/{}/{}/{}_{}.png", input.scene, input.animation, paper.name, input.view);
+  builder.write(folder / path);
+  sheets.push_back(
+      {input.scene, input.animation, fmt::format("{} {}", paper.name, input.view), path});
+}
+
+}  // namespace
 
 void write_animation_sheets(const AnimationSheetInput& input, const std::filesystem::path& folder,
                             std::vector<ContactSheetRecord>& sheets) {
@@ -29,53 +62,12 @@ void write_animation_sheets(const AnimationSheetInput& input, const std::filesys
   }
   ContactSheetBuilder sheet(fmt::format("{} / {} / {}", input.scene, input.animation, input.view),
                             rows, sheet_labels, kThumbnailSize);
-  // The paper's figures, on the side view of a bend: Fig. 2 compares LBS, PSD and CCM across
-  // the bend; Fig. 3 is CCM alone (its biceps bulge). Every 30 degrees, as far as the sweep
-  // has such frames.
-  const bool paper_figures = input.animation == "bend" && input.view == "side";
-  std::vector<std::size_t> figure_frames;
-  std::vector<std::string> figure_labels;
-  for (std::size_t f = 0; f < frame_count; ++f) {
-    const double a = input.angles_deg[f];
-    if (std::abs(a / 30.0 - std::round(a / 30.0)) < 1e-9) {
-      figure_frames.push_back(f);
-      figure_labels.push_back(input.column_labels[f]);
-    }
-  }
-  const auto figure_row = [&](const std::vector<std::string>& rows, const std::string& method) {
-    const auto it = std::find(rows.begin(), rows.end(), method);
-    return it == rows.end() ? -1 : static_cast<int>(it - rows.begin());
-  };
-  const auto has = [&](const char* method) {
-    return std::find(methods.begin(), methods.end(), method) != methods.end();
-  };
-  std::vector<std::string> fig2_rows, fig3_rows;
-  for (const char* wanted : {"lbs", "psd", "ccm"})
-    if (has(wanted)) fig2_rows.push_back(wanted);
-  // Fig. 2 is without bulging (CCM's default); Fig. 3 shows the bulge when the run has
-  // ccm_bulge, else plain CCM.
-  for (const char* wanted : {"ccm_bulge", "ccm"})
-    if (fig3_rows.empty() && has(wanted)) fig3_rows.push_back(wanted);
-  ContactSheetBuilder fig2(
-      fmt::format("{}: the paper's Fig. 2 (LBS | PSD | CCM, side view)", input.scene), fig2_rows,
-      figure_labels, kThumbnailSize);
-  ContactSheetBuilder fig3(
-      fmt::format("{}: the paper's Fig. 3 (CCM with the biceps bulge)", input.scene), fig3_rows,
-      figure_labels, kThumbnailSize);
   for (std::size_t m = 0; m < methods.size(); ++m)
     for (std::size_t f = 0; f < frame_count; ++f) {
+      if (column_of[f] < 0) continue;
       const render::Image* image = input.thumbnail(m, f);
-      if (!image) continue;  // a failed frame leaves its cells blank
-      const FrameRecord& record = input.record(m, f);
-      if (column_of[f] >= 0) sheet.add(m, static_cast<std::size_t>(column_of[f]), *image, record);
-      const auto column = std::find(figure_frames.begin(), figure_frames.end(), f);
-      if (paper_figures && column != figure_frames.end()) {
-        const auto c = static_cast<std::size_t>(column - figure_frames.begin());
-        if (const int r = figure_row(fig2_rows, methods[m]); r >= 0)
-          fig2.add(static_cast<std::size_t>(r), c, *image, record);
-        if (const int r = figure_row(fig3_rows, methods[m]); r >= 0)
-          fig3.add(static_cast<std::size_t>(r), c, *image, record);
-      }
+      if (!image) continue;  // a failed frame leaves its cell blank
+      sheet.add(m, static_cast<std::size_t>(column_of[f]), *image, input.record(m, f));
     }
   for (std::size_t c = 0; c < input.columns.size(); ++c)
     if (const render::Image* image = input.thumbnail(methods.size(), input.columns[c]))
@@ -88,15 +80,9 @@ void write_animation_sheets(const AnimationSheetInput& input, const std::filesys
     sheet.write(folder / sheet_path);
     sheets.push_back({input.scene, input.animation, input.view, sheet_path});
   }
-  if (!paper_figures || figure_frames.empty()) return;
-  for (const auto& [builder, rows, name] :
-       {std::tuple{&fig2, &fig2_rows, "paper_fig2"}, std::tuple{&fig3, &fig3_rows, "paper_fig3"}}) {
-    if (rows->empty() || builder->empty()) continue;
-    const std::string path =
-        fmt::format("images/{}/{}/{}_{}.png", input.scene, input.animation, name, input.view);
-    builder->write(folder / path);
-    sheets.push_back({input.scene, input.animation, fmt::format("{} {}", name, input.view), path});
-  }
+  for (const PaperSheet& paper : paper_sheets())
+    if (paper.animation == input.animation && paper.view == input.view)
+      write_paper_sheet(paper, input, folder, sheets);
 }
 
 Eigen::AlignedBox3d animation_box(const Rig& rig, const Animation& animation,

@@ -1,9 +1,9 @@
 #pragma once
 // The contact sheets of one view of one animation: the sheet of the methods and the reference
-// (rows) in the sheet's chosen columns (sheet_columns.hpp) and, on the side view of a bend, the
-// paper's Fig. 2 and Fig. 3. Built from the frames' thumbnails, by a run (which has them in memory)
-// and by `merge` (which reads the shards' thumbnail files): one code path, so the two give the same
-// pictures. (internal)
+// (rows) in the sheet's chosen columns (sheet_columns.hpp) and the paper's figures drawn on that
+// view of that animation (paper_sheets.hpp: Fig. 2 and Fig. 3 on the side view of a bend). Built
+// from the frames' thumbnails, by a run (which has them in memory) and by `merge` (which reads the
+// shards' thumbnail files): one code path, so the two give the same pictures. (internal)
 #include <Eigen/Geometry>
 #include <ccm/kernel/scene.hpp>
 #include <ccm/renderers/image.hpp>
