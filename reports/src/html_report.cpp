@@ -1,47 +1,20 @@
+// index.html: the page, its style and script, the header, the failed frames, plots, sheets and
+// frames; the summary and the comparison are sections of their own files (html_parts.hpp).
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include <algorithm>
 #include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/html_report.hpp>
-#include <ccm/reports/markup_escape.hpp>
-#include <cmath>
-#include <map>
-#include <set>
 
+#include "html_parts.hpp"
 #include "viewer_section.hpp"
 
 namespace ccm::reports {
 namespace {
 
-std::string escape(const std::string& text) {
-  return markup_escape(text);
-}
-
-// Relative paths go into src/href attributes: escape the characters URLs reserve.
-std::string url(const std::string& path) {
-  std::string out;
-  for (char c : path) {
-    if (c == '+')
-      out += "%2B";
-    else if (c == ' ')
-      out += "%20";
-    else if (c == '#')
-      out += "%23";
-    else if (c == '?')
-      out += "%3F";
-    else if (c == '%')
-      out += "%25";
-    else
-      out += c;
-  }
-  return escape(out);
-}
-
-std::string number(const std::optional<double>& value, int precision = 4) {
-  if (!value) return "n/a";
-  return fmt::format("{:.{}g}", *value, precision);
-}
+using detail::escape;
+using detail::number;
+using detail::url;
 
 constexpr const char* kStyle = R"css(
 body { font-family: "DejaVu Sans", sans-serif; margin: 1.5em; color: #222; }
@@ -90,166 +63,6 @@ window.addEventListener('load', function () {
 });
 )js";
 
-struct Summary {
-  std::optional<double> worst_volume_ratio;  // farthest from 1
-  std::size_t si_frames = 0;
-  std::optional<double> worst_rms;
-  double total_ms = 0.0;
-  std::size_t frames = 0;
-  std::optional<std::size_t> sample_vertices;
-  std::size_t failed_frames = 0;
-};
-
-const char* css_class(CheckOutcome outcome) {
-  switch (outcome) {
-    case CheckOutcome::kPass:
-      return "pass";
-    case CheckOutcome::kFail:
-      return "fail";
-    case CheckOutcome::kExpectedFailure:
-      return "xfail";
-    case CheckOutcome::kUnexpectedPass:
-      return "xpass";
-    case CheckOutcome::kSkipped:
-      return "skip";
-  }
-  return "";
-}
-
-const char* outcome_text(CheckOutcome outcome) {
-  switch (outcome) {
-    case CheckOutcome::kPass:
-      return "pass";
-    case CheckOutcome::kFail:
-      return "FAIL";
-    case CheckOutcome::kExpectedFailure:
-      return "expected failure";
-    case CheckOutcome::kUnexpectedPass:
-      return "UNEXPECTED PASS";
-    case CheckOutcome::kSkipped:
-      return "skipped";
-  }
-  return "";
-}
-
-// The claims of the paper first: they decide whether the method keeps its promise.
-void claims_table(std::string& html, const Report& report) {
-  std::size_t claims = 0, holding = 0;
-  for (const CheckRecord& check : report.checks)
-    if (check.kind == CheckKind::kClaim) {
-      ++claims;
-      holding += check.outcome == CheckOutcome::kPass;
-    }
-  if (claims == 0) return;
-  html += fmt::format(
-      "<h3 id=\"claims\">Claims: {} of {} hold</h3>\n<table class=\"claims\"><tr><th "
-      "class=\"l\">claim</th><th class=\"l\">scene</th><th class=\"l\">frames</th><th "
-      "class=\"l\">measured</th><th class=\"l\">result</th><th>margin</th></tr>\n",
-      holding, claims);
-  for (const CheckRecord& check : report.checks) {
-    if (check.kind != CheckKind::kClaim) continue;
-    const bool holds = check.outcome == CheckOutcome::kPass;
-    html += fmt::format(
-        "<tr><td class=\"l\"><b>{}</b><br><code>{}</code></td><td class=\"l\">{}</td><td "
-        "class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td><td>{}</td></tr>\n",
-        escape(check.statement), escape(check.check), escape(check.scene), escape(check.range),
-        escape(check.message), css_class(check.outcome),
-        check.skipped() ? "not evaluated" : (holds ? "holds" : "FAILS"),
-        check.margin ? fmt::format("{:+.4g}", *check.margin) : std::string("-"));
-  }
-  html += "</table>\n";
-}
-
-void summary_section(std::string& html, const Report& report) {
-  std::vector<std::string> scenes, methods;
-  std::map<std::pair<std::string, std::string>, Summary> cells;
-  for (const RunRecord& run : report.runs) {
-    if (std::find(scenes.begin(), scenes.end(), run.scene) == scenes.end())
-      scenes.push_back(run.scene);
-    if (std::find(methods.begin(), methods.end(), run.method) == methods.end())
-      methods.push_back(run.method);
-    Summary& s = cells[{run.scene, run.method}];
-    s.sample_vertices = run.sample_vertices;
-    for (const FrameRecord& frame : run.frames) {
-      ++s.frames;
-      s.failed_frames += frame.failed();
-      s.total_ms += frame.frame_ms;
-      auto get = [&](const char* name) -> std::optional<double> {
-        auto it = frame.metrics.find(name);
-        return it == frame.metrics.end() ? std::nullopt : it->second;
-      };
-      if (auto v = get("volume_ratio"))
-        if (!s.worst_volume_ratio || std::abs(*v - 1.0) > std::abs(*s.worst_volume_ratio - 1.0))
-          s.worst_volume_ratio = v;
-      if (auto v = get("self_intersections"); v && *v > 0.0) ++s.si_frames;
-      if (auto v = get("rms_to_reference"))
-        if (!s.worst_rms || *v > *s.worst_rms) s.worst_rms = v;
-    }
-  }
-  // Per scene x method: unexpected results, expected failures, checks.
-  struct Verdict {
-    int unexpected = 0, expected = 0, total = 0;
-  };
-  std::map<std::pair<std::string, std::string>, Verdict> verdicts;
-  for (const CheckRecord& check : report.checks) {
-    if (check.kind == CheckKind::kClaim) continue;
-    Verdict& v = verdicts[{check.scene, check.method}];
-    v.unexpected += check.unexpected();
-    v.expected += check.outcome == CheckOutcome::kExpectedFailure;
-    v.total += 1;
-  }
-  html += "<h2 id=\"summary\">Summary</h2>\n";
-  claims_table(html, report);
-  html += "<table class=\"summary\"><tr><th class=\"l\">method</th>";
-  for (const std::string& scene : scenes) html += fmt::format("<th>{}</th>", escape(scene));
-  html += "</tr>\n";
-  for (const std::string& method : methods) {
-    html += fmt::format("<tr><th class=\"l\">{}</th>", escape(method));
-    for (const std::string& scene : scenes) {
-      auto it = cells.find({scene, method});
-      if (it == cells.end()) {
-        html += "<td>-</td>";
-        continue;
-      }
-      const Summary& s = it->second;
-      const Verdict v = verdicts[{scene, method}];
-      html += fmt::format(
-          "<td><span class=\"{}\">{}</span><br>worst volume ratio {}<br>self-intersecting "
-          "frames {}<br>worst rms to reference {}<br>{:.3f} ms / frame<br>sample vertices "
-          "{}{}</td>",
-          v.unexpected ? "fail" : (v.expected ? "xfail" : "pass"),
-          v.unexpected ? fmt::format("FAIL ({} of {} checks)", v.unexpected, v.total)
-          : v.expected ? fmt::format("PASS ({} checks, {} expected failures)", v.total, v.expected)
-                       : fmt::format("PASS ({} checks)", v.total),
-          number(s.worst_volume_ratio), s.si_frames, number(s.worst_rms),
-          s.frames ? s.total_ms / static_cast<double>(s.frames) : 0.0,
-          s.sample_vertices ? std::to_string(*s.sample_vertices) : std::string("-"),
-          s.failed_frames ? fmt::format("<br><span class=\"fail\">{} of {} frames FAILED</span>",
-                                        s.failed_frames, s.frames)
-                          : std::string());
-    }
-    html += "</tr>\n";
-  }
-  html +=
-      "</table>\n<table class=\"checks\"><tr><th class=\"l\">scene</th><th "
-      "class=\"l\">method</th><th class=\"l\">check</th><th class=\"l\">kind</th><th "
-      "class=\"l\">frames</th><th class=\"l\">result</th><th class=\"l\">detail</th></tr>\n";
-  for (const CheckRecord& check : report.checks) {
-    if (check.kind == CheckKind::kClaim) continue;
-    html += fmt::format(
-        "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l\">{}</td><td "
-        "class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td><td "
-        "class=\"l\">{}{}</td></tr>\n",
-        escape(check.scene), escape(check.method), escape(check.check), to_string(check.kind),
-        escape(check.range), css_class(check.outcome), outcome_text(check.outcome),
-        escape(check.message),
-        check.expected_reason.empty()
-            ? std::string()
-            : fmt::format("<br><em>expected to fail: {}</em>", escape(check.expected_reason)));
-  }
-  html += "</table>\n";
-}
-
 // Failed frames first, in red: their metrics are null and they have no picture, so every
 // other section would only show a gap.
 void failed_frames_section(std::string& html, const Report& report) {
@@ -272,98 +85,6 @@ void failed_frames_section(std::string& html, const Report& report) {
             escape(run.key()), frame.index, frame.angle_deg, escape(frame.failed_stage),
             escape(frame.error));
   html += "</table>\n";
-}
-
-void comparison_section(std::string& html, const ComparisonResult& c) {
-  html += "<h2 id=\"comparison\">Comparison with the baseline</h2>\n";
-  html += fmt::format(
-      "<p>Baseline <code>{}</code>: <span class=\"{}\">{}</span>; {} metric values and {} images "
-      "compared.</p>\n",
-      escape(c.baseline_folder), c.regressed() ? "fail" : "pass",
-      c.regressed() ? fmt::format("{} REGRESSIONS", c.regression_count())
-                    : std::string("no regression"),
-      c.metrics_compared, c.images_compared);
-  if (!c.presence.empty()) {
-    html +=
-        "<table><tr><th class=\"l\">what</th><th class=\"l\">item</th><th "
-        "class=\"l\">status</th></tr>\n";
-    for (const PresenceChange& p : c.presence)
-      html += fmt::format(
-          "<tr><td class=\"l\">{}</td><td class=\"l\">{}</td><td class=\"l {}\">{}</td></tr>\n",
-          escape(p.what), escape(p.item), p.missing ? "regression" : "",
-          p.missing ? "missing (regression)" : "new");
-    html += "</table>\n";
-  }
-  if (!c.verdicts.empty()) {
-    html +=
-        "<table><tr><th class=\"l\">check or claim</th><th class=\"l\">baseline</th><th "
-        "class=\"l\">current</th><th class=\"l\">measured now</th></tr>\n";
-    for (const VerdictChange& v : c.verdicts)
-      html += fmt::format(
-          "<tr><td class=\"l\">{}</td><td class=\"l {}\">{}</td><td class=\"l {}\">{}{}</td><td "
-          "class=\"l\">{}</td></tr>\n",
-          escape(v.item), v.baseline ? css_class(*v.baseline) : "",
-          v.baseline ? outcome_text(*v.baseline) : "new", css_class(v.current),
-          outcome_text(v.current), v.regression() ? " (REGRESSION)" : "", escape(v.message));
-    html += "</table>\n";
-  }
-  if (!c.failed_frames.empty()) {
-    html +=
-        "<table><tr><th class=\"l\">failed frame</th><th>angle</th><th class=\"l\">stage</th>"
-        "<th class=\"l\">reason</th><th class=\"l\">verdict</th></tr>\n";
-    for (const FailedFrameChange& f : c.failed_frames)
-      html += fmt::format(
-          "<tr><td class=\"l\">{} frame {}</td><td>{:g}</td><td class=\"l\">{}</td>"
-          "<td class=\"l\">{}</td><td class=\"l {}\">{}</td></tr>\n",
-          escape(f.run), f.frame, f.angle_deg, escape(f.stage), escape(f.error),
-          f.regression() ? "regression" : (f.failed_in_current ? "fail" : "improvement"),
-          f.regression() ? "failed (REGRESSION)"
-                         : (f.failed_in_current ? "still failing (failed in the baseline too)"
-                                                : "recovered (failed in the baseline)"));
-    html += "</table>\n";
-  }
-  if (!c.metric_changes.empty()) {
-    html +=
-        "<table><tr><th class=\"l\">run</th><th>frame</th><th>angle</th><th class=\"l\">metric</th>"
-        "<th>baseline</th><th>current</th><th>delta</th><th>allowed</th><th "
-        "class=\"l\">verdict</th></tr>\n";
-    for (const MetricChange& m : c.metric_changes) {
-      const std::string delta = m.baseline && m.current
-                                    ? fmt::format("{:+.4g}", *m.current - *m.baseline)
-                                    : std::string("-");
-      html += fmt::format(
-          "<tr><td class=\"l\">{}</td><td>{}</td><td>{:g}</td><td class=\"l\">{}</td><td>{}</td>"
-          "<td>{}</td><td>{}</td><td>{:.3g}</td><td class=\"l {}\">{}</td></tr>\n",
-          escape(m.run), m.frame, m.angle_deg, escape(m.metric), number(m.baseline, 6),
-          number(m.current, 6), delta, m.allowed, to_string(m.verdict), to_string(m.verdict));
-    }
-    html += "</table>\n";
-  }
-  if (!c.images.empty()) {
-    html +=
-        "<table class=\"diffs\"><tr><th class=\"l\">frame</th><th>reference</th><th>new</th>"
-        "<th>diff</th><th class=\"l\">result</th></tr>\n";
-    for (const ImageChange& i : c.images) {
-      // The comparison copies the baseline image into the report: every link of the folder is
-      // relative, so a moved or archived report keeps working. A copy that failed is named,
-      // never linked by its absolute path (that link would break with the folder's move).
-      const std::string baseline_cell =
-          i.baseline_copy_path.empty()
-              ? fmt::format("not copied into the report: {}", escape(i.baseline_path))
-              : fmt::format("<img src=\"{}\" alt=\"baseline\">", url(i.baseline_copy_path));
-      html += fmt::format(
-          "<tr><td class=\"l\">{} frame {} ({})</td><td>{}</td>"
-          "<td><img src=\"{}\" alt=\"current\"></td><td>{}</td><td class=\"l "
-          "{}\">{}<br>{}</td></tr>\n",
-          escape(i.run), i.frame, escape(i.view), baseline_cell, url(i.current_path),
-          i.diff_path.empty() ? std::string("-")
-                              : fmt::format("<img src=\"{}\" alt=\"diff\">", url(i.diff_path)),
-          i.passed ? "" : "regression",
-          i.passed ? (i.warned ? "changed (within tolerance)" : "changed") : "REGRESSION",
-          escape(i.summary));
-    }
-    html += "</table>\n";
-  }
 }
 
 }  // namespace
@@ -417,8 +138,8 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
   html += " | <a href=\"report.json\">report.json</a> | <a href=\"junit.xml\">junit.xml</a></p>\n";
 
   failed_frames_section(html, report);
-  if (comparison) comparison_section(html, *comparison);
-  summary_section(html, report);
+  if (comparison) detail::comparison_section(html, *comparison);
+  detail::summary_section(html, report);
   html += detail::viewer_section(report);
 
   html += "<h2 id=\"plots\">Metrics against the pose</h2>\n<div class=\"plots\">\n";
