@@ -2,13 +2,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/kernel/errors.hpp>
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/shard_plan.hpp>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <stdexcept>
 
 namespace ccm::reports {
 namespace {
@@ -35,7 +35,8 @@ ShardSpec parse_shard_spec(std::string_view text) {
 }
 
 void assign_shards(std::vector<WorkUnit>& units, int count) {
-  if (count < 1) throw std::invalid_argument("assign_shards: count must be >= 1");
+  // A count below 1 is a bug of the caller: parse_shard_spec rejects it in the input.
+  if (count < 1) throw LogicError("assign_shards: count must be >= 1");
   std::vector<std::size_t> order(units.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   // stable_sort keeps the given order among equal costs: the tie-break every shard shares.

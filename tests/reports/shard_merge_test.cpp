@@ -4,10 +4,14 @@
 // together, and bad --shard values, are errors that name them.
 #include <gtest/gtest.h>
 
+#include <ccm/kernel/errors.hpp>
 #include <ccm/reports/exit_codes.hpp>
+#include <ccm/reports/matrix_run.hpp>
+#include <ccm/reports/scenario.hpp>
 #include <ccm/reports/shard_plan.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "report_test_support.hpp"
 
@@ -46,7 +50,29 @@ TEST(ShardPlan, LongestProcessingTimeKeepsTheHugeUnitAlone) {
   std::vector<int> shards;
   for (const WorkUnit& unit : equal) shards.push_back(unit.shard);
   EXPECT_EQ(shards, (std::vector<int>{1, 2, 3, 1, 2}));
-  EXPECT_THROW(assign_shards(equal, 0), std::invalid_argument);
+  EXPECT_THROW(assign_shards(equal, 0), LogicError);
+}
+
+// A shard run without a manifest to fill is a bug of the caller (the command line always
+// passes one), refused before any scene is run.
+TEST(ShardPlan, AShardRunWithoutAManifestIsALogicError) {
+  const Scenario scenario = parse_scenario(R"(methods = ["lbs"]
+[[scene]]
+name = "cylinder"
+kind = "cylinder"
+rings = 16
+segments = 12
+animations = ["bend"]
+bend = { first_deg = 0.0, last_deg = 60.0, step_deg = 60.0 }
+)",
+                                           "shard.toml");
+  RunOptions options;
+  options.render = false;
+  options.shard = ShardSpec{1, 2};
+  std::ostringstream out;
+  Progress progress(out, ProgressStyle::kQuiet);
+  EXPECT_THROW(run_matrix(scenario, options, progress), LogicError);
+  EXPECT_EQ(out.str(), "");
 }
 
 // report.json without what may differ between two runs of the same scenario.

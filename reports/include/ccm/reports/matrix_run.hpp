@@ -24,8 +24,9 @@ struct RunOptions {
   FrameStageHook before_frame_stage;  // test seam for fault injection (empty: none)
   // Only shard K of N of the (scene, method, animation) units (shard_plan.hpp). The report
   // is then partial (Report::shard is set), has no contact sheets (they span methods), and
-  // *shard_manifest (required) receives the plan, and what `merge` needs to build the rest;
-  // the sheets' thumbnails are written below `folder` (kShardThumbnailFolder).
+  // *shard_manifest (required: without it run_matrix throws LogicError) receives the plan, and what
+  // `merge` needs to build the rest; the sheets' thumbnails are written below `folder`
+  // (kShardThumbnailFolder).
   std::optional<ShardSpec> shard;
   ShardManifest* shard_manifest = nullptr;
 };

@@ -33,8 +33,8 @@ struct WorkUnit {
 
 // Sets every unit's shard: units in decreasing cost (ties: the order given) each go to the
 // shard with the least cost so far (ties: the lowest index). Deterministic for a given
-// order, which is the report's order (scene, animation, method). Throws std::invalid_argument
-// when count < 1.
+// order, which is the report's order (scene, animation, method). Throws LogicError when
+// count < 1 (a caller contract: parse_shard_spec never gives one).
 void assign_shards(std::vector<WorkUnit>& units, int count);
 
 // The summed cost of each shard (index 0 is shard 1).
