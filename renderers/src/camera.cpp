@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ccm/kernel/errors.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <cmath>
 #include <stdexcept>
@@ -66,14 +67,14 @@ double Camera::pixel_footprint(double distance) const {
 Camera look_at(const Vec3& position, const Vec3& target, const Vec3& up_hint, int width, int height,
                bool orthographic, double half_height_or_tan_half_fov) {
   if (width <= 0 || height <= 0)
-    throw std::invalid_argument(
+    throw LogicError(
         fmt::format("camera image size {}x{}: width and height must be positive", width, height));
   Camera camera;
   camera.position = position;
   camera.forward = (target - position).normalized();
   camera.right = camera.forward.cross(up_hint);
   if (camera.right.norm() < 1e-12 || !camera.forward.allFinite())
-    throw std::invalid_argument("camera: the up hint is parallel to the view direction");
+    throw LogicError("camera: the up hint is parallel to the view direction");
   camera.right.normalize();
   camera.up = camera.right.cross(camera.forward);
   camera.orthographic = orthographic;
@@ -125,10 +126,10 @@ Eigen::Vector2d projected_half_extents(View view, const Eigen::AlignedBox3d& bou
 ImageSize fitted_image_size(View view, const Eigen::AlignedBox3d& bounds, int max_width,
                             int max_height) {
   if (bounds.isEmpty() || !bounds.min().allFinite() || !bounds.max().allFinite())
-    throw std::invalid_argument("fitted_image_size: the bounding box is empty or not finite");
+    throw LogicError("fitted_image_size: the bounding box is empty or not finite");
   if (max_width <= 0 || max_height <= 0)
-    throw std::invalid_argument(fmt::format(
-        "fitted_image_size: {}x{}: width and height must be positive", max_width, max_height));
+    throw LogicError(fmt::format("fitted_image_size: {}x{}: width and height must be positive",
+                                 max_width, max_height));
   const Eigen::Vector2d half = projected_half_extents(view, bounds);
   const double box_aspect = std::max(half.x(), 1e-12) / std::max(half.y(), 1e-12);
   const double max_aspect = static_cast<double>(max_width) / max_height;
@@ -145,8 +146,8 @@ ImageSize fitted_image_size(View view, const Eigen::AlignedBox3d& bounds, int ma
 Camera frame_camera(View view, const Eigen::AlignedBox3d& bounds, int width, int height,
                     bool orthographic, double margin) {
   if (bounds.isEmpty() || !bounds.min().allFinite() || !bounds.max().allFinite())
-    throw std::invalid_argument("frame_camera: the bounding box is empty or not finite");
-  if (margin < 0) throw std::invalid_argument("frame_camera: margin must not be negative");
+    throw LogicError("frame_camera: the bounding box is empty or not finite");
+  if (margin < 0) throw LogicError("frame_camera: margin must not be negative");
   const ViewDirections dirs = directions_of(view);
   const Vec3 centre = bounds.center();
   const Vec3 right = dirs.forward.cross(dirs.up).normalized();

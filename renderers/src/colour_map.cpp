@@ -11,7 +11,7 @@
 namespace ccm::render {
 
 ColourMap::ColourMap(const std::string& name, int entries) : name_(name) {
-  if (entries < 2) throw std::invalid_argument("colour map: at least two entries");
+  if (entries < 2) throw LogicError("colour map: at least two entries");
   // A one-row ramp from 0 to 1 through OpenImageIO's map gives the table.
   OIIO::ImageBuf ramp(OIIO::ImageSpec(entries, 1, 1, OIIO::TypeDesc::FLOAT));
   for (int i = 0; i < entries; ++i) {

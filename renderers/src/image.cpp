@@ -1,13 +1,13 @@
 #include <fmt/format.h>
 
+#include <ccm/kernel/errors.hpp>
 #include <ccm/renderers/image.hpp>
-#include <stdexcept>
 
 namespace ccm::render {
 
 Image::Image(int width_, int height_, const Rgb& fill) : width(width_), height(height_) {
   if (width_ <= 0 || height_ <= 0)
-    throw std::invalid_argument(
+    throw LogicError(
         fmt::format("image size {}x{}: width and height must be positive", width_, height_));
   pixels.resize(pixel_count() * 3);
   for (std::size_t i = 0; i < pixel_count(); ++i)

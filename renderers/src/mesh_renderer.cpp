@@ -18,7 +18,6 @@
 #include <ccm/renderers/mesh_renderer.hpp>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 
 namespace ccm::render {
 namespace {
@@ -27,11 +26,12 @@ constexpr int kTileSize = 16;    // pixels; fixed, so tiling never depends on th
 constexpr int kPacketWidth = 8;  // rtcIntersect8: one packet is 8 adjacent pixels of a row
 constexpr int kAoSamples = 8;    // one rtcOccluded8 packet per shaded pixel
 
+// Embree failing on a validated mesh is nothing the input can cause: an internal error, so a
+// LogicError (reported as internal, as the errors.hpp rule has it).
 void throw_on_device_error(RTCDevice device, const char* what) {
   const RTCError error = rtcGetDeviceError(device);
   if (error != RTC_ERROR_NONE)
-    throw std::runtime_error(
-        fmt::format("Embree: {} failed (error {})", what, static_cast<int>(error)));
+    throw LogicError(fmt::format("Embree: {} failed (error {})", what, static_cast<int>(error)));
 }
 
 // One device for the process: creating a device starts Embree's thread machinery, which is
@@ -39,7 +39,7 @@ void throw_on_device_error(RTCDevice device, const char* what) {
 RTCDevice shared_device() {
   static RTCDevice device = [] {
     RTCDevice d = rtcNewDevice(nullptr);
-    if (!d) throw std::runtime_error("Embree: cannot create a device (unsupported CPU?)");
+    if (!d) throw LogicError("Embree: cannot create a device (unsupported CPU?)");
     return d;
   }();
   return device;
@@ -309,7 +309,7 @@ void trace_primary_rays(RTCScene scene, const Camera& camera, int width, int hei
 
 void check_size(int width, int height) {
   if (width <= 0 || height <= 0)
-    throw std::invalid_argument(
+    throw LogicError(
         fmt::format("render size {}x{}: width and height must be positive", width, height));
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <ccm/kernel/errors.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <vector>
 
@@ -71,10 +72,9 @@ TEST(Camera, SequenceBoundsCoverEveryFrame) {
 }
 
 TEST(Camera, BadFramingInputIsRejected) {
-  EXPECT_THROW(frame_camera(View::kSide, Eigen::AlignedBox3d(), 10, 10, true),
-               std::invalid_argument);
+  EXPECT_THROW(frame_camera(View::kSide, Eigen::AlignedBox3d(), 10, 10, true), ccm::LogicError);
   const Eigen::AlignedBox3d box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
-  EXPECT_THROW(frame_camera(View::kSide, box, 0, 10, true), std::invalid_argument);
+  EXPECT_THROW(frame_camera(View::kSide, box, 0, 10, true), ccm::LogicError);
 }
 
 TEST(FittedImageSize, TakesTheAspectOfTheBoxWithinTheMaximum) {
@@ -88,9 +88,8 @@ TEST(FittedImageSize, TakesTheAspectOfTheBoxWithinTheMaximum) {
   EXPECT_EQ(tall.width, 150);
   box = Eigen::AlignedBox3d(Vec3(-10, -0.01, -1), Vec3(10, 0.01, 1));  // edge-on: a quarter
   EXPECT_EQ(fitted_image_size(View::kSide, box, 512, 512).height, 128);
-  EXPECT_THROW(fitted_image_size(View::kSide, Eigen::AlignedBox3d(), 64, 64),
-               std::invalid_argument);
-  EXPECT_THROW(fitted_image_size(View::kSide, box, 0, 64), std::invalid_argument);
+  EXPECT_THROW(fitted_image_size(View::kSide, Eigen::AlignedBox3d(), 64, 64), ccm::LogicError);
+  EXPECT_THROW(fitted_image_size(View::kSide, box, 0, 64), ccm::LogicError);
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ TEST(ImageIo, ExrStoresLinearHalfFloats) {
 }
 
 TEST(ImageIo, ZeroSizeImageIsAClearError) {
-  EXPECT_THROW(Image(0, 4), std::invalid_argument);
+  EXPECT_THROW(Image(0, 4), ccm::LogicError);
   try {
     write_png(Image{}, scratch("empty.png"));
     FAIL();

@@ -296,8 +296,8 @@ TEST(MeshRenderer, BadInputGivesClearErrors) {
   const Camera camera = frame_camera(View::kSide, bounds_of(sphere), 32, 32, true);
   RenderOptions zero;
   zero.width = 0;
-  EXPECT_THROW(renderer.render(camera, zero), std::invalid_argument);
-  EXPECT_THROW(renderer.face_ids(camera, 32, 0), std::invalid_argument);
+  EXPECT_THROW(renderer.render(camera, zero), ccm::LogicError);
+  EXPECT_THROW(renderer.face_ids(camera, 32, 0), ccm::LogicError);
   RenderOptions small;
   small.width = small.height = 32;
   Overlay wrong_face;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/validators/frame_validator.hpp>
 
@@ -82,9 +83,9 @@ TEST(FrameValidatorReference, WrongSizesAreRejectedByName) {
   const Rig& rig = small_cylinder().rig;
   const FrameValidator validator(rig);
   const std::vector<Vec3> short_frame(3, Vec3::Zero());
-  EXPECT_THROW(validator.measure(Pose::identity(2), short_frame), std::invalid_argument);
+  EXPECT_THROW(validator.measure(Pose::identity(2), short_frame), ccm::LogicError);
   EXPECT_THROW(validator.measure(Pose::identity(2), rig.bind_mesh.positions, short_frame),
-               std::invalid_argument);
+               ccm::LogicError);
 }
 
 }  // namespace

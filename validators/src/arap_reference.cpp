@@ -12,7 +12,6 @@
 #include <map>
 #include <mutex>
 #include <numeric>
-#include <stdexcept>
 #include <utility>
 
 #include "arap_energy.hpp"
@@ -239,9 +238,9 @@ const std::vector<std::uint32_t>& ArapReference::control_bones() const {
 }
 double ArapReference::energy(std::span<const Vec3> positions) const {
   if (positions.size() != state_->rig.bind_mesh.vertex_count())
-    throw std::invalid_argument(fmt::format("{}: ARAP energy of {} positions, the bind mesh has {}",
-                                            state_->rig.name, positions.size(),
-                                            state_->rig.bind_mesh.vertex_count()));
+    throw LogicError(fmt::format("{}: ARAP energy of {} positions, the bind mesh has {}",
+                                 state_->rig.name, positions.size(),
+                                 state_->rig.bind_mesh.vertex_count()));
   return state_->energy(positions);
 }
 

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <stdexcept>
 #include <string_view>
 
 #include "mesh_edges.hpp"
@@ -269,11 +268,11 @@ FrameMetrics FrameValidator::measure(const Pose& pose, std::span<const Vec3> pos
   const Rig& rig = s.rig;
   const std::size_t n = rig.bind_mesh.vertex_count();
   if (positions.size() != n)
-    throw std::invalid_argument(
+    throw LogicError(
         fmt::format("{}: frame has {} positions, the bind mesh {}", rig.name, positions.size(), n));
   if (!reference.empty() && reference.size() != n)
-    throw std::invalid_argument(fmt::format("{}: reference has {} positions, the bind mesh {}",
-                                            rig.name, reference.size(), n));
+    throw LogicError(fmt::format("{}: reference has {} positions, the bind mesh {}", rig.name,
+                                 reference.size(), n));
   const std::vector<Mat34> skinning = rig.skeleton.skinning_matrices(pose);
 
   FrameMetrics m;

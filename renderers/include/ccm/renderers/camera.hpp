@@ -14,7 +14,9 @@ namespace ccm::render {
 // looks from above, in front and to the side.
 enum class View { kSide, kFront, kTop, kThreeQuarter };
 
-// "side", "front", "top", "three-quarter". Throws std::invalid_argument naming the bad name.
+// "side", "front", "top", "three-quarter". Throws std::invalid_argument naming the bad name:
+// still not an InputError, because `ccm-suite render` turns exactly that type into a usage
+// error (see the report of issue 17).
 View parse_view(const std::string& name);
 std::string view_name(View view);
 
@@ -37,7 +39,8 @@ struct Camera {
   double pixel_footprint(double distance) const;
 };
 
-// A camera at `position` looking at `target`; `up_hint` must not be parallel to the view.
+// A camera at `position` looking at `target`; `up_hint` must not be parallel to the view and
+// the size must be positive (LogicError otherwise).
 Camera look_at(const Vec3& position, const Vec3& target, const Vec3& up_hint, int width, int height,
                bool orthographic, double half_height_or_tan_half_fov);
 
@@ -47,7 +50,7 @@ void extend_bounds(Eigen::AlignedBox3d& bounds, std::span<const Vec3> positions)
 
 // Frames `bounds` for `view`: the projected box fills the image, with `margin` (a fraction of
 // the extent, 0 = touching the border) on the tighter side. Perspective uses a 30 degree
-// vertical field of view. Throws std::invalid_argument for an empty box or a bad size.
+// vertical field of view. Throws LogicError for an empty box or a bad size.
 Camera frame_camera(View view, const Eigen::AlignedBox3d& bounds, int width, int height,
                     bool orthographic, double margin = 0.05);
 
@@ -55,7 +58,7 @@ Camera frame_camera(View view, const Eigen::AlignedBox3d& bounds, int width, int
 // `view` (margin included), so a long straight limb is not a thin strip across a square of
 // background. Neither side is made smaller than a quarter of its maximum (a box seen edge-on
 // keeps a usable picture). Frame the camera with the result: frame_camera(view, bounds,
-// size.width, size.height, ...). Throws std::invalid_argument as frame_camera does.
+// size.width, size.height, ...). Throws LogicError as frame_camera does.
 struct ImageSize {
   int width = 0, height = 0;
 };

@@ -15,7 +15,7 @@ struct Image {
   std::vector<float> pixels;  // width * height * 3, linear RGB
 
   Image() = default;
-  // Throws std::invalid_argument when a side is not positive (an empty image is a bug).
+  // Throws LogicError when a side is not positive (an empty image is a bug).
   Image(int width, int height, const Rgb& fill = {0.0f, 0.0f, 0.0f});
 
   bool empty() const { return width <= 0 || height <= 0; }

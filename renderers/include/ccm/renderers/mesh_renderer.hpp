@@ -42,7 +42,7 @@ class MeshRenderer {
   // Shaded picture of options.width x options.height pixels; the camera's view and scale are
   // kept and its own size ignored (frame it with the same aspect to avoid stretching).
   // Deterministic: every pixel depends only on its own rays, whatever the thread count.
-  // Throws std::invalid_argument on a bad size and InputError on a bad overlay.
+  // Throws LogicError on a bad size and InputError on a bad overlay.
   Image render(const Camera& camera, const RenderOptions& options,
                const Overlay& overlay = {}) const;
 

@@ -34,8 +34,8 @@ class FrameValidator {
 
   // `positions`: the deformed frame, one per bind-mesh vertex. `pose`: the pose it was
   // deformed with (places the joint centres). `reference`: the reference shape of the same
-  // pose, or empty (reference metrics are then null with a reason). Throws
-  // std::invalid_argument when a size does not match the rig. Thread-safe, deterministic.
+  // pose, or empty (reference metrics are then null with a reason). Throws LogicError when a
+  // size does not match the rig. Thread-safe, deterministic.
   FrameMetrics measure(const Pose& pose, std::span<const Vec3> positions,
                        std::span<const Vec3> reference = {}) const;
 
