@@ -1,28 +1,28 @@
-#include <algorithm>
 #include <ccm/kernel/mesh_edge_graph.hpp>
-#include <utility>
+#include <ccm/kernel/mesh_edges.hpp>
 
 namespace ccm {
 
 MeshEdgeGraph::MeshEdgeGraph(const Mesh& mesh) {
   const std::size_t n = mesh.vertex_count();
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> directed;
-  directed.reserve(mesh.triangle_count() * 6);
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      directed.emplace_back(a, b);
-      directed.emplace_back(b, a);
-    }
-  std::sort(directed.begin(), directed.end());
-  directed.erase(std::unique(directed.begin(), directed.end()), directed.end());
+  const std::vector<MeshEdge> edges = mesh_edges(mesh.triangles);
+  // Each edge {a, b} is a neighbour of both ends (a degenerate one of its only end, once).
   offsets_.assign(n + 1, 0);
-  for (const auto& [a, b] : directed) ++offsets_[a + 1];
+  for (const MeshEdge& e : edges) {
+    ++offsets_[e.a + 1];
+    if (e.b != e.a) ++offsets_[e.b + 1];
+  }
   for (std::size_t v = 0; v < n; ++v) offsets_[v + 1] += offsets_[v];
-  edges_.resize(directed.size());
-  for (std::size_t k = 0; k < directed.size(); ++k) {
-    const auto [a, b] = directed[k];
-    edges_[k] = EdgeTo{b, (mesh.positions[a] - mesh.positions[b]).norm()};
+  edges_.resize(offsets_[n]);
+  // Filled in edge order, every row comes out sorted: v's neighbours below it arrive from the
+  // edges (x, v), ordered by x, all before the edges (v, y), ordered by y.
+  std::vector<std::uint32_t> next(offsets_.begin(), offsets_.end() - 1);
+  auto add = [&](std::uint32_t from, std::uint32_t to) {
+    edges_[next[from]++] = EdgeTo{to, (mesh.positions[from] - mesh.positions[to]).norm()};
+  };
+  for (const MeshEdge& e : edges) {
+    add(e.a, e.b);
+    if (e.b != e.a) add(e.b, e.a);
   }
 }
 

@@ -1,7 +1,6 @@
+#include <ccm/kernel/mesh_edges.hpp>
 #include <ccm/kernel/mesh_topology.hpp>
-#include <map>
 #include <numeric>
-#include <utility>
 
 #include "open_mesh_conversion.hpp"
 
@@ -9,19 +8,13 @@ namespace ccm {
 
 TopologyReport analyse_topology(const Mesh& mesh) {
   TopologyReport report;
-  // Directed-edge census first: it sees what OpenMesh would refuse. An edge used twice in
-  // the same direction means inconsistent orientation; used by more than two faces, it is
-  // non-manifold.
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  for (const auto& [edge, n] : directed) {
-    const auto [a, b] = edge;
-    const auto rev = directed.find({b, a});
-    const int opposite = rev == directed.end() ? 0 : rev->second;
-    if (n > 1) report.consistently_oriented = false;
-    if (n + opposite > 2) report.manifold = false;
-    if (opposite == 0 && n == 1) ++report.boundary_edges;
+  // Edge census first: it sees what OpenMesh would refuse. An edge with two sides running
+  // the same way means inconsistent orientation; with more than two sides, it is
+  // non-manifold; with one, it is on the boundary.
+  for (const MeshEdge& edge : mesh_edges(mesh.triangles)) {
+    if (edge.sides_a_to_b > 1 || edge.sides_b_to_a > 1) report.consistently_oriented = false;
+    if (edge.sides_a_to_b + edge.sides_b_to_a > 2) report.manifold = false;
+    if (edge.boundary() && edge.a != edge.b) ++report.boundary_edges;
   }
   detail::OpenTriMesh om;
   const std::size_t refused = detail::to_open_mesh(mesh, om);

@@ -3,9 +3,10 @@
 #include <ccm/kernel/arm_scene.hpp>
 #include <ccm/kernel/cylinder_scene.hpp>
 #include <ccm/kernel/joint_bend_sweep.hpp>
+#include <ccm/kernel/mesh_edges.hpp>
 #include <ccm/kernel/rig_import.hpp>
 #include <ccm/reports/scene_factory.hpp>
-#include <map>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -14,24 +15,32 @@ namespace {
 
 // An edge that more than two triangles share, or two share in the same direction, has no
 // half-edge structure: CGAL's ARAP deformation (which every run measures against) refuses it.
+// The edge named is the first bad one in (from, to) order of its sides' directions.
 void reject_non_manifold_edges(const Mesh& mesh, const std::string& source) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
-  for (const Triangle& t : mesh.triangles)
-    for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
-  for (const auto& [edge, n] : directed) {
-    const auto reverse = directed.find({edge.second, edge.first});
-    const int faces = n + (reverse == directed.end() ? 0 : reverse->second);
-    if (faces > 2)
-      throw InputError(fmt::format(
-          "{}: non-manifold edge between vertices {} and {}: {} triangles share it (at most two "
-          "can); the ARAP reference cannot deform such a mesh",
-          source, edge.first, edge.second, faces));
-    if (n > 1)
-      throw InputError(fmt::format(
-          "{}: the triangles on the edge between vertices {} and {} disagree on orientation; "
-          "the ARAP reference cannot deform such a mesh",
-          source, edge.first, edge.second));
+  struct BadSide {
+    std::pair<std::uint32_t, std::uint32_t> edge;  // (from, to)
+    std::uint32_t same_way, faces;
+  };
+  std::optional<BadSide> first;
+  for (const MeshEdge& e : mesh_edges(mesh.triangles)) {
+    const std::uint32_t faces = e.sides_a_to_b + e.sides_b_to_a;
+    for (const BadSide side :
+         {BadSide{{e.a, e.b}, e.sides_a_to_b, faces}, BadSide{{e.b, e.a}, e.sides_b_to_a, faces}})
+      if (side.same_way > 0 && (faces > 2 || side.same_way > 1) &&
+          (!first || side.edge < first->edge))
+        first = side;
   }
+  if (!first) return;
+  const auto [from, to] = first->edge;
+  if (first->faces > 2)
+    throw InputError(fmt::format(
+        "{}: non-manifold edge between vertices {} and {}: {} triangles share it (at most two "
+        "can); the ARAP reference cannot deform such a mesh",
+        source, from, to, first->faces));
+  throw InputError(fmt::format(
+      "{}: the triangles on the edge between vertices {} and {} disagree on orientation; "
+      "the ARAP reference cannot deform such a mesh",
+      source, from, to));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <ccm/kernel/errors.hpp>
+#include <ccm/kernel/mesh_edges.hpp>
 #include <ccm/kernel/mesh_topology.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <cmath>
@@ -12,7 +13,6 @@
 #include <optional>
 #include <string_view>
 
-#include "mesh_edges.hpp"
 #include "surface_geometry.hpp"
 
 namespace ccm::validators {
@@ -54,7 +54,7 @@ struct FrameValidator::State {
   bool volume_capped = false;
   double orientation_sign = 1.0;  // -1 when the bind mesh is inward oriented
   Metric bind_volume;
-  std::vector<detail::MeshEdge> edges;
+  std::vector<MeshEdge> edges;
   std::vector<std::size_t> strain_edges;  // edges with a non-zero rest length
   std::vector<double> rest_length;        // per edge
   std::vector<JointBind> joints;
@@ -171,7 +171,7 @@ void FrameValidator::State::prepare_volume() {
 
 void FrameValidator::State::prepare_edges() {
   const Mesh& mesh = rig.bind_mesh;
-  edges = detail::collect_edges(mesh.triangles);
+  edges = mesh_edges(mesh.triangles);
   rest_length.resize(edges.size());
   std::size_t zero = 0;
   for (std::size_t e = 0; e < edges.size(); ++e) {
@@ -226,8 +226,7 @@ void FrameValidator::State::prepare_joints() {
       return std::abs((mesh.positions[v] - j.centre).dot(axis)) < j.region_half_width;
     };
     for (std::size_t e = 0; e < edges.size(); ++e)
-      if (edges[e].right_face != detail::MeshEdge::kNoFace && inside(edges[e].a) &&
-          inside(edges[e].b))
+      if (edges[e].interior() && inside(edges[e].a) && inside(edges[e].b))
         jb.region_edges.push_back(e);
     if (jb.region_edges.empty()) {
       jb.problem =
@@ -419,9 +418,9 @@ FrameMetrics FrameValidator::measure(const Pose& pose, std::span<const Vec3> pos
       double max_fold = -1.0;
       std::size_t degenerate = 0;
       for (const std::size_t e : jb.region_edges) {
-        const detail::MeshEdge& edge = s.edges[e];
-        const Vec3 n1 = face_normal(positions, rig.bind_mesh.triangles[edge.left_face]);
-        const Vec3 n2 = face_normal(positions, rig.bind_mesh.triangles[edge.right_face]);
+        const MeshEdge& edge = s.edges[e];
+        const Vec3 n1 = face_normal(positions, rig.bind_mesh.triangles[edge.first_face]);
+        const Vec3 n2 = face_normal(positions, rig.bind_mesh.triangles[edge.second_face]);
         const double l1 = n1.norm(), l2 = n2.norm();
         if (!(l1 > 0.0) || !(l2 > 0.0)) {
           ++degenerate;
