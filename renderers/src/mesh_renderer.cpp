@@ -19,12 +19,13 @@
 #include <cmath>
 #include <limits>
 
+#include "pixel_shading.hpp"
+
 namespace ccm::render {
 namespace {
 
 constexpr int kTileSize = 16;    // pixels; fixed, so tiling never depends on the thread count
 constexpr int kPacketWidth = 8;  // rtcIntersect8: one packet is 8 adjacent pixels of a row
-constexpr int kAoSamples = 8;    // one rtcOccluded8 packet per shaded pixel
 
 // Embree failing on a validated mesh is nothing the input can cause: an internal error, so a
 // LogicError (reported as internal, as the errors.hpp rule has it).
@@ -64,37 +65,7 @@ class FlushDenormals {
   unsigned flush_zero_, denormals_zero_;
 };
 
-using Vec3f = Eigen::Vector3f;
-
-// A stable per-pixel hash: the ambient-occlusion pattern is rotated per pixel (no banding)
-// yet depends only on the pixel's coordinates.
-std::uint32_t pixel_hash(std::uint32_t x, std::uint32_t y) {
-  std::uint32_t h = x * 0x9E3779B1u ^ (y + 0x7F4A7C15u) * 0x85EBCA77u;
-  h ^= h >> 15;
-  h *= 0x2C1B3C6Du;
-  h ^= h >> 12;
-  h *= 0x297A2D39u;
-  h ^= h >> 15;
-  return h;
-}
-
-// An orthonormal basis around a unit normal (Duff et al. 2017), branch-free and stable.
-void basis_around(const Vec3f& n, Vec3f& t, Vec3f& b) {
-  const float sign = std::copysign(1.0f, n.z());
-  const float a = -1.0f / (sign + n.z());
-  const float c = n.x() * n.y() * a;
-  t = Vec3f(1.0f + sign * n.x() * n.x() * a, sign * c, -sign * n.x());
-  b = Vec3f(c, sign + n.y() * n.y() * a, -n.y());
-}
-
-float radical_inverse_base2(std::uint32_t i) {
-  i = (i << 16u) | (i >> 16u);
-  i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
-  i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
-  i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
-  i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
-  return static_cast<float>(i) * 2.3283064365386963e-10f;
-}
+using detail::Vec3f;
 
 void init_ray8(RTCRayHit8& rh, int lane, const Vec3& origin, const Vec3& direction) {
   rh.ray.org_x[lane] = static_cast<float>(origin.x());
@@ -337,149 +308,24 @@ std::vector<std::int64_t> MeshRenderer::face_ids(const Camera& framed, int width
   return ids;
 }
 
+// The picture in three steps: the overlay checked and the shading set up (PixelShader), the
+// camera's primary rays traced and each hit shaded, then the colour bar drawn over it.
 Image MeshRenderer::render(const Camera& framed, const RenderOptions& options,
                            const Overlay& overlay) const {
   check_size(options.width, options.height);
   const Camera camera = resized(framed, options.width, options.height);
   const Impl& s = *impl_;
-  std::vector<std::uint8_t> highlighted;
-  if (!overlay.highlighted_faces.empty()) {
-    highlighted.assign(s.triangles.size(), 0);
-    for (std::uint32_t f : overlay.highlighted_faces) {
-      if (f >= s.triangles.size())
-        throw InputError(
-            fmt::format("overlay: highlighted face {} does not exist (the mesh has "
-                        "{} faces)",
-                        f, s.triangles.size()));
-      highlighted[f] = 1;
-    }
-  }
-  const bool heat_map = !overlay.vertex_scalar.empty();
-  if (heat_map && overlay.vertex_scalar.size() != s.vertex_normals.size())
-    throw InputError(fmt::format("overlay: {} scalar values for a mesh of {} vertices",
-                                 overlay.vertex_scalar.size(), s.vertex_normals.size()));
-  if (heat_map && !(overlay.scalar_max > overlay.scalar_min))
-    throw InputError(fmt::format("overlay: scalar range [{}, {}] is empty", overlay.scalar_min,
-                                 overlay.scalar_max));
-  std::optional<ColourMap> colour_map;
-  if (heat_map) colour_map.emplace(overlay.colormap);
-  if (heat_map && options.colour_bar) require_font(options.font);  // fail before the work
-
-  const double ao_radius = options.ao_radius > 0 ? options.ao_radius : 0.1 * s.bind_diagonal;
-  const Vec3f key_direction = Vec3f(-0.4f, 0.8f, 0.45f).normalized();
+  const detail::ShadedMesh mesh{s.scene, s.triangles, s.vertex_buffer, s.vertex_normals};
+  const detail::PixelShader shader(mesh, camera, options, overlay, s.bind_diagonal);
   Image image(options.width, options.height, options.background);
-
-  trace_primary_rays(
-      s.scene, camera, options.width, options.height,
-      [&](int x, int y, const RTCRayHit8& packet, int lane) {
-        if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) return;
-        const std::uint32_t face = packet.hit.primID[lane];
-        const float u = packet.hit.u[lane], v = packet.hit.v[lane], w = 1.0f - u - v;
-        const float t = packet.ray.tfar[lane];
-        const Vec3f direction(packet.ray.dir_x[lane], packet.ray.dir_y[lane],
-                              packet.ray.dir_z[lane]);
-        const Vec3f view = direction.normalized();
-        const Triangle& tri = s.triangles[face];
-        Vec3f geometric(packet.hit.Ng_x[lane], packet.hit.Ng_y[lane], packet.hit.Ng_z[lane]);
-        geometric.normalize();
-        if (geometric.dot(view) > 0) geometric = -geometric;  // two-sided
-        Vec3f normal = w * s.vertex_normals[tri[0]] + u * s.vertex_normals[tri[1]] +
-                       v * s.vertex_normals[tri[2]];
-        normal = normal.squaredNorm() > 0 ? Vec3f(normal.normalized()) : geometric;
-        if (normal.dot(geometric) < 0) normal = -normal;
-
-        Rgb colour;
-        if (!highlighted.empty() && highlighted[face]) {
-          colour = options.signal;  // unlit: unmistakable in any light
-        } else {
-          float occlusion = 1.0f;
-          if (options.ambient_occlusion) {
-            const Vec3f hit_point =
-                Vec3f(packet.ray.org_x[lane], packet.ray.org_y[lane], packet.ray.org_z[lane]) +
-                t * direction;
-            const float epsilon = static_cast<float>(1e-3 * ao_radius);
-            const Vec3f origin = hit_point + geometric * epsilon;
-            Vec3f tangent, bitangent;
-            basis_around(normal, tangent, bitangent);
-            const float rotation =
-                static_cast<float>(pixel_hash(x, y)) * 2.3283064365386963e-10f * 6.2831853f;
-            alignas(32) RTCRay8 rays;
-            alignas(32) int valid[kAoSamples];
-            for (int k = 0; k < kAoSamples; ++k) {
-              // Cosine-weighted Hammersley points, rotated per pixel.
-              const float u1 = (static_cast<float>(k) + 0.5f) / kAoSamples;
-              const float phi = 6.2831853f * radical_inverse_base2(k) + rotation;
-              const float radius = std::sqrt(u1);
-              const Vec3f d = tangent * (radius * std::cos(phi)) +
-                              bitangent * (radius * std::sin(phi)) + normal * std::sqrt(1.0f - u1);
-              valid[k] = -1;
-              rays.org_x[k] = origin.x();
-              rays.org_y[k] = origin.y();
-              rays.org_z[k] = origin.z();
-              rays.dir_x[k] = d.x();
-              rays.dir_y[k] = d.y();
-              rays.dir_z[k] = d.z();
-              rays.tnear[k] = 0.0f;
-              rays.tfar[k] = static_cast<float>(ao_radius);
-              rays.time[k] = 0.0f;
-              rays.mask[k] = 0xFFFFFFFFu;
-              rays.id[k] = 0;
-              rays.flags[k] = 0;
-            }
-            RTCIntersectContext context;
-            rtcInitIntersectContext(&context);
-            rtcOccluded8(valid, s.scene, &context, &rays);
-            int open = 0;
-            for (int k = 0; k < kAoSamples; ++k) open += rays.tfar[k] >= 0.0f ? 1 : 0;
-            occlusion = 0.3f + 0.7f * static_cast<float>(open) / kAoSamples;
-          }
-          const float light = options.ambient * occlusion +
-                              options.headlight * std::max(0.0f, -normal.dot(view)) * occlusion +
-                              options.key_light * std::max(0.0f, normal.dot(key_direction));
-          Rgb base = options.surface;
-          if (heat_map) {
-            const double value = w * overlay.vertex_scalar[tri[0]] +
-                                 u * overlay.vertex_scalar[tri[1]] +
-                                 v * overlay.vertex_scalar[tri[2]];
-            base = (*colour_map)((value - overlay.scalar_min) /
-                                 (overlay.scalar_max - overlay.scalar_min));
-            // A heat map must stay readable: less contrast from the light than plain surfaces.
-            const float readable = 0.45f + 0.55f * std::min(light, 1.0f);
-            for (int c = 0; c < 3; ++c) colour[c] = base[c] * readable;
-          } else {
-            for (int c = 0; c < 3; ++c) colour[c] = base[c] * light;
-          }
-        }
-        if (options.edges) {
-          // Distance to the nearest edge in world units: barycentric weight times the height of
-          // the triangle over the opposite edge; drawn where it is under the line width.
-          const Vec3f a = s.position(tri[0]), b = s.position(tri[1]), c = s.position(tri[2]);
-          const float double_area = (b - a).cross(c - a).norm();
-          const float bary[3] = {w, u, v};
-          const float opposite[3] = {(c - b).norm(), (c - a).norm(), (b - a).norm()};
-          float distance = std::numeric_limits<float>::infinity();
-          float smallest_height = std::numeric_limits<float>::infinity();
-          for (int i = 0; i < 3; ++i)
-            if (opposite[i] > 0) {
-              const float height = double_area / opposite[i];
-              distance = std::min(distance, bary[i] * height);
-              smallest_height = std::min(smallest_height, height);
-            }
-          const float footprint = static_cast<float>(camera.pixel_footprint(t));
-          const float line = static_cast<float>(options.edge_width_pixels) * footprint;
-          // Triangles only a few pixels across would be all edge: fade their lines out, so a
-          // million-vertex mesh reads as a surface rather than as a black smear.
-          const float pixels_across = footprint > 0 ? smallest_height / footprint : 0.0f;
-          const float fade = std::clamp((pixels_across - 3.0f) / 5.0f, 0.0f, 1.0f);
-          const float coverage =
-              line > 0 ? fade * std::clamp(1.0f - distance / line, 0.0f, 1.0f) : 0.0f;
-          for (int k = 0; k < 3; ++k) colour[k] = colour[k] * (1.0f - 0.75f * coverage);
-        }
-        image.set(x, y, colour);
-      });
-
-  if (heat_map && options.colour_bar)
-    draw_colour_bar(image, *colour_map, overlay.scalar_min, overlay.scalar_max,
+  trace_primary_rays(s.scene, camera, options.width, options.height,
+                     [&](int x, int y, const RTCRayHit8& packet, int lane) {
+                       if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) return;
+                       image.set(x, y,
+                                 shader.colour(detail::surface_hit(mesh, packet, lane), x, y));
+                     });
+  if (shader.colour_map() && options.colour_bar)
+    draw_colour_bar(image, *shader.colour_map(), overlay.scalar_min, overlay.scalar_max,
                     overlay.scalar_label, options.font);
   return image;
 }
