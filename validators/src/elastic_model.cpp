@@ -1,0 +1,357 @@
+// The elastic reference's set-up: the volume mesh and its rest shape, the embedding of the
+// surface in it, the bones' and joints' rigid cores, and the global step's prefactored
+// matrix. No CGAL here: Mesh_3 is in tetrahedralise.cpp, hole caps in surface_geometry.cpp.
+#include <fmt/format.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <ccm/kernel/mesh_topology.hpp>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "elastic_state.hpp"
+#include "surface_geometry.hpp"
+
+namespace ccm::validators {
+namespace {
+
+using elastic::kFree;
+using elastic::SparseMatrix;
+using elastic::Tet;
+
+// A uniform grid of boxes for nearest-element queries (tets, surface vertices).
+class BoxGrid {
+ public:
+  BoxGrid(const Eigen::AlignedBox3d& bounds, double cell) : origin_(bounds.min()), cell_(cell) {
+    const Vec3 extent = bounds.max() - bounds.min();
+    for (int k = 0; k < 3; ++k) size_[k] = std::max(1, static_cast<int>(extent[k] / cell) + 1);
+    cells_.resize(static_cast<std::size_t>(size_[0]) * size_[1] * size_[2]);
+  }
+  void insert(const Eigen::AlignedBox3d& box, std::uint32_t item) {
+    const auto lo = index(box.min()), hi = index(box.max());
+    for (int x = lo[0]; x <= hi[0]; ++x)
+      for (int y = lo[1]; y <= hi[1]; ++y)
+        for (int z = lo[2]; z <= hi[2]; ++z) cells_[flat(x, y, z)].push_back(item);
+  }
+  // Items in the cells within `ring` cells of p's, in a fixed order (may repeat).
+  template <class Visit>
+  void visit(const Vec3& p, int ring, Visit&& visit_item) const {
+    const auto c = index(p);
+    for (int x = std::max(0, c[0] - ring); x <= std::min(size_[0] - 1, c[0] + ring); ++x)
+      for (int y = std::max(0, c[1] - ring); y <= std::min(size_[1] - 1, c[1] + ring); ++y)
+        for (int z = std::max(0, c[2] - ring); z <= std::min(size_[2] - 1, c[2] + ring); ++z)
+          for (const std::uint32_t item : cells_[flat(x, y, z)]) visit_item(item);
+  }
+  int max_ring() const { return std::max({size_[0], size_[1], size_[2]}); }
+
+ private:
+  std::array<int, 3> index(const Vec3& p) const {
+    std::array<int, 3> i;
+    for (int k = 0; k < 3; ++k)
+      i[k] = std::clamp(static_cast<int>(std::floor((p[k] - origin_[k]) / cell_)), 0, size_[k] - 1);
+    return i;
+  }
+  std::size_t flat(int x, int y, int z) const {
+    return (static_cast<std::size_t>(x) * size_[1] + y) * size_[2] + z;
+  }
+  Vec3 origin_;
+  double cell_;
+  std::array<int, 3> size_{};
+  std::vector<std::vector<std::uint32_t>> cells_;
+};
+
+Eigen::Vector4d barycentric(const std::array<Vec3, 4>& t, const Vec3& p) {
+  Eigen::Matrix3d m;
+  m << t[1] - t[0], t[2] - t[0], t[3] - t[0];
+  const Vec3 b = m.partialPivLu().solve(p - t[0]);
+  return {1.0 - b.sum(), b.x(), b.y(), b.z()};
+}
+
+}  // namespace
+
+ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
+    : state_(std::make_unique<State>(rig, options)) {
+  State& s = *state_;
+  const Mesh& bind = rig.bind_mesh;
+  validate_mesh(bind, rig.name);
+  if (rig.weights.vertex_count() != bind.vertex_count())
+    throw InputError(fmt::format("{}: {} weight rows for {} vertices", rig.name,
+                                 rig.weights.vertex_count(), bind.vertex_count()));
+  if (!(rig.limb_radius > 0.0))
+    throw InputError(fmt::format("{}: limb radius must be positive", rig.name));
+  s.scale = rig.limb_radius;
+
+  // Close an open surface with lids (no new vertices), as the validators do.
+  Mesh closed = bind;
+  {
+    const TopologyReport topology = analyse_topology(bind);
+    if (!topology.manifold)
+      throw ReferenceError(
+          fmt::format("{}: elastic reference: the bind mesh is non-manifold", rig.name));
+    if (topology.boundary_edges > 0) {
+      detail::SurfaceGeometry surface(bind.triangles, bind.vertex_count());
+      surface.set_points(bind.positions);
+      const std::vector<Triangle> caps = surface.hole_filling_triangles();
+      closed.triangles.insert(closed.triangles.end(), caps.begin(), caps.end());
+      s.warnings.add("reference_mesh_capped",
+                     fmt::format("{}: the open bind mesh was capped ({} triangles) to be "
+                                 "tetrahedralised",
+                                 rig.name, caps.size()));
+    }
+  }
+  s.tets = detail::tetrahedralise(closed, options.cell_size * s.scale,
+                                  options.facet_distance * s.scale, rig.name);
+  const std::size_t nt = s.tets.tets.size(), nv = s.tets.vertices.size();
+  const std::vector<Vec3>& X = s.tets.vertices;
+
+  // Rest shape per tet.
+  s.rest_inverse.resize(nt);
+  s.rest_volume.resize(nt);
+  double largest_extent = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Tet& q = s.tets.tets[t];
+    Eigen::Matrix3d dm;
+    dm << X[q[1]] - X[q[0]], X[q[2]] - X[q[0]], X[q[3]] - X[q[0]];
+    s.rest_volume[t] = dm.determinant() / 6.0;
+    if (!(s.rest_volume[t] > 0.0))
+      throw ReferenceError(
+          fmt::format("{}: elastic reference: Mesh_3 produced a flat tet", rig.name));
+    s.rest_inverse[t] = dm.inverse();
+    Eigen::AlignedBox3d box;
+    for (const std::uint32_t v : q) box.extend(X[v]);
+    largest_extent = std::max(largest_extent, box.sizes().maxCoeff());
+  }
+
+  // Embed each surface vertex in the tet where its smallest barycentric coordinate is
+  // largest: the containing tet, or the nearest one for a vertex just outside the volume.
+  Eigen::AlignedBox3d bounds;
+  for (const Vec3& p : X) bounds.extend(p);
+  for (const Vec3& p : bind.positions) bounds.extend(p);
+  {
+    BoxGrid grid(bounds, largest_extent);
+    for (std::size_t t = 0; t < nt; ++t) {
+      Eigen::AlignedBox3d box;
+      for (const std::uint32_t v : s.tets.tets[t]) box.extend(X[v]);
+      grid.insert(box, static_cast<std::uint32_t>(t));
+    }
+    s.embedding_tet.resize(bind.vertex_count());
+    s.embedding.resize(bind.vertex_count());
+    for (std::size_t v = 0; v < bind.vertex_count(); ++v) {
+      double best = -std::numeric_limits<double>::infinity();
+      for (int ring = 1;
+           ring <= grid.max_ring() && best == -std::numeric_limits<double>::infinity(); ring *= 2)
+        grid.visit(bind.positions[v], ring, [&](std::uint32_t t) {
+          const Tet& q = s.tets.tets[t];
+          const Eigen::Vector4d b =
+              barycentric({X[q[0]], X[q[1]], X[q[2]], X[q[3]]}, bind.positions[v]);
+          if (b.minCoeff() > best) {
+            best = b.minCoeff();
+            s.embedding_tet[v] = q;
+            s.embedding[v] = b;
+          }
+        });
+    }
+  }
+
+  // Per tet vertex: the nearest surface vertex (its depth, and the skin weights that warm
+  // start a load step).
+  std::vector<double> depth(nv);
+  s.nearest_surface.resize(nv);
+  {
+    BoxGrid grid(bounds, largest_extent);
+    for (std::uint32_t v = 0; v < bind.vertex_count(); ++v)
+      grid.insert(Eigen::AlignedBox3d(bind.positions[v], bind.positions[v]), v);
+    for (std::size_t i = 0; i < nv; ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int ring = 1; ring <= grid.max_ring() && !std::isfinite(best); ring *= 2)
+        grid.visit(X[i], ring, [&](std::uint32_t v) {
+          const double d = (bind.positions[v] - X[i]).squaredNorm();
+          if (d < best || (d == best && v < s.nearest_surface[i])) {
+            best = d;
+            s.nearest_surface[i] = v;
+          }
+        });
+      depth[i] = std::sqrt(best);
+    }
+  }
+
+  // Bone segments: head at the bone's bind origin, tail at its children's mean head or, for
+  // a leaf, as far along the bone as the vertices it dominates reach.
+  const Skeleton& skeleton = rig.skeleton;
+  const std::size_t nb = skeleton.bone_count();
+  std::vector<Vec3> head(nb), tail(nb);
+  for (std::size_t b = 0; b < nb; ++b) head[b] = skeleton.world_bind()[b].translation();
+  for (std::size_t b = 0; b < nb; ++b) {
+    Vec3 sum = Vec3::Zero();
+    int children = 0;
+    for (std::size_t c = 0; c < nb; ++c)
+      if (skeleton.bone(c).parent == static_cast<int>(b)) {
+        sum += head[c];
+        ++children;
+      }
+    if (children > 0) {
+      tail[b] = sum / children;
+      continue;
+    }
+    const int parent = skeleton.bone(b).parent;
+    Vec3 direction = parent >= 0 ? Vec3(head[b] - head[parent]) : Vec3::Zero();
+    Vec3 centroid = Vec3::Zero();
+    int dominated = 0;
+    for (std::uint32_t v = 0; v < bind.vertex_count(); ++v)
+      if (rig.weights.dominant(v).bone == b) {
+        centroid += bind.positions[v];
+        ++dominated;
+      }
+    if (direction.norm() < 1e-12 && dominated > 0) direction = centroid / dominated - head[b];
+    tail[b] = head[b];
+    if (direction.norm() < 1e-12) continue;
+    direction.normalize();
+    double reach = 0.0;
+    for (std::uint32_t v = 0; v < bind.vertex_count(); ++v)
+      if (rig.weights.dominant(v).bone == b)
+        reach = std::max(reach, (bind.positions[v] - head[b]).dot(direction));
+    tail[b] = head[b] + reach * direction;
+  }
+  for (const Joint& j : rig.joints) {
+    if (j.parent_bone < 0 || j.child_bone < 0 || j.parent_bone >= static_cast<int>(nb) ||
+        j.child_bone >= static_cast<int>(nb))
+      throw InputError(
+          fmt::format("{}: joint '{}' names a bone the skeleton lacks", rig.name, j.name));
+  }
+
+  // Cores.
+  s.core_bone.assign(nv, kFree);
+  for (std::size_t i = 0; i < nv; ++i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < nb; ++b) {
+      const Vec3 segment = tail[b] - head[b];
+      const double length = segment.norm();
+      const double t = length > 0.0
+                           ? std::clamp((X[i] - head[b]).dot(segment) / (length * length), 0.0, 1.0)
+                           : 0.0;
+      const double axis_distance = (X[i] - (head[b] + t * segment)).norm();
+      if (!(axis_distance < options.core_fraction * (axis_distance + depth[i]))) continue;
+      // Distance along the bone beyond the joint's own core, and one tet further: a tet
+      // whose corners are all rigid in two different cores would be sheared by force.
+      double from_joint = std::numeric_limits<double>::infinity();
+      const double clearance = std::max(options.cell_size, options.core_clearance) * s.scale;
+      for (const Joint& j : rig.joints) {
+        if (j.child_bone == static_cast<int>(b) || j.parent_bone == static_cast<int>(b))
+          from_joint =
+              std::min(from_joint, std::abs((X[i] - j.centre).dot(segment) / length) -
+                                       options.joint_core_fraction * j.bind_radius - clearance);
+      }
+      if (!(axis_distance <= options.core_taper * from_joint)) continue;
+      if (axis_distance < best) {
+        best = axis_distance;
+        s.core_bone[i] = static_cast<std::uint32_t>(b);
+      }
+    }
+  }
+  // Joint cores: the tet vertices within `joint_core_fraction` of the joint's bind radius
+  // of its centre turn rigidly half way between the two bones (the joint's own rigid piece,
+  // as the ends of real bones): the joint stays a hinge about its centre and the outer side
+  // of a bend cannot thin into it. Half way, it sits symmetric about the bisector plane, so
+  // it never crosses the contact planes of its own joint.
+  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+    const double radius = options.joint_core_fraction * rig.joints[j].bind_radius;
+    for (std::size_t i = 0; i < nv; ++i)
+      if ((X[i] - rig.joints[j].centre).norm() < radius)
+        s.core_bone[i] = static_cast<std::uint32_t>(nb + j);
+  }
+  s.free_index.assign(nv, kFree);
+  std::vector<std::uint32_t> core_index(nv, kFree);
+  for (std::uint32_t i = 0; i < nv; ++i) {
+    if (s.core_bone[i] == kFree) {
+      s.free_index[i] = static_cast<std::uint32_t>(s.free_vertices.size());
+      s.free_vertices.push_back(i);
+    } else {
+      core_index[i] = static_cast<std::uint32_t>(s.core_vertices.size());
+      s.core_vertices.push_back(i);
+    }
+  }
+  if (s.core_vertices.empty())
+    throw ReferenceError(fmt::format(
+        "{}: elastic reference: no tet vertex lies in a bone's core (no bone runs inside the "
+        "mesh)",
+        rig.name));
+
+  // Every connected component of tets needs a core vertex, or the system is singular.
+  {
+    std::vector<std::uint32_t> parent(nv);
+    std::iota(parent.begin(), parent.end(), 0u);
+    auto find = [&](std::uint32_t x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (const Tet& q : s.tets.tets)
+      for (int k = 1; k < 4; ++k) parent[find(q[k])] = find(q[0]);
+    std::vector<bool> anchored(nv, false);
+    for (const std::uint32_t v : s.core_vertices) anchored[find(v)] = true;
+    for (std::uint32_t v = 0; v < nv; ++v)
+      if (!anchored[find(v)])
+        throw ReferenceError(fmt::format(
+            "{}: elastic reference: a part of the volume holds no bone (nothing places it)",
+            rig.name));
+  }
+
+  // The global step's matrix: sum_t w_t G_t^T G_t (a scalar Laplacian, shared by x, y, z).
+  s.tet_weight.resize(nt);
+  std::vector<Eigen::Triplet<double>> g;
+  g.reserve(nt * 12);
+  for (std::size_t t = 0; t < nt; ++t) {
+    s.tet_weight[t] = s.rest_volume[t] * (1.0 + options.volume_weight);
+    const Eigen::Matrix3d& B = s.rest_inverse[t];
+    // F = sum_k (x_k - x_0) B.row(k - 1): F^T row r = sum_j h_j[r] x_j^T.
+    const Vec3 h0 = -(B.row(0) + B.row(1) + B.row(2)).transpose();
+    const std::array<Vec3, 4> h{h0, B.row(0).transpose(), B.row(1).transpose(),
+                                B.row(2).transpose()};
+    for (int j = 0; j < 4; ++j)
+      for (int r = 0; r < 3; ++r)
+        g.emplace_back(static_cast<int>(3 * t + r), static_cast<int>(s.tets.tets[t][j]), h[j][r]);
+  }
+  s.gradient.resize(static_cast<int>(3 * nt), static_cast<int>(nv));
+  s.gradient.setFromTriplets(g.begin(), g.end());
+  Eigen::VectorXd w(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t) w.segment<3>(3 * t).setConstant(s.tet_weight[t]);
+  const SparseMatrix gtw = SparseMatrix(s.gradient.transpose()) * w.asDiagonal();
+  const SparseMatrix a = gtw * s.gradient;
+  // Split into free and core blocks.
+  std::vector<Eigen::Triplet<double>> ff, fc;
+  for (int col = 0; col < a.outerSize(); ++col)
+    for (SparseMatrix::InnerIterator it(a, col); it; ++it) {
+      const std::uint32_t r = s.free_index[it.row()];
+      if (r == kFree) continue;
+      if (s.free_index[it.col()] != kFree)
+        ff.emplace_back(static_cast<int>(r), static_cast<int>(s.free_index[it.col()]), it.value());
+      else
+        fc.emplace_back(static_cast<int>(r), static_cast<int>(core_index[it.col()]), it.value());
+    }
+  const int nf = static_cast<int>(s.free_vertices.size());
+  SparseMatrix aff(nf, nf);
+  aff.setFromTriplets(ff.begin(), ff.end());
+  s.coupling.resize(nf, static_cast<int>(s.core_vertices.size()));
+  s.coupling.setFromTriplets(fc.begin(), fc.end());
+  {
+    std::vector<Eigen::Triplet<double>> rows;
+    const SparseMatrix gtw_rows = gtw;  // column-major: iterate columns (tet rows)
+    for (int col = 0; col < gtw_rows.outerSize(); ++col)
+      for (SparseMatrix::InnerIterator it(gtw_rows, col); it; ++it)
+        if (s.free_index[it.row()] != kFree)
+          rows.emplace_back(static_cast<int>(s.free_index[it.row()]), col, it.value());
+    s.gradient_t_free.resize(nf, static_cast<int>(3 * nt));
+    s.gradient_t_free.setFromTriplets(rows.begin(), rows.end());
+  }
+
+  s.build_contact_sets();
+  s.add_contact_weights(aff);
+  if (nf > 0) {
+    s.solver.compute(aff);
+    if (s.solver.info() != Eigen::Success)
+      throw ReferenceError(
+          fmt::format("{}: elastic reference: the system cannot be factored", rig.name));
+  }
+}
+
+}  // namespace ccm::validators
