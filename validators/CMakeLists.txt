@@ -1,5 +1,6 @@
 # validators: CGAL measures of every deformed frame, and the ARAP reference shapes.
-# CGAL stays inside validators/src (two translation units); the public headers use plain
+# CGAL stays inside validators/src (three translation units: surface_geometry.cpp,
+# arap_reference.cpp, tetrahedralise.cpp; add no other); the public headers use plain
 # ccm types only, so nothing that includes them pays CGAL's compile time.
 include(CGAL_TBB_support)  # defines CGAL::TBB_support (CGAL_LINKED_WITH_TBB) from TBB_FOUND
 if(NOT TARGET CGAL::TBB_support)

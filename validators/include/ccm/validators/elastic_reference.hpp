@@ -1,30 +1,9 @@
 #pragma once
 // The default reference shapes: a quasi-static, near-incompressible volumetric deformation
-// of the bind shape with the bones as rigid cores and contact at bending joints.
-//
-// - Volume: CGAL Mesh_3 tetrahedralises the closed bind surface (open meshes are capped
-//   first). The surface vertices are embedded barycentrically in the nearest tet (slightly
-//   outside ones extrapolate), not made tet vertices: Mesh_3 then meshes freely (well shaped
-//   tets whatever the surface's triangles), and the surface follows the volume exactly as an
-//   affine function of its tet's corners, so a rigid motion stays rigid.
-// - Material: volumetric ARAP with a volume term, solved by projective dynamics (Bouaziz et
-//   al. 2014): per tet, the local step projects the deformation gradient F onto the nearest
-//   rotation and onto the nearest det F = 1 matrix (weighted `volume_weight` against the
-//   rotation's); the global step is one solve with a constant, prefactored sparse matrix.
-// - Bones: tet vertices near a bone's segment (closer to the axis than `core_fraction` of
-//   their depth below the surface) are placed rigidly by that bone's skinning matrix. Cores
-//   reach the joint as cones (radius <= `core_taper` times the distance from the joint), so
-//   the joint turns about its centre (a hinge, not two stubs) and the two cores of a bent
-//   joint do not overlap up to 2 atan(1 / core_taper) degrees of bend.
-// - Contact: at every joint that bends, tet vertices near the joint that start on the child
-//   side of the joint may not cross the plane bisecting the two bones' directions (nor
-//   parent-side ones the other way). It is a projective-dynamics constraint in the global
-//   step (each constrained vertex pulled to its feasible position, so its neighbours balance
-//   against the wall rather than against where an unconstrained solve would put it), and a
-//   projection after each global step and, for the embedded surface, after the solve. So
-//   the inner elbow creases instead of passing through itself.
-// - Load steps: poses are solved in sequence, each warm-started from the previous one, in
-//   steps of at most `max_step_deg` of any bone's rotation.
+// of the bind shape (CGAL Mesh_3 tets, volumetric ARAP with a volume term solved by
+// projective dynamics), with the bones as rigid cores and contact at bending joints, so the
+// inner elbow creases instead of passing through itself. Poses are solved in sequence, each
+// warm-started from the previous one. docs/validators.md describes the model in full.
 // CGAL stays behind this header.
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/rig.hpp>
