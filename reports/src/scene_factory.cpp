@@ -24,7 +24,7 @@ void reject_non_manifold_edges(const Mesh& mesh, const std::string& source) {
   std::optional<BadSide> first;
   for (const MeshEdge& e : mesh_edges(mesh.triangles)) {
     const std::uint32_t faces = e.sides_a_to_b + e.sides_b_to_a;
-    for (const BadSide side :
+    for (const BadSide& side :
          {BadSide{{e.a, e.b}, e.sides_a_to_b, faces}, BadSide{{e.b, e.a}, e.sides_b_to_a, faces}})
       if (side.same_way > 0 && (faces > 2 || side.same_way > 1) &&
           (!first || side.edge < first->edge))
