@@ -13,7 +13,7 @@ View parse_view(const std::string& name) {
   if (name == "front") return View::kFront;
   if (name == "top") return View::kTop;
   if (name == "three-quarter") return View::kThreeQuarter;
-  throw std::invalid_argument(
+  throw InputError(
       fmt::format("view \"{}\": unknown (expected side, front, top or three-quarter)", name));
 }
 

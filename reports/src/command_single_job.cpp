@@ -125,7 +125,7 @@ int command_render(const SingleJobArguments& args, const GlobalOptions& global, 
   render::View view{};
   try {
     view = render::parse_view(args.view);  // before the scene is built: a typo costs nothing
-  } catch (const std::invalid_argument& error) {
+  } catch (const InputError& error) {
     throw UsageError(fmt::format("--view: {}", error.what()));
   }
   const auto job = prepare_single_job(args);

@@ -13,7 +13,7 @@ TEST(Camera, ViewNamesRoundTripAndUnknownNamesAreRejected) {
   try {
     parse_view("sideways");
     FAIL();
-  } catch (const std::invalid_argument& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("sideways"), std::string::npos);
   }
 }

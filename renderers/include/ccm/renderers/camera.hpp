@@ -14,9 +14,8 @@ namespace ccm::render {
 // looks from above, in front and to the side.
 enum class View { kSide, kFront, kTop, kThreeQuarter };
 
-// "side", "front", "top", "three-quarter". Throws std::invalid_argument naming the bad name:
-// still not an InputError, because `ccm-suite render` turns exactly that type into a usage
-// error (see the report of issue 17).
+// "side", "front", "top", "three-quarter". Throws InputError naming the bad name (a view
+// comes from a scenario or the command line).
 View parse_view(const std::string& name);
 std::string view_name(View view);
 
