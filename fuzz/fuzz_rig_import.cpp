@@ -1,8 +1,9 @@
-// libFuzzer target: ccm::import_rig_scene (kernel/src/rig_import.cpp, through Assimp's glTF,
-// Collada, FBX, DirectX .x and OBJ readers). The first byte picks the format
-// (fuzz_input.hpp), the rest is the file. An InputError is the expected answer to bad
-// input; anything else escaping, a sanitizer report, or an imported scene that would put a
-// non-finite number into a report (bind, pose or a skinned position) is a finding.
+// libFuzzer target: ccm::import_and_complete_rig (kernel/src/rig_import*.cpp, through
+// Assimp's glTF, Collada, FBX, DirectX .x and OBJ readers, then rig_completion.cpp). The
+// first byte picks the format (fuzz_input.hpp), the rest is the file. An InputError is the
+// expected answer to bad input; anything else escaping, a sanitizer report, or an imported
+// scene that would put a non-finite number into a report (bind, pose or a skinned position)
+// is a finding.
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/rig_import.hpp>
@@ -62,7 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto& formats = ccm::fuzz::kRigExtensions;
   const auto path = file.write(formats[data[0] % formats.size()], data + 1, size - 1);
   try {
-    check_scene(ccm::import_rig_scene(path));
+    check_scene(ccm::import_and_complete_rig(path));
   } catch (const ccm::InputError& e) {
     // Rejected with a message: the right answer to bad input.
     ccm::fuzz::trace_rejection(e);

@@ -77,17 +77,18 @@ Scene build_scene(const SceneSpec& spec, const LimbLayoutOptions& layout, Warnin
         options.mesh_name = spec.rig_mesh;
         options.scale = spec.rig_scale;
         options.frame_rate = spec.rig_frame_rate;
-        options.sweep.joints = spec.rig_joints;
-        options.sweep.first_deg = spec.bend.first_deg;
-        options.sweep.last_deg = spec.bend.last_deg;
-        options.sweep.step_deg = spec.bend.step_deg;
-        scene = import_rig_scene(spec.rig_path, options, warnings);
+        RiggingOptions rigging;
+        rigging.sweep.joints = spec.rig_joints;
+        rigging.sweep.first_deg = spec.bend.first_deg;
+        rigging.sweep.last_deg = spec.bend.last_deg;
+        rigging.sweep.step_deg = spec.bend.step_deg;
+        scene = import_and_complete_rig(spec.rig_path, options, rigging, warnings);
         // The ARAP reference every run measures against cannot deform a non-manifold mesh:
         // say so here, naming the file, rather than from deep inside the run.
         reject_non_manifold_edges(scene.rig.bind_mesh, spec.rig_path.string());
         // A generated sweep asked for by name, even though the file has clips of its own.
         if (spec.rig_animation == "bend" && !scene.find_animation("bend"))
-          scene.animations.push_back(joint_bend_sweep(scene.rig, options.sweep));
+          scene.animations.push_back(joint_bend_sweep(scene.rig, rigging.sweep));
         break;
       }
     }

@@ -175,7 +175,7 @@ std::string fmt_accessor(std::size_t i) {
 std::string rig_refusal(const std::string& name, const std::string& bytes) {
   const fs::path path = write_input(name, bytes);
   try {
-    import_rig_scene(path);
+    import_and_complete_rig(path);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -237,7 +237,7 @@ TEST(FuzzRegression, GltfAccessorPastItsBufferViewIsRefused) {
   gltf["accessors"][chosen]["byteOffset"] = 1;
   std::ofstream(path) << gltf.dump();
   try {
-    import_rig_scene(path);
+    import_and_complete_rig(path);
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr(fmt_accessor(chosen)));
@@ -251,7 +251,7 @@ TEST(FuzzRegression, GltfBufferViewPastItsBufferIsRefused) {
   gltf["bufferViews"][0]["byteLength"] = gltf["buffers"][0]["byteLength"].get<std::uint64_t>() + 1;
   std::ofstream(path) << gltf.dump();
   try {
-    import_rig_scene(path);
+    import_and_complete_rig(path);
     ADD_FAILURE() << "accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("bufferViews[0] covers bytes 0.."));
@@ -311,7 +311,7 @@ TEST(FuzzRegression, FbxThatAbortsAssimpIsAnInputErrorNotACrash) {
       std::filesystem::path(CCM_SOURCE_DIR) / "tests/kernel/data/fbx_converter_abort.fbx";
   ASSERT_TRUE(std::filesystem::exists(file));
   try {
-    import_rig_scene(file);
+    import_and_complete_rig(file);
     FAIL() << "accepted";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), ::testing::HasSubstr("fbx_converter_abort.fbx"));

@@ -139,7 +139,7 @@ TEST(RigImport, ImportedCylinderHasTheGeneratorsJoint) {
   p.blend_half_width = 0.5;
   const Scene cylinder = make_cylinder_scene(p);
   export_rig_scene(dir / "cylinder.glb", cylinder);
-  const Scene imported = import_rig_scene(dir / "cylinder.glb");
+  const Scene imported = import_and_complete_rig(dir / "cylinder.glb");
   ASSERT_EQ(imported.rig.joints.size(), 1u);
   const Joint& j = imported.rig.joints.front();
   EXPECT_EQ(j.name, "lower");
@@ -162,10 +162,10 @@ TEST(RigImport, FileWithoutClipGetsABendSweepLikeTheGenerator) {
   const Animation bend = cylinder.animations.front();
   cylinder.animations.clear();
   export_rig_scene(dir / "static.glb", cylinder);
-  RigImportOptions options;
-  options.sweep.last_deg = 90.0;
-  options.sweep.step_deg = 30.0;
-  const Scene imported = import_rig_scene(dir / "static.glb", options);
+  RiggingOptions rigging;
+  rigging.sweep.last_deg = 90.0;
+  rigging.sweep.step_deg = 30.0;
+  const Scene imported = import_and_complete_rig(dir / "static.glb", {}, rigging);
   ASSERT_EQ(imported.animations.size(), 1u);
   const Animation& sweep = imported.animations.front();
   ASSERT_EQ(sweep.frames.size(), 4u);  // 0, 30, 60, 90
@@ -322,7 +322,7 @@ std::string error_of(const fs::path& file, const RigImportOptions& options = {})
 
 TEST(RigImport, HandMadeStripImportsWithItsWeightsAndBind) {
   const fs::path dir = scratch_folder("strip");
-  const Scene s = import_rig_scene(write_strip(dir / "strip.assbin", {}));
+  const Scene s = import_and_complete_rig(write_strip(dir / "strip.assbin", {}));
   const Rig& rig = s.rig;
   ASSERT_EQ(rig.bind_mesh.vertex_count(), 6u);
   const int root = rig.skeleton.find("root_bone"), tip = rig.skeleton.find("tip_bone");
@@ -410,7 +410,7 @@ TEST(RigImport, BoneWithoutNodeStaysStaticUnderTheMeshNodeWithAWarning) {
   const fs::path dir = scratch_folder("ghost");
   const fs::path file = write_strip(dir / "ghost.assbin", {.ghost_bone = true});
   WarningLog warnings;
-  const Scene s = import_rig_scene(file, {}, &warnings);
+  const Scene s = import_and_complete_rig(file, {}, {}, &warnings);
   EXPECT_EQ(warnings.count("bone_without_node"), 1u);
   ASSERT_FALSE(warnings.examples().empty());
   EXPECT_NE(warnings.examples().front().find("'ghost'"), std::string::npos);
@@ -490,7 +490,8 @@ TEST(RigImport, ZeroLengthBoneGivesFiniteFrames) {
   // Both bones start at the origin: the joint centre is a vertex of the strip, its limb axis
   // comes from the tip's vertices. Every generated frame must stay finite.
   const fs::path dir = scratch_folder("zerobone");
-  const Scene s = import_rig_scene(write_strip(dir / "zero.assbin", {.zero_length_tip = true}));
+  const Scene s =
+      import_and_complete_rig(write_strip(dir / "zero.assbin", {.zero_length_tip = true}));
   ASSERT_EQ(s.rig.joints.size(), 1u);
   EXPECT_TRUE(s.rig.joints[0].limb_axis.allFinite());
   EXPECT_NEAR(s.rig.joints[0].limb_axis.norm(), 1.0, 1e-12);
@@ -525,6 +526,99 @@ TEST(RigImport, UnknownMeshNameListsTheMeshes) {
   options.mesh_name = "strip_node";
   EXPECT_EQ(import_rig_scene(file, options).rig.bind_mesh.vertex_count(), 6u);
   fs::remove_all(dir);
+}
+
+// ---- The two steps on their own -------------------------------------------------------
+
+TEST(RigImport, ImportAloneGivesTheFilesContentAndNoRigging) {
+  const fs::path dir = scratch_folder("importonly");
+  const Scene s = import_rig_scene(write_strip(dir / "strip.assbin", {}));
+  EXPECT_EQ(s.name, "strip");
+  EXPECT_EQ(s.rig.bind_mesh.vertex_count(), 6u);
+  EXPECT_EQ(s.rig.weights.vertex_count(), 6u);
+  EXPECT_GE(s.rig.skeleton.find("tip_bone"), 0);
+  // No clip in the file, and nothing a rigging step would add.
+  EXPECT_TRUE(s.animations.empty());
+  EXPECT_TRUE(s.rig.joints.empty());
+  EXPECT_TRUE(s.rig.layout.kind.empty());
+  EXPECT_EQ(s.rig.limb_radius, Rig{}.limb_radius);
+  fs::remove_all(dir);
+}
+
+TEST(RigImport, CompletingAnImportedRigIsTheConvenience) {
+  const fs::path dir = scratch_folder("complete");
+  const fs::path file = write_strip(dir / "heavy.assbin", {.weight_scale = 1.5f});
+  WarningLog both_warnings, step_warnings;
+  const Scene both = import_and_complete_rig(file, {}, {}, &both_warnings);
+  Scene steps = import_rig_scene(file, {}, &step_warnings);
+  complete_rig(steps, {}, file.string(), &step_warnings);
+  EXPECT_EQ(step_warnings.counts(), both_warnings.counts());
+  EXPECT_EQ(step_warnings.examples(), both_warnings.examples());
+  ASSERT_EQ(steps.rig.joints.size(), 1u);
+  EXPECT_EQ(steps.rig.joints[0].name, both.rig.joints[0].name);
+  EXPECT_EQ(steps.rig.joints[0].bind_radius, both.rig.joints[0].bind_radius);
+  EXPECT_EQ(steps.rig.limb_radius, both.rig.limb_radius);
+  EXPECT_EQ(steps.rig.layout.kind, both.rig.layout.kind);
+  EXPECT_EQ(steps.rig.layout.chains.size(), both.rig.layout.chains.size());
+  ASSERT_EQ(steps.animations.size(), 1u);
+  EXPECT_EQ(steps.animations[0].name, "bend");
+  EXPECT_EQ(steps.animations[0].frames.size(), both.animations[0].frames.size());
+  fs::remove_all(dir);
+}
+
+TEST(RigCompletion, CompletesARigFromAnySource) {
+  CylinderParams p;
+  p.rings = 16;
+  p.segments = 12;
+  const Scene cylinder = make_cylinder_scene(p);
+  Scene bare = cylinder;
+  bare.rig.joints.clear();
+  bare.rig.layout = {};
+  bare.animations.clear();
+  RiggingOptions options;
+  options.sweep.step_deg = 45.0;
+  complete_rig(bare, options, "bare cylinder");
+  ASSERT_EQ(bare.rig.joints.size(), 1u);
+  EXPECT_EQ(bare.rig.joints[0].name, "lower");  // the child bone's name, as imported
+  EXPECT_EQ(bare.rig.joints[0].child_bone, cylinder.rig.joints[0].child_bone);
+  EXPECT_EQ(bare.rig.layout.kind.size(), bare.rig.bind_mesh.vertex_count());
+  EXPECT_GT(bare.rig.limb_radius, 0.0);
+  ASSERT_EQ(bare.animations.size(), 1u);
+  EXPECT_EQ(bare.animations[0].frames.size(), 3u);  // 0, 45, 90
+  // A clip already there is kept, and no sweep is added.
+  Scene with_clip = cylinder;
+  complete_rig(with_clip, {}, "cylinder");
+  EXPECT_EQ(with_clip.animations.size(), cylinder.animations.size());
+}
+
+TEST(RigCompletion, RigWithoutJointsGetsTheBindPose) {
+  Scene rigid;
+  rigid.name = rigid.rig.name = "triangle";
+  rigid.rig.bind_mesh.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  rigid.rig.bind_mesh.triangles = {Triangle{0, 1, 2}};
+  rigid.rig.skeleton = Skeleton({Bone{"root", -1, Affine::Identity()}});
+  rigid.rig.weights = SkinWeights::from_lists({{{0, 1.0}}, {{0, 1.0}}, {{0, 1.0}}}, 1,
+                                              WeightPolicy::kStrict, "triangle");
+  complete_rig(rigid, {}, "triangle");
+  EXPECT_TRUE(rigid.rig.joints.empty());
+  ASSERT_EQ(rigid.animations.size(), 1u);
+  EXPECT_EQ(rigid.animations[0].name, "bind");
+  ASSERT_EQ(rigid.animations[0].frames.size(), 1u);
+  // No joint: half the smallest extent is none here (flat), so a share of the diagonal.
+  EXPECT_NEAR(rigid.rig.limb_radius, 0.05 * std::sqrt(2.0), 1e-12);
+}
+
+TEST(RigCompletion, UnknownSweepJointNamesTheRig) {
+  Scene cylinder = make_cylinder_scene({.rings = 8, .segments = 6});
+  cylinder.animations.clear();
+  RiggingOptions options;
+  options.sweep.joints = {"knee"};
+  try {
+    complete_rig(cylinder, options, "cylinder");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'knee'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RigExport, FramesRoundTripThroughEveryFormat) {
