@@ -261,8 +261,9 @@ CcmLayout build_auto_ccm_layout(const Mesh& mesh, const SkinWeights& weights,
                                 const AutoLayoutOptions& options, const std::string& source,
                                 WarningLog* warnings, AutoLayoutSummary* summary) {
   const std::size_t n = mesh.vertex_count();
+  // A mesh and weights of different rigs: the caller's mistake, no file makes one.
   if (weights.vertex_count() != n)
-    throw InputError(
+    throw LogicError(
         fmt::format("{}: {} weight rows for {} vertices", source, weights.vertex_count(), n));
   CcmLayout layout;
   layout.kind.assign(n, ClusterKind::kFree);

@@ -108,15 +108,27 @@ void export_with_assimp(const fs::path& file, const aiScene& scene, const char* 
   if (ec)
     throw InputError(
         fmt::format("{}: cannot create {}: {}", file.string(), staging.string(), ec.message()));
+  // The file system's failures name the file like every other refusal (InputError), rather
+  // than escaping as std::filesystem_error.
+  const auto move = [&](const fs::path& from, const fs::path& to) {
+    std::error_code move_error;
+    fs::rename(from, to, move_error);
+    if (move_error)
+      throw InputError(fmt::format("{}: cannot move {} into place: {}", file.string(),
+                                   from.string(), move_error.message()));
+  };
   try {
     run(staging / file.filename());
     std::vector<fs::path> side_files;
-    for (const auto& entry : fs::directory_iterator(staging))
+    std::error_code list_error;
+    for (const auto& entry : fs::directory_iterator(staging, list_error))
       if (entry.path().filename() != file.filename()) side_files.push_back(entry.path());
+    if (list_error)
+      throw InputError(fmt::format("{}: cannot list {}: {}", file.string(), staging.string(),
+                                   list_error.message()));
     for (const fs::path& p : side_files)
-      write_atomically(folder / p.filename(), ow, [&](const fs::path& tmp) { fs::rename(p, tmp); });
-    write_atomically(file, ow,
-                     [&](const fs::path& tmp) { fs::rename(staging / file.filename(), tmp); });
+      write_atomically(folder / p.filename(), ow, [&](const fs::path& tmp) { move(p, tmp); });
+    write_atomically(file, ow, [&](const fs::path& tmp) { move(staging / file.filename(), tmp); });
   } catch (...) {
     fs::remove_all(staging, ec);
     throw;
@@ -174,6 +186,14 @@ void export_rig_scene(const fs::path& file, const Scene& source, double frame_ra
   const Rig& rig = source.rig;
   const Skeleton& skeleton = rig.skeleton;
   const std::size_t bones = skeleton.bone_count();
+  // Every scene the suite makes has poses of its own skeleton: a pose short of a bone is a
+  // bug of the caller, not something a file did.
+  for (const Animation& anim : source.animations)
+    for (std::size_t k = 0; k < anim.frames.size(); ++k)
+      if (anim.frames[k].pose.local.size() < bones)
+        throw LogicError(fmt::format(
+            "{}: animation '{}' frame {}: pose has {} bone transforms, skeleton has {} bones",
+            file.string(), anim.name, k, anim.frames[k].pose.local.size(), bones));
 
   aiScene scene;
   add_default_material(scene);
@@ -248,7 +268,7 @@ void export_rig_scene(const fs::path& file, const Scene& source, double frame_ra
       ch->mRotationKeys = new aiQuatKey[keys];
       ch->mScalingKeys = new aiVectorKey[keys];
       for (std::size_t k = 0; k < keys; ++k) {
-        const Affine local = skeleton.bone(i).local_bind * anim.frames[k].pose.local.at(i);
+        const Affine local = skeleton.bone(i).local_bind * anim.frames[k].pose.local[i];
         aiVector3D t, s;
         aiQuaternion r;
         decompose(local, t, r, s);

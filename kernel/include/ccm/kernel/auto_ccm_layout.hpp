@@ -65,7 +65,8 @@ struct AutoLayoutSummary {
 };
 
 // Throws InputError naming `source` when a user group lists a vertex or bone that does not
-// exist. Counts "ccm_lbs_fallback" warnings for vertices that had to fall back to LBS.
+// exist, LogicError when `weights` has not one row per vertex of `bind_mesh`. Counts
+// "ccm_lbs_fallback" warnings for vertices that had to fall back to LBS.
 CcmLayout build_auto_ccm_layout(const Mesh& bind_mesh, const SkinWeights& weights,
                                 const AutoLayoutOptions& options, const std::string& source,
                                 WarningLog* warnings = nullptr,
