@@ -2,7 +2,7 @@
 // Private to the kernel: a cheap pass over a Collada (.dae) file before Assimp reads it.
 // Assimp 5.2's Collada reader reserves what an array's count="..." declares before reading
 // the values, and mis-sizes its buffers when an index list holds something that is not a
-// number: an 11 KB file made it ask for 2.4 GB (found by fuzz/fuzz_rig_import.cpp).
+// number (found by fuzz/fuzz_rig_import.cpp; docs/rigs.md).
 #include <filesystem>
 
 namespace ccm::detail {

@@ -1,10 +1,10 @@
 #pragma once
 // Private to the kernel: a cheap pass over a mesh file (OBJ, OFF, PLY, STL) before a reader
 // (OpenMesh, Assimp) sees it. Readers trust the counts a header declares and allocate for
-// them, so a 100-byte OFF declaring 2^31 vertices ends in std::bad_alloc; they also read "nan"
-// as a parse failure and silently drop faces they cannot add. This pass refuses such files
-// with a message naming the file (and the line, for text formats) and tells the caller what
-// the file declares, so that a reader that returns less can be caught.
+// them, read "nan" as a parse failure and silently drop faces they cannot add (docs/rigs.md
+// has the cases). This pass refuses such files with a message naming the file (and the line,
+// for text formats) and tells the caller what the file declares, so that a reader that
+// returns less can be caught. The PLY part is ply_file_check.cpp.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
