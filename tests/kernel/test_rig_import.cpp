@@ -108,6 +108,17 @@ void round_trip(const std::string& extension, const std::vector<std::string>& cl
 
 const std::vector<std::string> kAllArmClips{"bend", "twist", "bend+twist"};
 
+// A pose short of a bone is the caller's bug, not the file's: LogicError, and no file.
+TEST(RigExport, PoseShortOfABoneIsALogicError) {
+  const fs::path dir = scratch_folder("shortpose");
+  Scene arm = make_arm_scene(small_arm());
+  arm.animations.resize(1);
+  arm.animations.front().frames.back().pose.local.pop_back();
+  EXPECT_THROW(export_rig_scene(dir / "arm.glb", arm), LogicError);
+  EXPECT_FALSE(fs::exists(dir / "arm.glb"));
+  fs::remove_all(dir);
+}
+
 TEST(RigImport, GltfRoundTripReproducesGeneratedArmUnderLbs) {
   round_trip(".gltf", kAllArmClips);
 }
