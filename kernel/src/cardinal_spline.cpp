@@ -41,8 +41,6 @@ std::optional<TangentRule> tangent_rule_from_string(std::string_view name) {
 
 HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, double tension,
                                 TangentRule rule) {
-  // Parameter differences from the intervals themselves (not from running sums), the same
-  // arithmetic as CCM's per-chain evaluation.
   const double d0 = knot_interval(p[0], p[1], alpha);
   const double d1 = knot_interval(p[1], p[2], alpha);
   const double d2 = knot_interval(p[2], p[3], alpha);
@@ -50,13 +48,8 @@ HermiteSegment cardinal_segment(const std::array<Vec3, 4>& p, double alpha, doub
   s.span = d1;
   s.start = p[1];
   s.end = p[2];
-  if (rule == TangentRule::kNonUniform) {
-    s.start_tangent = s.span * non_uniform_tangent(p[0], p[1], p[2], 0.0, d0, d0 + d1, tension);
-    s.end_tangent = s.span * non_uniform_tangent(p[1], p[2], p[3], 0.0, d1, d1 + d2, tension);
-  } else {
-    s.start_tangent = s.span * cardinal_tangent(p[0], p[2], 0.0, d0 + d1, tension);
-    s.end_tangent = s.span * cardinal_tangent(p[1], p[3], 0.0, d1 + d2, tension);
-  }
+  s.start_tangent = s.span * knot_tangent(p[0], p[1], p[2], d0, d1, tension, rule);
+  s.end_tangent = s.span * knot_tangent(p[1], p[2], p[3], d1, d2, tension, rule);
   return s;
 }
 
@@ -110,27 +103,17 @@ CardinalSpline::CardinalSpline(std::vector<Vec3> knots, double alpha, double ten
   for (std::size_t k = 0; k + 1 < n; ++k)
     if (parameters_[k + 1] == parameters_[k]) ++degenerate_intervals_;
 
-  // The extended knot sequence with one phantom knot at each end.
-  std::vector<Vec3> ext(n + 2);
-  ext[0] = phantom_knot(knots_[0], knots_[1]);
-  std::copy(knots_.begin(), knots_.end(), ext.begin() + 1);
-  ext[n + 1] = phantom_knot(knots_[n - 1], knots_[n - 2]);
-  const double t_before = parameters_[0] - knot_interval(ext[0], ext[1], alpha);
-  const double t_after = parameters_[n - 1] + knot_interval(ext[n], ext[n + 1], alpha);
-
-  tangents_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double tb = k == 0 ? t_before : parameters_[k - 1];
-    const double ta = k + 1 == n ? t_after : parameters_[k + 1];
-    tangents_[k] =
-        rule == TangentRule::kNonUniform
-            ? non_uniform_tangent(ext[k], ext[k + 1], ext[k + 2], tb, parameters_[k], ta, tension)
-            : cardinal_tangent(ext[k], ext[k + 2], tb, ta, tension);
-  }
   segments_.resize(n - 1);
   for (std::size_t k = 0; k + 1 < n; ++k)
-    segments_[k] =
-        cardinal_segment({ext[k], ext[k + 1], ext[k + 2], ext[k + 3]}, alpha, tension, rule);
+    segments_[k] = chain_segment(knots_, k, alpha, tension, rule);
+  // The knots' own tangents by the rule the segments use (a phantom knot beyond each end).
+  tangents_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 before = k > 0 ? knots_[k - 1] : phantom_knot(knots_[0], knots_[1]);
+    const Vec3 after = k + 1 < n ? knots_[k + 1] : phantom_knot(knots_[n - 1], knots_[n - 2]);
+    tangents_[k] = knot_tangent(before, knots_[k], after, knot_interval(before, knots_[k], alpha),
+                                knot_interval(knots_[k], after, alpha), tension, rule);
+  }
 }
 
 std::size_t CardinalSpline::locate(double t, double& u) const {

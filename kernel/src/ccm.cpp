@@ -221,36 +221,6 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   }
 }
 
-void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const Vec3> positions,
-                                                HermiteSegment* out, ChainScratch& scratch) const {
-  const std::uint32_t* knot = chain_knots_.data() + chain_knot_offsets_[c];
-  const std::size_t m = chain_knot_offsets_[c + 1] - chain_knot_offsets_[c];
-  std::vector<Vec3>& p = scratch.knots;
-  std::vector<double>& d = scratch.intervals;
-  std::vector<Vec3>& tangent = scratch.tangents;
-  p.resize(m + 2);
-  d.resize(m + 1);
-  tangent.resize(m);
-  for (std::size_t k = 0; k < m; ++k) p[k + 1] = positions[knot[k]];
-  p[0] = phantom_knot(p[1], p[2]);
-  p[m + 1] = phantom_knot(p[m], p[m - 1]);
-  // Knot intervals from the current knots: t follows the deformed shape.
-  for (std::size_t j = 0; j <= m; ++j) d[j] = knot_interval(p[j], p[j + 1], params_.alpha);
-  for (std::size_t k = 0; k < m; ++k)
-    tangent[k] = params_.tangent_rule == TangentRule::kNonUniform
-                     ? non_uniform_tangent(p[k], p[k + 1], p[k + 2], 0.0, d[k], d[k] + d[k + 1],
-                                           params_.tension)
-                     : cardinal_tangent(p[k], p[k + 2], 0.0, d[k] + d[k + 1], params_.tension);
-  for (std::size_t s = 0; s + 1 < m; ++s) {
-    HermiteSegment& seg = out[s];
-    seg.span = d[s + 1];
-    seg.start = p[s + 1];
-    seg.end = p[s + 2];
-    seg.start_tangent = seg.span * tangent[s];
-    seg.end_tangent = seg.span * tangent[s + 1];
-  }
-}
-
 void ControlClusterMethod::bind_free_vertices() {
   const Rig& rig = rig_;
   const CcmLayout& layout = layout_;
@@ -283,7 +253,7 @@ void ControlClusterMethod::bind_free_vertices() {
   std::vector<std::pair<std::uint32_t, FoundBinding>> pairs;
   std::vector<std::uint32_t> level1_spline_chains;
   std::vector<bool> on_chain(n, false), on_level1(n, false);
-  ChainScratch scratch;
+  std::vector<Vec3> bind_knots;
   for (std::size_t c = 0; c < layout.chains.size(); ++c) {
     const SplineChain& spline_chain = layout.chains[c];
     const std::vector<std::uint32_t>& chain = spline_chain.vertices;
@@ -314,9 +284,12 @@ void ControlClusterMethod::bind_free_vertices() {
       chain_knot_offsets_.push_back(static_cast<std::uint32_t>(chain_knots_.size()));
       const auto spline_index = static_cast<std::uint32_t>(chain_knot_offsets_.size() - 2);
       if (level1) level1_spline_chains.push_back(spline_index);
-      bind_segments.resize(knot_at.size() - 1);
+      bind_knots.clear();
+      for (const std::size_t i : knot_at) bind_knots.push_back(bind[chain[i]]);
+      for (std::size_t k = 0; k + 1 < bind_knots.size(); ++k)
+        bind_segments.push_back(
+            chain_segment(bind_knots, k, params_.alpha, params_.tension, params_.tangent_rule));
       segment_count_ += bind_segments.size();
-      build_chain_segments(spline_index, bind, bind_segments.data(), scratch);
       for (std::size_t k = 0; k + 1 < knot_at.size(); ++k) {
         const std::uint32_t a = chain[knot_at[k]], b = chain[knot_at[k + 1]];
         if ((bind[a] - bind[b]).norm() <= tiny)
@@ -470,12 +443,10 @@ void ControlClusterMethod::bind_free_vertices() {
 
 HermiteSegment ControlClusterMethod::job_segment(const SegmentJob& job,
                                                  std::span<const Vec3> positions) const {
-  std::array<Vec3, 4> p;
-  p[1] = positions[job.knots[1]];
-  p[2] = positions[job.knots[2]];
-  p[0] = job.phantom_before ? phantom_knot(p[1], p[2]) : positions[job.knots[0]];
-  p[3] = job.phantom_after ? phantom_knot(p[2], p[1]) : positions[job.knots[3]];
-  return cardinal_segment(p, params_.alpha, params_.tension, params_.tangent_rule);
+  return cardinal_segment(segment_knots(job.phantom_before ? nullptr : &positions[job.knots[0]],
+                                        positions[job.knots[1]], positions[job.knots[2]],
+                                        job.phantom_after ? nullptr : &positions[job.knots[3]]),
+                          params_.alpha, params_.tension, params_.tangent_rule);
 }
 
 void ControlClusterMethod::bind_shared_frames() {

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -59,6 +60,9 @@ const char* to_string(TangentRule rule);
 // "paper" or "non_uniform" (the names to_string gives); nullopt for anything else.
 std::optional<TangentRule> tangent_rule_from_string(std::string_view name);
 
+// The rule CardinalSpline and CCM (CcmParams::tangent_rule) use unless told otherwise.
+inline constexpr TangentRule kDefaultTangentRule = TangentRule::kNonUniform;
+
 // Paper eq. 1. Returns zero (a defined, flat tangent) when t_after == t_before, which only
 // happens when both chords around the knot vanish under a non-uniform parameterisation.
 // Inline, with knot_interval: CCM builds every chain segment of every frame with them.
@@ -80,14 +84,51 @@ inline Vec3 non_uniform_tangent(const Vec3& before, const Vec3& at, const Vec3& 
   return (1.0 - tension) * (a * (at - before) - b * (after - before) + c * (after - at));
 }
 
+// m_k of the knot `at` under `rule`, from its neighbours and the parameter intervals
+// d_before = t_k - t_{k-1} and d_after = t_{k+1} - t_k. Measured from t_{k-1} = 0 and built
+// from the intervals themselves (not from running sums of them), so that every caller gets
+// the same bits for the same knots.
+inline Vec3 knot_tangent(const Vec3& before, const Vec3& at, const Vec3& after, double d_before,
+                         double d_after, double tension, TangentRule rule) {
+  if (rule == TangentRule::kNonUniform)
+    return non_uniform_tangent(before, at, after, 0.0, d_before, d_before + d_after, tension);
+  return cardinal_tangent(before, after, 0.0, d_before + d_after, tension);
+}
+
 // The knot a chain lacks beyond its end: 2 P_end - P_neighbour (DESIGN.md section 3).
 inline Vec3 phantom_knot(const Vec3& end, const Vec3& neighbour) {
   return 2.0 * end - neighbour;
 }
 
-// The segment between knots[1] and knots[2], with knots[0] and knots[3] as outer knots.
+// The four knots the segment from `start` to `end` reads: `before` and `after`, or where one
+// is null (the segment ends its chain there) the phantom knot beyond that end.
+inline std::array<Vec3, 4> segment_knots(const Vec3* before, const Vec3& start, const Vec3& end,
+                                         const Vec3* after) {
+  return {before ? *before : phantom_knot(start, end), start, end,
+          after ? *after : phantom_knot(end, start)};
+}
+
+// The four knots of segment k (from knots[k] to knots[k + 1]) of the open chain `knots`: as
+// segment_knots, with the chain's own neighbours where it has them.
+inline std::array<Vec3, 4> chain_segment_knots(std::span<const Vec3> knots, std::size_t k) {
+  const Vec3 &start = knots[k], &end = knots[k + 1];
+  return {k > 0 ? knots[k - 1] : phantom_knot(start, end), start, end,
+          k + 2 < knots.size() ? knots[k + 2] : phantom_knot(end, start)};
+}
+
+// THE Hermite segment builder: the segment between knots[1] and knots[2], with knots[0] and
+// knots[3] as outer knots, its knot intervals taken from these knots (so a chain's t follows
+// its current shape). CardinalSpline and CCM (at bind time and in every frame) build every
+// segment here, so the tested spline is the one CCM runs.
 HermiteSegment cardinal_segment(const std::array<Vec3, 4>& knots, double alpha, double tension,
-                                TangentRule rule = TangentRule::kPaper);
+                                TangentRule rule = kDefaultTangentRule);
+
+// Segment k of the open chain `knots` (phantom knots at both ends): cardinal_segment on
+// chain_segment_knots(knots, k).
+inline HermiteSegment chain_segment(std::span<const Vec3> knots, std::size_t k, double alpha,
+                                    double tension, TangentRule rule = kDefaultTangentRule) {
+  return cardinal_segment(chain_segment_knots(knots, k), alpha, tension, rule);
+}
 
 // The local parameter u in [0, 1] of the point of `segment` nearest to `point`: the best of a
 // coarse sampling, refined by clamped Newton steps on |C(u) - point|^2. Always finite.
@@ -99,7 +140,7 @@ class CardinalSpline {
   // Throws std::invalid_argument for fewer than two knots, a non-finite knot, alpha outside
   // [0, 1] or tension outside [-1, 1].
   CardinalSpline(std::vector<Vec3> knots, double alpha, double tension,
-                 TangentRule rule = TangentRule::kPaper);
+                 TangentRule rule = kDefaultTangentRule);
 
   std::size_t knot_count() const { return knots_.size(); }
   std::size_t segment_count() const { return segments_.size(); }

@@ -70,8 +70,8 @@ struct CcmParams {
   // world-space splines through knot rings in the blend zone it keeps more volume than
   // eq. 1 (docs/ccm.md). It is the default; kPaper stays selectable (tangent_rule = "paper"
   // in a scenario) so a report can show the difference.
-  TangentRule tangent_rule = TangentRule::kNonUniform;
-  double bulge_amplitude = 0.15;        // in units of Rig::limb_radius at full flexion
+  TangentRule tangent_rule = kDefaultTangentRule;  // TangentRule::kNonUniform
+  double bulge_amplitude = 0.15;                   // in units of Rig::limb_radius at full flexion
   double bulge_full_angle_deg = 120.0;  // angle at which the bulge reaches full amplitude
   // Pose-space Gaussian width of the sample clusters' RBF. Wider than PSD's default because
   // the paper's elbow has a single sample (90 degrees): 90 degrees keeps its correction
@@ -128,19 +128,8 @@ class ControlClusterMethod final : public Deformer {
     bool phantom_before = false, phantom_after = false;
   };
 
-  // The Hermite segments of spline chain `c` through `positions`, one per pair of consecutive
-  // knots, into `out`; `scratch` is reused between calls. The same code binds and deforms, so
-  // the bind pose is reproduced to the last bit of the spline.
-  struct ChainScratch {
-    std::vector<Vec3> knots;        // with a phantom knot at each end
-    std::vector<double> intervals;  // between consecutive entries of `knots`
-    std::vector<Vec3> tangents;     // m_k of the real knots
-  };
-  // Segment s goes to out[s].
-  void build_chain_segments(std::size_t c, std::span<const Vec3> positions, HermiteSegment* out,
-                            ChainScratch& scratch) const;
-  // The segment of `job` through `positions`: the same arithmetic as build_chain_segments
-  // (cardinal_segment), so a frame reproduces the bind segments to the last bit.
+  // The segment of `job` through `positions` (cardinal_segment, as the bind segments are),
+  // so a frame reproduces the bind segments to the last bit.
   HermiteSegment job_segment(const SegmentJob& job, std::span<const Vec3> positions) const;
   void bind_free_vertices();
   void bind_collapse_blend(const ShapeSample& sample);
