@@ -58,50 +58,29 @@ std::vector<std::uint32_t> vertices_of_kind(const CcmLayout& layout, ClusterKind
   return out;
 }
 
-// Rotates `p` by the unit quaternion (w, x, y, z).
-Vec3 rotate(const Eigen::Vector4d& q, const Vec3& p) {
-  const Vec3 r = q.tail<3>();
-  return p + 2.0 * r.cross(r.cross(p) + q[0] * p);
+// A vertex's blended DQS transform (the kernel's one blend, DualQuaternionBlend): CCM's limb
+// frame, so a free vertex whose chain passes through its bind position lands exactly where
+// DQS puts it.
+using RigidFrame = DualQuaternionSkinning::Frame;
+inline RigidFrame blended_frame(std::span<const Influence> influences,
+                                std::span<const DualQuaternion> bones) {
+  return DualQuaternionSkinning::blended_frame(influences, bones.data());
 }
 
-// The rotation part of DualQuaternionSkinning::blended (same hemisphere rule, same
-// normalisation), without the dual part the offset frame does not need: this is the hot
-// loop of the free vertices.
-Eigen::Vector4d blended_rotation(std::span<const Influence> influences,
-                                 std::span<const DualQuaternion> bones) {
-  const Eigen::Vector4d& first = bones[influences[0].bone].real;
-  if (influences.size() == 1) return first;
-  Eigen::Vector4d r = influences[0].weight * first;
-  for (std::size_t k = 1; k < influences.size(); ++k) {
-    const Eigen::Vector4d& q = bones[influences[k].bone].real;
-    r += (q.dot(first) < 0.0 ? -influences[k].weight : influences[k].weight) * q;
-  }
-  return r / r.norm();
-}
-
-// The inverse rotation of the unit quaternion q.
-Eigen::Vector4d conjugate(const Eigen::Vector4d& q) {
-  return {q[0], -q[1], -q[2], -q[3]};
-}
-
-// A vertex's blended DQS transform as a rotation and a translation (SplineFrame::kBone): the
-// same blend as DualQuaternionSkinning::blended, so a free vertex whose chain passes through
-// its bind position lands exactly where DQS puts it.
-struct RigidFrame {
-  Eigen::Vector4d rotation{1.0, 0.0, 0.0, 0.0};
-  Vec3 translation = Vec3::Zero();
-  Vec3 apply(const Vec3& p) const { return rotate(rotation, p) + translation; }
-  Vec3 unapply(const Vec3& p) const { return rotate(conjugate(rotation), p - translation); }
-};
-
-RigidFrame blended_frame(std::span<const Influence> influences,
-                         std::span<const DualQuaternion> bones) {
-  const DualQuaternion b = DualQuaternionSkinning::blended(influences, bones);
+// The rotation of the same blend, for SplineFrame::kWorld's offsets (no translation), rounded
+// as those were recorded (DualQuaternionBlend::normalise_rotation_by_division). One
+// influence: the bone's own rotation, as it is.
+inline RigidFrame blended_rotation(std::span<const Influence> influences,
+                                   std::span<const DualQuaternion> bones) {
   RigidFrame f;
-  f.rotation = b.real;
-  const double r0 = b.real[0], d0 = b.dual[0];
-  const Vec3 rv = b.real.tail<3>(), dv = b.dual.tail<3>();
-  f.translation = 2.0 * (r0 * dv - d0 * rv + rv.cross(dv));
+  if (influences.size() == 1) {
+    const Eigen::Vector4d& q = bones[influences[0].bone].real;
+    f.r0 = q[0], f.r1 = q[1], f.r2 = q[2], f.r3 = q[3];
+    return f;
+  }
+  DualQuaternionBlend b = DualQuaternionSkinning::aligned_sum(influences, bones.data());
+  b.normalise_rotation_by_division();
+  f.r0 = b.r0, f.r1 = b.r1, f.r2 = b.r2, f.r3 = b.r3;
   return f;
 }
 
@@ -519,12 +498,12 @@ void ControlClusterMethod::place_free_vertices(
             }
             continue;
           }
-          Eigen::Vector4d frame(1.0, 0.0, 0.0, 0.0);
+          RigidFrame frame;
           if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
           for (std::uint32_t b = first; b != last; ++b) {
             const FreeBinding& fb = bindings_[b];
             sum += segments[fb.segment].position(HermiteBasis::at(fb.u));
-            if (fb.offset != kNoOffset) sum += rotate(frame, detail_offsets_[fb.offset]);
+            if (fb.offset != kNoOffset) sum += frame.rotate(detail_offsets_[fb.offset]);
           }
           out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
         }
@@ -575,7 +554,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
       }
       out[v] = m.leftCols<3>() * bind[v] + m.col(3);
       if (scale > 0.0)
-        out[v] += scale * rotate(blended_rotation(influences, bone_dqs), collapse_offsets_[i]);
+        out[v] += scale * blended_rotation(influences, bone_dqs).rotate(collapse_offsets_[i]);
     };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain),
                       [&](const auto& r) {
@@ -697,7 +676,7 @@ void ControlClusterMethod::bind_collapse_blend(const ShapeSample& sample) {
     } else {
       const Vec3 lbs = LinearBlendSkinning::skin_point(influences, skinning.data(), bind);
       collapse_offsets_[i] =
-          rotate(conjugate(blended_rotation(influences, bone_dqs)), sample.positions[v] - lbs);
+          blended_rotation(influences, bone_dqs).unrotate(sample.positions[v] - lbs);
     }
     collapse_at_sample_[i] = collapse;
   }

@@ -54,23 +54,14 @@ DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
     throw std::invalid_argument(fmt::format(
         "blend_dual_quaternions: {} dual quaternions and {} weights (need the same, at least one)",
         dqs.size(), weights.size()));
-  DualQuaternion b;
-  b.real.setZero();
-  b.dual.setZero();
-  const Eigen::Vector4d& pivot = dqs[0].real;
-  for (std::size_t k = 0; k < dqs.size(); ++k) {
-    // Hemisphere check: q and -q are the same rotation; blend the one nearer the pivot.
-    const double w = dqs[k].real.dot(pivot) < 0.0 ? -weights[k] : weights[k];
-    b.real += w * dqs[k].real;
-    b.dual += w * dqs[k].dual;
-  }
-  const double norm = b.real.norm();
+  DualQuaternionBlend b = DualQuaternionBlend::aligned_sum(
+      dqs.size(), [&](std::size_t k) -> const DualQuaternion& { return dqs[k]; },
+      [&](std::size_t k) { return weights[k]; });
   // Zero only when the weights are (the pivot's own term keeps the real part off zero).
-  if (!(norm > 0.0))
+  if (!(b.real_norm() > 0.0))
     throw std::invalid_argument("blend_dual_quaternions: the weights blend to a zero rotation");
-  b.real /= norm;
-  b.dual /= norm;
-  return b;
+  b.normalise();
+  return b.to_dual_quaternion();
 }
 
 }  // namespace ccm

@@ -122,5 +122,36 @@ TEST(DualQuaternionSkinning, SkinPointGivesTheBitsOfBlendedThenTransform) {
   EXPECT_EQ(differing, 0u);
 }
 
+// blend_dual_quaternions is the same blend as DQS's, to the bit.
+TEST(DualQuaternionSkinning, BlendDualQuaternionsIsTheDqsBlend) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<DualQuaternion> bones;
+  for (int b = 0; b < 6; ++b) {
+    const Quat q = Quat(Eigen::Vector4d(unit(rng), unit(rng), unit(rng), unit(rng))).normalized();
+    Mat34 m;
+    m.leftCols<3>() = q.toRotationMatrix();
+    m.col(3) = Vec3(unit(rng), unit(rng), unit(rng));
+    bones.push_back(DualQuaternion::from_rigid(m));
+    if (b % 2 == 1) bones.back().real = -bones.back().real, bones.back().dual = -bones.back().dual;
+  }
+  for (int i = 0; i < 2000; ++i) {
+    std::vector<Influence> influences(1 + rng() % 4);
+    std::vector<DualQuaternion> dqs;
+    std::vector<double> weights;
+    for (Influence& inf : influences) {
+      inf = {static_cast<std::uint32_t>(rng() % 6), 0.5 * (1.0 + unit(rng))};
+      dqs.push_back(bones[inf.bone]);
+      weights.push_back(inf.weight);
+    }
+    const DualQuaternion a = DualQuaternionSkinning::blended(influences, bones);
+    const DualQuaternion b = blend_dual_quaternions(dqs, weights);
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.real[k]), std::bit_cast<std::uint64_t>(b.real[k]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.dual[k]), std::bit_cast<std::uint64_t>(b.dual[k]));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ccm
