@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <ccm/kernel/cardinal_spline.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/knot_parameterization.hpp>
 #include <cmath>
-#include <stdexcept>
 
 namespace ccm {
 
@@ -87,16 +87,14 @@ CardinalSpline::CardinalSpline(std::vector<Vec3> knots, double alpha, double ten
                                TangentRule rule)
     : knots_(std::move(knots)) {
   if (knots_.size() < 2)
-    throw std::invalid_argument(
-        fmt::format("cardinal spline: needs at least 2 knots, got {}", knots_.size()));
+    throw InputError(fmt::format("cardinal spline: needs at least 2 knots, got {}", knots_.size()));
   if (!(alpha >= 0.0 && alpha <= 1.0))
-    throw std::invalid_argument(fmt::format("cardinal spline: alpha {} outside [0, 1]", alpha));
+    throw InputError(fmt::format("cardinal spline: alpha {} outside [0, 1]", alpha));
   if (!(tension >= -1.0 && tension <= 1.0))
-    throw std::invalid_argument(
-        fmt::format("cardinal spline: tension {} outside [-1, 1]", tension));
+    throw InputError(fmt::format("cardinal spline: tension {} outside [-1, 1]", tension));
   for (std::size_t k = 0; k < knots_.size(); ++k)
     if (!knots_[k].allFinite())
-      throw std::invalid_argument(fmt::format("cardinal spline: knot {} is not finite", k));
+      throw InputError(fmt::format("cardinal spline: knot {} is not finite", k));
 
   const std::size_t n = knots_.size();
   parameters_ = knot_parameters(knots_, alpha);

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
 
 #include <ccm/kernel/dual_quaternion.hpp>
-#include <stdexcept>
+#include <ccm/kernel/errors.hpp>
 
 namespace ccm {
 namespace {
@@ -51,7 +51,7 @@ Mat34 DualQuaternion::to_matrix() const {
 DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
                                       std::span<const double> weights) {
   if (dqs.empty() || dqs.size() != weights.size())
-    throw std::invalid_argument(fmt::format(
+    throw LogicError(fmt::format(
         "blend_dual_quaternions: {} dual quaternions and {} weights (need the same, at least one)",
         dqs.size(), weights.size()));
   DualQuaternionBlend b = DualQuaternionBlend::aligned_sum(
@@ -59,7 +59,7 @@ DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
       [&](std::size_t k) { return weights[k]; });
   // Zero only when the weights are (the pivot's own term keeps the real part off zero).
   if (!(b.real_norm() > 0.0))
-    throw std::invalid_argument("blend_dual_quaternions: the weights blend to a zero rotation");
+    throw LogicError("blend_dual_quaternions: the weights blend to a zero rotation");
   b.normalise();
   return b.to_dual_quaternion();
 }

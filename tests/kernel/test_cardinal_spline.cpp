@@ -5,6 +5,7 @@
 #include <bit>
 #include <ccm/kernel/cardinal_spline.hpp>
 #include <ccm/kernel/ccm.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/knot_parameterization.hpp>
 #include <cmath>
 #include <cstdint>
@@ -204,10 +205,10 @@ TEST(CardinalSpline, TangentRuleNamesRoundTrip) {
 }
 
 TEST(CardinalSpline, RejectsBadParameters) {
-  EXPECT_THROW(CardinalSpline({Vec3::Zero()}, 1.0, 0.0), std::invalid_argument);
-  EXPECT_THROW(CardinalSpline(wavy_knots(), 1.5, 0.0), std::invalid_argument);
-  EXPECT_THROW(CardinalSpline(wavy_knots(), 1.0, -1.5), std::invalid_argument);
-  EXPECT_THROW(CardinalSpline({Vec3::Zero(), Vec3(NAN, 0, 0)}, 1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(CardinalSpline({Vec3::Zero()}, 1.0, 0.0), InputError);
+  EXPECT_THROW(CardinalSpline(wavy_knots(), 1.5, 0.0), InputError);
+  EXPECT_THROW(CardinalSpline(wavy_knots(), 1.0, -1.5), InputError);
+  EXPECT_THROW(CardinalSpline({Vec3::Zero(), Vec3(NAN, 0, 0)}, 1.0, 0.0), InputError);
 }
 
 constexpr TangentRule kRules[] = {TangentRule::kPaper, TangentRule::kNonUniform};

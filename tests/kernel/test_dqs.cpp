@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <ccm/kernel/dqs.hpp>
+#include <ccm/kernel/errors.hpp>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -43,9 +44,9 @@ TEST(DualQuaternion, BlendRejectsMismatchedEmptyAndZeroWeights) {
   // Each read past a span or returned NaN from a zero norm.
   const std::vector<DualQuaternion> two(2);
   const std::vector<double> one_weight{1.0}, zero_weights{0.0, 0.0};
-  EXPECT_THROW(blend_dual_quaternions(two, one_weight), std::invalid_argument);
-  EXPECT_THROW(blend_dual_quaternions({}, {}), std::invalid_argument);
-  EXPECT_THROW(blend_dual_quaternions(two, zero_weights), std::invalid_argument);
+  EXPECT_THROW(blend_dual_quaternions(two, one_weight), LogicError);
+  EXPECT_THROW(blend_dual_quaternions({}, {}), LogicError);
+  EXPECT_THROW(blend_dual_quaternions(two, zero_weights), LogicError);
   const std::vector<double> halves{0.5, 0.5};
   EXPECT_TRUE(blend_dual_quaternions(two, halves)
                   .to_matrix()

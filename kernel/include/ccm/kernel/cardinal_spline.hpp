@@ -137,8 +137,8 @@ double nearest_parameter(const HermiteSegment& segment, const Vec3& point);
 // An open cardinal spline through all its knots, with phantom knots at both ends.
 class CardinalSpline {
  public:
-  // Throws std::invalid_argument for fewer than two knots, a non-finite knot, alpha outside
-  // [0, 1] or tension outside [-1, 1].
+  // Throws InputError (a chain, its knots and parameters come from a scene) for fewer than
+  // two knots, a non-finite knot, alpha outside [0, 1] or tension outside [-1, 1].
   CardinalSpline(std::vector<Vec3> knots, double alpha, double tension,
                  TangentRule rule = kDefaultTangentRule);
 

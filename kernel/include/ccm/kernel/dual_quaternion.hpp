@@ -94,8 +94,9 @@ struct DualQuaternionBlend {
   }
 };
 
-// The blend of `dqs` with `weights` (DualQuaternionBlend). Throws std::invalid_argument when
-// the spans are empty or differ in size, or the weights blend to a zero rotation (all zero).
+// The blend of `dqs` with `weights` (DualQuaternionBlend). Throws LogicError (a broken caller
+// contract: weights reach it validated) when the spans are empty or differ in size, or the
+// weights blend to a zero rotation (all zero).
 DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
                                       std::span<const double> weights);
 
