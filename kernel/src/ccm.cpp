@@ -58,50 +58,29 @@ std::vector<std::uint32_t> vertices_of_kind(const CcmLayout& layout, ClusterKind
   return out;
 }
 
-// Rotates `p` by the unit quaternion (w, x, y, z).
-Vec3 rotate(const Eigen::Vector4d& q, const Vec3& p) {
-  const Vec3 r = q.tail<3>();
-  return p + 2.0 * r.cross(r.cross(p) + q[0] * p);
+// A vertex's blended DQS transform (the kernel's one blend, DualQuaternionBlend): CCM's limb
+// frame, so a free vertex whose chain passes through its bind position lands exactly where
+// DQS puts it.
+using RigidFrame = DualQuaternionSkinning::Frame;
+inline RigidFrame blended_frame(std::span<const Influence> influences,
+                                std::span<const DualQuaternion> bones) {
+  return DualQuaternionSkinning::blended_frame(influences, bones.data());
 }
 
-// The rotation part of DualQuaternionSkinning::blended (same hemisphere rule, same
-// normalisation), without the dual part the offset frame does not need: this is the hot
-// loop of the free vertices.
-Eigen::Vector4d blended_rotation(std::span<const Influence> influences,
-                                 std::span<const DualQuaternion> bones) {
-  const Eigen::Vector4d& first = bones[influences[0].bone].real;
-  if (influences.size() == 1) return first;
-  Eigen::Vector4d r = influences[0].weight * first;
-  for (std::size_t k = 1; k < influences.size(); ++k) {
-    const Eigen::Vector4d& q = bones[influences[k].bone].real;
-    r += (q.dot(first) < 0.0 ? -influences[k].weight : influences[k].weight) * q;
-  }
-  return r / r.norm();
-}
-
-// The inverse rotation of the unit quaternion q.
-Eigen::Vector4d conjugate(const Eigen::Vector4d& q) {
-  return {q[0], -q[1], -q[2], -q[3]};
-}
-
-// A vertex's blended DQS transform as a rotation and a translation (SplineFrame::kBone): the
-// same blend as DualQuaternionSkinning::blended, so a free vertex whose chain passes through
-// its bind position lands exactly where DQS puts it.
-struct RigidFrame {
-  Eigen::Vector4d rotation{1.0, 0.0, 0.0, 0.0};
-  Vec3 translation = Vec3::Zero();
-  Vec3 apply(const Vec3& p) const { return rotate(rotation, p) + translation; }
-  Vec3 unapply(const Vec3& p) const { return rotate(conjugate(rotation), p - translation); }
-};
-
-RigidFrame blended_frame(std::span<const Influence> influences,
-                         std::span<const DualQuaternion> bones) {
-  const DualQuaternion b = DualQuaternionSkinning::blended(influences, bones);
+// The rotation of the same blend, for SplineFrame::kWorld's offsets (no translation), rounded
+// as those were recorded (DualQuaternionBlend::normalise_rotation_by_division). One
+// influence: the bone's own rotation, as it is.
+inline RigidFrame blended_rotation(std::span<const Influence> influences,
+                                   std::span<const DualQuaternion> bones) {
   RigidFrame f;
-  f.rotation = b.real;
-  const double r0 = b.real[0], d0 = b.dual[0];
-  const Vec3 rv = b.real.tail<3>(), dv = b.dual.tail<3>();
-  f.translation = 2.0 * (r0 * dv - d0 * rv + rv.cross(dv));
+  if (influences.size() == 1) {
+    const Eigen::Vector4d& q = bones[influences[0].bone].real;
+    f.r0 = q[0], f.r1 = q[1], f.r2 = q[2], f.r3 = q[3];
+    return f;
+  }
+  DualQuaternionBlend b = DualQuaternionSkinning::aligned_sum(influences, bones.data());
+  b.normalise_rotation_by_division();
+  f.r0 = b.r0, f.r1 = b.r1, f.r2 = b.r2, f.r3 = b.r3;
   return f;
 }
 
@@ -221,36 +200,6 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   }
 }
 
-void ControlClusterMethod::build_chain_segments(std::size_t c, std::span<const Vec3> positions,
-                                                HermiteSegment* out, ChainScratch& scratch) const {
-  const std::uint32_t* knot = chain_knots_.data() + chain_knot_offsets_[c];
-  const std::size_t m = chain_knot_offsets_[c + 1] - chain_knot_offsets_[c];
-  std::vector<Vec3>& p = scratch.knots;
-  std::vector<double>& d = scratch.intervals;
-  std::vector<Vec3>& tangent = scratch.tangents;
-  p.resize(m + 2);
-  d.resize(m + 1);
-  tangent.resize(m);
-  for (std::size_t k = 0; k < m; ++k) p[k + 1] = positions[knot[k]];
-  p[0] = phantom_knot(p[1], p[2]);
-  p[m + 1] = phantom_knot(p[m], p[m - 1]);
-  // Knot intervals from the current knots: t follows the deformed shape.
-  for (std::size_t j = 0; j <= m; ++j) d[j] = knot_interval(p[j], p[j + 1], params_.alpha);
-  for (std::size_t k = 0; k < m; ++k)
-    tangent[k] = params_.tangent_rule == TangentRule::kNonUniform
-                     ? non_uniform_tangent(p[k], p[k + 1], p[k + 2], 0.0, d[k], d[k] + d[k + 1],
-                                           params_.tension)
-                     : cardinal_tangent(p[k], p[k + 2], 0.0, d[k] + d[k + 1], params_.tension);
-  for (std::size_t s = 0; s + 1 < m; ++s) {
-    HermiteSegment& seg = out[s];
-    seg.span = d[s + 1];
-    seg.start = p[s + 1];
-    seg.end = p[s + 2];
-    seg.start_tangent = seg.span * tangent[s];
-    seg.end_tangent = seg.span * tangent[s + 1];
-  }
-}
-
 void ControlClusterMethod::bind_free_vertices() {
   const Rig& rig = rig_;
   const CcmLayout& layout = layout_;
@@ -283,7 +232,7 @@ void ControlClusterMethod::bind_free_vertices() {
   std::vector<std::pair<std::uint32_t, FoundBinding>> pairs;
   std::vector<std::uint32_t> level1_spline_chains;
   std::vector<bool> on_chain(n, false), on_level1(n, false);
-  ChainScratch scratch;
+  std::vector<Vec3> bind_knots;
   for (std::size_t c = 0; c < layout.chains.size(); ++c) {
     const SplineChain& spline_chain = layout.chains[c];
     const std::vector<std::uint32_t>& chain = spline_chain.vertices;
@@ -314,9 +263,12 @@ void ControlClusterMethod::bind_free_vertices() {
       chain_knot_offsets_.push_back(static_cast<std::uint32_t>(chain_knots_.size()));
       const auto spline_index = static_cast<std::uint32_t>(chain_knot_offsets_.size() - 2);
       if (level1) level1_spline_chains.push_back(spline_index);
-      bind_segments.resize(knot_at.size() - 1);
+      bind_knots.clear();
+      for (const std::size_t i : knot_at) bind_knots.push_back(bind[chain[i]]);
+      for (std::size_t k = 0; k + 1 < bind_knots.size(); ++k)
+        bind_segments.push_back(
+            chain_segment(bind_knots, k, params_.alpha, params_.tension, params_.tangent_rule));
       segment_count_ += bind_segments.size();
-      build_chain_segments(spline_index, bind, bind_segments.data(), scratch);
       for (std::size_t k = 0; k + 1 < knot_at.size(); ++k) {
         const std::uint32_t a = chain[knot_at[k]], b = chain[knot_at[k + 1]];
         if ((bind[a] - bind[b]).norm() <= tiny)
@@ -470,12 +422,10 @@ void ControlClusterMethod::bind_free_vertices() {
 
 HermiteSegment ControlClusterMethod::job_segment(const SegmentJob& job,
                                                  std::span<const Vec3> positions) const {
-  std::array<Vec3, 4> p;
-  p[1] = positions[job.knots[1]];
-  p[2] = positions[job.knots[2]];
-  p[0] = job.phantom_before ? phantom_knot(p[1], p[2]) : positions[job.knots[0]];
-  p[3] = job.phantom_after ? phantom_knot(p[2], p[1]) : positions[job.knots[3]];
-  return cardinal_segment(p, params_.alpha, params_.tension, params_.tangent_rule);
+  return cardinal_segment(segment_knots(job.phantom_before ? nullptr : &positions[job.knots[0]],
+                                        positions[job.knots[1]], positions[job.knots[2]],
+                                        job.phantom_after ? nullptr : &positions[job.knots[3]]),
+                          params_.alpha, params_.tension, params_.tangent_rule);
 }
 
 void ControlClusterMethod::bind_shared_frames() {
@@ -548,12 +498,12 @@ void ControlClusterMethod::place_free_vertices(
             }
             continue;
           }
-          Eigen::Vector4d frame(1.0, 0.0, 0.0, 0.0);
+          RigidFrame frame;
           if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
           for (std::uint32_t b = first; b != last; ++b) {
             const FreeBinding& fb = bindings_[b];
             sum += segments[fb.segment].position(HermiteBasis::at(fb.u));
-            if (fb.offset != kNoOffset) sum += rotate(frame, detail_offsets_[fb.offset]);
+            if (fb.offset != kNoOffset) sum += frame.rotate(detail_offsets_[fb.offset]);
           }
           out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
         }
@@ -604,7 +554,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
       }
       out[v] = m.leftCols<3>() * bind[v] + m.col(3);
       if (scale > 0.0)
-        out[v] += scale * rotate(blended_rotation(influences, bone_dqs), collapse_offsets_[i]);
+        out[v] += scale * blended_rotation(influences, bone_dqs).rotate(collapse_offsets_[i]);
     };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain),
                       [&](const auto& r) {
@@ -726,7 +676,7 @@ void ControlClusterMethod::bind_collapse_blend(const ShapeSample& sample) {
     } else {
       const Vec3 lbs = LinearBlendSkinning::skin_point(influences, skinning.data(), bind);
       collapse_offsets_[i] =
-          rotate(conjugate(blended_rotation(influences, bone_dqs)), sample.positions[v] - lbs);
+          blended_rotation(influences, bone_dqs).unrotate(sample.positions[v] - lbs);
     }
     collapse_at_sample_[i] = collapse;
   }

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
 
 #include <ccm/kernel/dual_quaternion.hpp>
-#include <stdexcept>
+#include <ccm/kernel/errors.hpp>
 
 namespace ccm {
 namespace {
@@ -51,26 +51,17 @@ Mat34 DualQuaternion::to_matrix() const {
 DualQuaternion blend_dual_quaternions(std::span<const DualQuaternion> dqs,
                                       std::span<const double> weights) {
   if (dqs.empty() || dqs.size() != weights.size())
-    throw std::invalid_argument(fmt::format(
+    throw LogicError(fmt::format(
         "blend_dual_quaternions: {} dual quaternions and {} weights (need the same, at least one)",
         dqs.size(), weights.size()));
-  DualQuaternion b;
-  b.real.setZero();
-  b.dual.setZero();
-  const Eigen::Vector4d& pivot = dqs[0].real;
-  for (std::size_t k = 0; k < dqs.size(); ++k) {
-    // Hemisphere check: q and -q are the same rotation; blend the one nearer the pivot.
-    const double w = dqs[k].real.dot(pivot) < 0.0 ? -weights[k] : weights[k];
-    b.real += w * dqs[k].real;
-    b.dual += w * dqs[k].dual;
-  }
-  const double norm = b.real.norm();
+  DualQuaternionBlend b = DualQuaternionBlend::aligned_sum(
+      dqs.size(), [&](std::size_t k) -> const DualQuaternion& { return dqs[k]; },
+      [&](std::size_t k) { return weights[k]; });
   // Zero only when the weights are (the pivot's own term keeps the real part off zero).
-  if (!(norm > 0.0))
-    throw std::invalid_argument("blend_dual_quaternions: the weights blend to a zero rotation");
-  b.real /= norm;
-  b.dual /= norm;
-  return b;
+  if (!(b.real_norm() > 0.0))
+    throw LogicError("blend_dual_quaternions: the weights blend to a zero rotation");
+  b.normalise();
+  return b.to_dual_quaternion();
 }
 
 }  // namespace ccm
