@@ -36,10 +36,8 @@ namespace ccm {
 //    the part of the limb's radius that LBS loses, which is what an elbow sculpt restores.
 //    One sample per cluster (the paper's case); a cluster with several uses kPoseSpaceRbf.
 //  kPoseSpaceRbf: PSD's Gaussian RBF over the samples and the rest pose (eq. 3-4 with PSD's
-//    interpolation). With the paper's single 90-degree sample it gives 0.36 of the sample's
-//    correction at 30 degrees, where LBS has lost 0.12 of what it loses at 90, and 0.72 at
-//    150, where it has lost 2.5 times as much: the sample stands proud at small bends and
-//    fades when the elbow collapses most.
+//    interpolation). With one sample it does not follow the collapse: too much of the
+//    correction at small bends, too little at large ones (docs/ccm.md has the figures).
 enum class SampleBlend { kCollapse, kPoseSpaceRbf };
 
 // The space the chains are interpolated in.
@@ -211,8 +209,8 @@ class ControlClusterMethod final : public Deformer {
   std::vector<std::uint32_t> shared_frame_of_;    // per free vertex: its row's frame
   std::vector<std::uint32_t> shared_frame_rows_;  // per shared frame: a vertex of that row
   // The per-frame chain segments, kept between frames so a frame does not allocate and zero
-  // them again (at 1M vertices that single-threaded fill was a third of the frame). A
-  // concurrent deform() that finds the buffer taken uses its own.
+  // them again (a single-threaded fill that cost more than the spline pass). A concurrent
+  // deform() that finds the buffer taken uses its own.
   mutable std::mutex segment_buffer_mutex_;
   mutable std::vector<HermiteSegment> segment_buffer_;
   mutable std::vector<Vec3> rest_buffer_;  // kBone: rest-space knots, indexed by vertex
