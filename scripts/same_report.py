@@ -11,7 +11,7 @@ import os
 import sys
 
 RUN_FIELDS = {"created_utc", "timing_s", "machine", "suite", "reference_cache", "frame_ms",
-              "time_s", "scenario"}
+              "time_s"}
 TEXT_WITH_TIMES = {"report.json", "index.html", "junit.xml"}
 
 

@@ -7,11 +7,7 @@
 #include <ccm/kernel/blend_collapse.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/knot_parameterization.hpp>
 #include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/vertex_normals.hpp>
-#include <cmath>
 #include <limits>
 #include <string>
 #include <unordered_map>

@@ -5,18 +5,12 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <bit>
 #include <ccm/kernel/blend_collapse.hpp>
 #include <ccm/kernel/ccm.hpp>
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/knot_parameterization.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/vertex_normals.hpp>
-#include <cmath>
-#include <limits>
-#include <string>
-#include <unordered_map>
 
 #include "ccm_frames.hpp"
 
