@@ -1,10 +1,10 @@
-// libFuzzer target: ccm::read_mesh (kernel/src/mesh_io.cpp, OpenMesh's OBJ / PLY / OFF / STL
+// libFuzzer target: ccm::read_mesh (kernel/io/src/mesh_io.cpp, OpenMesh's OBJ / PLY / OFF / STL
 // readers). The first byte picks the format (fuzz_input.hpp), the rest is the file.
 // A MeshError (InputError) is the expected answer to bad input; anything else escaping,
 // a sanitizer report, or a returned mesh that breaks the Mesh invariants is a finding.
 #include <OpenMesh/Core/System/omstream.hh>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/io/mesh_io.hpp>
 #include <cstdio>
 #include <cstdlib>
 

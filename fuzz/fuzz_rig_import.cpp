@@ -1,12 +1,12 @@
-// libFuzzer target: ccm::import_and_complete_rig (kernel/src/rig_import*.cpp, through
+// libFuzzer target: ccm::import_and_complete_rig (kernel/io/src/rig_import*.cpp, through
 // Assimp's glTF, Collada, FBX, DirectX .x and OBJ readers, then rig_completion.cpp). The
 // first byte picks the format (fuzz_input.hpp), the rest is the file. An InputError is the
 // expected answer to bad input; anything else escaping, a sanitizer report, or an imported
 // scene that would put a non-finite number into a report (bind, pose or a skinned position)
 // is a finding.
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/rig_import.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/io/rig_import.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>

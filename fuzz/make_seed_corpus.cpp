@@ -4,10 +4,10 @@
 // (fuzz_input.hpp). Nothing binary is committed; scripts/run-fuzz.sh runs this.
 //
 // Usage: ccm-fuzz-seeds MESH_SEED_DIR RIG_SEED_DIR
-#include <ccm/kernel/arm_scene.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/mesh_io.hpp>
-#include <ccm/kernel/rig_export.hpp>
+#include <ccm/io/mesh_io.hpp>
+#include <ccm/io/rig_export.hpp>
+#include <ccm/scenes/arm_scene.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cstdio>
 #include <exception>
 #include <filesystem>

@@ -1,12 +1,20 @@
-# kernel: meshes, skeletons, weights, scenes and deformers. No CGAL, Embree or OpenImageIO
-# here (checked by the kernel_has_no_forbidden_includes test).
-# Sources are globbed from src/ (new files join by themselves). Assimp is included only by
-# the file IO sources, meant to become a private IO library: rig_import*.cpp (the steps in
-# rig_import_steps.hpp), rig_export.cpp, isolated_import_probe.cpp, assimp_conversion.hpp.
-# Rigging a file's rig for the suite (rig_completion.cpp) is not IO and does not see Assimp.
-ccm_folder_library(ccm_kernel)
+# kernel: the suite's own geometry, in layers. Each layer links and includes only the layers
+# below it (the kernel_layers_include_downwards test checks the includes):
+#   core     meshes, skeletons, weights, rigs, poses, animations, warnings, errors
+#   util     atomic file output: renderers and reports use it without the deformers
+#   deform   LBS, DQS, PSD, CCM and what they are built from (splines, RBF, bulge)
+#   rigging  joint estimation, automatic CCM layouts, geodesics, bend sweeps
+#   scenes   the generated cylinder and arm
+#   io       mesh and rig files; OpenMesh, Assimp and nlohmann/json are private to it
+# No CGAL, Embree or OpenImageIO anywhere here (kernel_has_no_forbidden_includes).
+add_subdirectory(core)
+add_subdirectory(util)
+add_subdirectory(deform)
+add_subdirectory(rigging)
+add_subdirectory(scenes)
+add_subdirectory(io)
+
+# All of the kernel, for the folders downstream (validators, renderers, reports, tests).
+add_library(ccm_kernel INTERFACE)
 target_link_libraries(ccm_kernel
-  PUBLIC Eigen3::Eigen TBB::tbb
-  PUBLIC fmt::fmt
-  PRIVATE OpenMeshCore assimp::assimp nlohmann_json::nlohmann_json)
-target_compile_definitions(ccm_kernel PUBLIC _USE_MATH_DEFINES)
+  INTERFACE ccm_core ccm_util ccm_deform ccm_rigging ccm_scenes ccm_io)

@@ -41,6 +41,24 @@ add_test(NAME kernel_has_no_forbidden_includes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/kernel
           -P ${PROJECT_SOURCE_DIR}/cmake/CheckKernelIncludes.cmake)
 
+# The kernel's layers include downwards only (kernel/CMakeLists.txt), and the check is shown
+# to catch an upward include and a private library on a small tree made to break both rules.
+add_test(NAME kernel_layers_include_downwards
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/kernel
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckKernelLayers.cmake)
+add_test(NAME kernel_layers_check_rejects_an_upward_include
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/kernel/data/layer_violation
+          -P ${PROJECT_SOURCE_DIR}/cmake/CheckKernelLayers.cmake)
+set_tests_properties(kernel_layers_check_rejects_an_upward_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "reads_a_mesh_file.cpp.*may include only deform;core.*uses_assimp.cpp.*private to kernel/io")
+
+# A program that only deforms links ccm_deform (and ccm_core under it), nothing of the file
+# formats: this executable is linked with that alone and deforms a small rig.
+add_executable(ccm-deform-only-test kernel/deform_only/deform_only_test.cpp)
+target_link_libraries(ccm-deform-only-test PRIVATE ccm_deform GTest::gtest_main)
+ccm_target_defaults(ccm-deform-only-test)
+gtest_discover_tests(ccm-deform-only-test DISCOVERY_TIMEOUT 60)
+
 # A real single-node Slurm cluster runs scripts/slurm/ccm-nightly (docs/slurm.md); exit 77
 # (skipped) where Slurm or munge is not installed. Not in the sanitizer build: it tests the
 # scheduler scripts, and its ccm-suite runs are covered there by the reports tests.

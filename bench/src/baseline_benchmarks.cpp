@@ -2,7 +2,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <vector>
 
 #include "bench_scenes.hpp"

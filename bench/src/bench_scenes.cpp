@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <ccm/kernel/animation.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
+#include <ccm/core/animation.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <map>
 #include <memory>
 #include <stdexcept>

@@ -1,7 +1,7 @@
 #pragma once
 // The cylinders the benchmarks run on, generated once per size and kept for the whole run
 // (generating a million-vertex tube costs more than many frames of any deformer).
-#include <ccm/kernel/scene.hpp>
+#include <ccm/core/scene.hpp>
 #include <cstdint>
 #include <vector>
 

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <map>
 #include <utility>
 
@@ -13,12 +13,12 @@
 #include "plain_skinning.hpp"
 
 // PSD and CCM join as soon as the kernel provides them (they were written in parallel).
-#if __has_include(<ccm/kernel/psd.hpp>)
-#include <ccm/kernel/psd.hpp>
+#if __has_include(<ccm/deform/psd.hpp>)
+#include <ccm/deform/psd.hpp>
 #define CCM_BENCH_HAVE_PSD 1
 #endif
-#if __has_include(<ccm/kernel/ccm.hpp>)
-#include <ccm/kernel/ccm.hpp>
+#if __has_include(<ccm/deform/ccm.hpp>)
+#include <ccm/deform/ccm.hpp>
 #define CCM_BENCH_HAVE_CCM 1
 #endif
 
@@ -108,16 +108,16 @@ std::vector<DeformerMethod> make_methods() {
   for (const bool bulge : {false, true}) {
     CcmParams params;
     if (!bulge) params.bulge_amplitude = 0.0;
-    methods.push_back({bulge ? "ccm_bulge" : "ccm",
-                       [params](const Scene& s) {
-                         return std::make_unique<ControlClusterMethod>(
-                             s.rig, params, dqs_samples(s, kCcmSampleBends));
-                       },
-                       [](const Scene& s, const Deformer& d, const Pose& pose,
-                          std::span<const Vec3> out) {
-                         return check_by_properties(s, d, pose, out);
-                       },
-                       [](const Scene& s) { dqs_samples(s, kCcmSampleBends); }});
+    methods.push_back(
+        {bulge ? "ccm_bulge" : "ccm",
+         [params](const Scene& s) {
+           return std::make_unique<ControlClusterMethod>(s.rig, params,
+                                                         dqs_samples(s, kCcmSampleBends));
+         },
+         [](const Scene& s, const Deformer& d, const Pose& pose, std::span<const Vec3> out) {
+           return check_by_properties(s, d, pose, out);
+         },
+         [](const Scene& s) { dqs_samples(s, kCcmSampleBends); }});
   }
 #endif
   return methods;

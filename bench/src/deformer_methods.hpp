@@ -1,8 +1,8 @@
 #pragma once
 // The skinning methods the benchmarks time: how to bind each one to a scene, and how to
 // prove once that its output is right before its speed counts.
-#include <ccm/kernel/deformer.hpp>
-#include <ccm/kernel/scene.hpp>
+#include <ccm/core/scene.hpp>
+#include <ccm/deform/deformer.hpp>
 #include <functional>
 #include <memory>
 #include <optional>

@@ -1,7 +1,7 @@
 #pragma once
 // The comparisons through which every benchmark checks its own output once before timing:
 // a fast kernel that computes the wrong thing must fail, not win.
-#include <ccm/kernel/geometry_types.hpp>
+#include <ccm/core/geometry_types.hpp>
 #include <optional>
 #include <span>
 #include <string>

@@ -1,6 +1,6 @@
 #include "plain_skinning.hpp"
 
-#include <ccm/kernel/dual_quaternion.hpp>
+#include <ccm/deform/dual_quaternion.hpp>
 
 namespace ccm::bench {
 

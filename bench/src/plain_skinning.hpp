@@ -1,7 +1,7 @@
 #pragma once
 // Plain, single-threaded LBS and DQS written independently of the kernel's hot loops, so a
 // benchmark can prove once that the fast kernel it times computes the right positions.
-#include <ccm/kernel/rig.hpp>
+#include <ccm/core/rig.hpp>
 #include <span>
 #include <vector>
 

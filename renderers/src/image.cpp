@@ -1,6 +1,6 @@
 #include <fmt/format.h>
 
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/image.hpp>
 
 namespace ccm::render {

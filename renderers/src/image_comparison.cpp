@@ -1,10 +1,10 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
 
-#include <ccm/kernel/atomic_file.hpp>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/image_comparison.hpp>
 #include <ccm/renderers/image_io.hpp>
+#include <ccm/util/atomic_file.hpp>
 
 #include "oiio_image_buffer.hpp"
 

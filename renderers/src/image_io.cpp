@@ -2,7 +2,7 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/image_io.hpp>
 
 #include "oiio_image_buffer.hpp"

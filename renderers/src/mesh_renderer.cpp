@@ -12,7 +12,7 @@
 #include <xmmintrin.h>
 
 #include <algorithm>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/colour_bar.hpp>
 #include <ccm/renderers/colour_map.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>

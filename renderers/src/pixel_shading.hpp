@@ -5,7 +5,7 @@
 #include <embree3/rtcore.h>
 
 #include <Eigen/Core>
-#include <ccm/kernel/geometry_types.hpp>
+#include <ccm/core/geometry_types.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/colour_map.hpp>
 #include <ccm/renderers/render_options.hpp>

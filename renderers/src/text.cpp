@@ -1,7 +1,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <fmt/format.h>
 
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/text.hpp>
 
 #include "oiio_image_buffer.hpp"

@@ -8,10 +8,10 @@
 #include <time.h>
 
 #include <algorithm>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <chrono>
 #include <thread>
 

@@ -2,7 +2,7 @@
 // shared by every method and frame, so pictures differ only where the meshes differ.
 #include <fmt/format.h>
 
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>

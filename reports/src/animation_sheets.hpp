@@ -5,7 +5,7 @@
 // from the frames' thumbnails, by a run (which has them in memory) and by `merge` (which reads the
 // shards' thumbnail files): one code path, so the two give the same pictures. (internal)
 #include <Eigen/Geometry>
-#include <ccm/kernel/scene.hpp>
+#include <ccm/core/scene.hpp>
 #include <ccm/renderers/image.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
 #include <ccm/reports/report.hpp>

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/bench_results.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <cmath>

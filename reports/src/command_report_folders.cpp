@@ -2,8 +2,7 @@
 // `merge` (shard folders into one report) and `export-rig` (a scene as a rig file).
 #include <fmt/format.h>
 
-#include <ccm/kernel/atomic_file.hpp>
-#include <ccm/kernel/rig_export.hpp>
+#include <ccm/io/rig_export.hpp>
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/report_comparison.hpp>
@@ -12,6 +11,7 @@
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/report_merge.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <tbb/info.h>
 
-#include <ccm/kernel/atomic_file.hpp>
 #include <ccm/reports/bench_results.hpp>
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/interrupt.hpp>
@@ -18,6 +17,7 @@
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/shard_manifest.hpp>
 #include <ccm/reports/shard_plan.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <chrono>
 #include <filesystem>

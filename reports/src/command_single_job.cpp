@@ -2,7 +2,7 @@
 // `validate` (the frame's metrics).
 #include <fmt/format.h>
 
-#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/io/mesh_io.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>

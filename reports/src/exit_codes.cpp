@@ -1,4 +1,4 @@
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/report_json.hpp>

@@ -1,8 +1,8 @@
 #include <fmt/format.h>
 
-#include <ccm/kernel/atomic_file.hpp>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/gnuplot_svg.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <cmath>
 #include <cstdlib>
 

@@ -4,7 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/scene_factory.hpp>

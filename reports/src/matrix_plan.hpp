@@ -2,8 +2,8 @@
 // The plan of a run, made once before any frame: the scenes built (bad input fails before any
 // long computation), their animations, the (scene, animation, method) units in report order,
 // a shard's part of them and the progress total. (internal)
-#include <ccm/kernel/scene.hpp>
-#include <ccm/kernel/warnings.hpp>
+#include <ccm/core/scene.hpp>
+#include <ccm/core/warnings.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <set>
 #include <string>

@@ -2,7 +2,7 @@
 // What the steps of a run (matrix_run.cpp) hand one another, per animation of a bound scene:
 // the reference shapes, then each method's deformed and measured frames, which the render step
 // (animation_render.cpp) draws before the runs are appended to the report. (internal)
-#include <ccm/kernel/scene.hpp>
+#include <ccm/core/scene.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/progress.hpp>
 #include <ccm/reports/report.hpp>

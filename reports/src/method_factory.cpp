@@ -1,13 +1,13 @@
 #include <fmt/format.h>
 
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/limb_layout_options.hpp>
-#include <ccm/kernel/psd.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/deform/psd.hpp>
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/reports/method_table.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/rigging/limb_layout_options.hpp>
 
 namespace ccm::reports {
 namespace {

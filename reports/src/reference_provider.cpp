@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/mesh_io.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/io/mesh_io.hpp>
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/elastic_reference.hpp>

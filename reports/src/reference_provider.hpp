@@ -2,8 +2,8 @@
 // Private to reports: the reference shapes of one scene, whichever kind the scenario names
 // ([reference] kind: elastic, surface_arap, meshes). Never throws for a reference that cannot
 // be built: its frames are then empty with the reason, and the run counts a warning.
-#include <ccm/kernel/scene.hpp>
-#include <ccm/kernel/warnings.hpp>
+#include <ccm/core/scene.hpp>
+#include <ccm/core/warnings.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <memory>

@@ -1,7 +1,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/image_comparison.hpp>
 #include <ccm/reports/metric_table.hpp>
 #include <ccm/reports/report_comparison.hpp>

@@ -1,12 +1,12 @@
 #include <fmt/format.h>
 
-#include <ccm/kernel/atomic_file.hpp>
 #include <ccm/reports/html_report.hpp>
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/junit_report.hpp>
 #include <ccm/reports/report_files.hpp>
 #include <ccm/reports/report_folder.hpp>
 #include <ccm/reports/report_json.hpp>
+#include <ccm/util/atomic_file.hpp>
 
 namespace ccm::reports {
 

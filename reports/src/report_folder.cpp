@@ -1,9 +1,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <ccm/kernel/atomic_file.hpp>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/report_folder.hpp>
+#include <ccm/util/atomic_file.hpp>
 
 namespace ccm::reports {
 

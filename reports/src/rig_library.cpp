@@ -2,7 +2,7 @@
 #include <fnmatch.h>
 
 #include <algorithm>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/rig_library.hpp>
 #include <fstream>
 #include <map>

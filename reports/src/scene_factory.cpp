@@ -1,11 +1,11 @@
 #include <fmt/format.h>
 
-#include <ccm/kernel/arm_scene.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/joint_bend_sweep.hpp>
-#include <ccm/kernel/mesh_edges.hpp>
-#include <ccm/kernel/rig_import.hpp>
+#include <ccm/core/mesh_edges.hpp>
+#include <ccm/io/rig_import.hpp>
 #include <ccm/reports/scene_factory.hpp>
+#include <ccm/rigging/joint_bend_sweep.hpp>
+#include <ccm/scenes/arm_scene.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <optional>
 #include <utility>
 

@@ -2,7 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/shard_plan.hpp>
 #include <charconv>

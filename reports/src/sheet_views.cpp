@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/renderers/colour_bar.hpp>
 #include <ccm/renderers/colour_map.hpp>
 #include <ccm/renderers/image_io.hpp>

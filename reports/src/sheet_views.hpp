@@ -4,7 +4,7 @@
 // method's distance to the reference and of the edge strain on the surface. Rendered only in
 // the sheets' columns and at a modest size, so they add little to the report's time. (internal)
 #include <Eigen/Geometry>
-#include <ccm/kernel/scene.hpp>
+#include <ccm/core/scene.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
 #include <ccm/reports/report.hpp>

@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <ccm/kernel/atomic_file.hpp>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/shard_manifest.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <cstdint>
 #include <cstring>
 #include <fstream>

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <ccm/kernel/atomic_file.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>

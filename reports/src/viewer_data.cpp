@@ -4,8 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <ccm/kernel/atomic_file.hpp>
 #include <ccm/reports/base64.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>

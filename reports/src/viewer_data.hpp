@@ -4,7 +4,7 @@
 // the self-intersecting faces of every frame. Written as a script that registers itself in
 // window.ccmViewerData, so index.html opened from disk can load it (a <script> element may read
 // a local file; fetch() may not). (internal)
-#include <ccm/kernel/mesh.hpp>
+#include <ccm/core/mesh.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>

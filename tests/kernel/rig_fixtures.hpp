@@ -1,7 +1,7 @@
 #pragma once
 // Small hand-built rigs shared by the kernel tests.
-#include <ccm/kernel/deformer.hpp>
-#include <ccm/kernel/rig.hpp>
+#include <ccm/core/rig.hpp>
+#include <ccm/deform/deformer.hpp>
 #include <cmath>
 
 namespace ccm::testing {

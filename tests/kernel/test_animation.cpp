@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/animation.hpp>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/animation.hpp>
+#include <ccm/core/errors.hpp>
 #include <cmath>
 
 namespace ccm {

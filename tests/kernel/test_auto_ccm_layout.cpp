@@ -6,14 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <ccm/kernel/auto_ccm_layout.hpp>
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/geodesic_distance.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/mesh_topology.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/io/mesh_topology.hpp>
+#include <ccm/rigging/auto_ccm_layout.hpp>
+#include <ccm/rigging/geodesic_distance.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
 #include <set>
 

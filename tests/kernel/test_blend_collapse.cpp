@@ -1,7 +1,7 @@
 // How far LBS collapses a vertex (blend_collapse.hpp), against the closed form of a hinge.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/blend_collapse.hpp>
+#include <ccm/deform/blend_collapse.hpp>
 #include <cmath>
 #include <vector>
 

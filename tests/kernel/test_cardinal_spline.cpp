@@ -3,10 +3,10 @@
 
 #include <array>
 #include <bit>
-#include <ccm/kernel/cardinal_spline.hpp>
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/knot_parameterization.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/cardinal_spline.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/deform/knot_parameterization.hpp>
 #include <cmath>
 #include <cstdint>
 #include <span>

@@ -8,12 +8,12 @@
 #include <tbb/global_control.h>
 
 #include <bit>
-#include <ccm/kernel/arm_scene.hpp>
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/psd.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/deform/psd.hpp>
+#include <ccm/scenes/arm_scene.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cstdint>
 #include <functional>
 #include <memory>

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <bit>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/dqs.hpp>
 #include <cmath>
 #include <cstdint>
 #include <random>

@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/mesh_io.hpp>
-#include <ccm/kernel/rig_export.hpp>
-#include <ccm/kernel/rig_import.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/io/mesh_io.hpp>
+#include <ccm/io/rig_export.hpp>
+#include <ccm/io/rig_import.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>

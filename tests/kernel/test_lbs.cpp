@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <cmath>
 
 #include "rig_fixtures.hpp"

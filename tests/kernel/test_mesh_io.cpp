@@ -1,10 +1,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/mesh_io.hpp>
-#include <ccm/kernel/mesh_topology.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/io/mesh_io.hpp>
+#include <ccm/io/mesh_topology.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <filesystem>
 #include <fstream>
 #include <limits>

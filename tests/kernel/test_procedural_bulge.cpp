@@ -1,7 +1,7 @@
 // The procedural cluster's driver: the bend angle at a joint and the bulge it gives.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/procedural_bulge.hpp>
+#include <ccm/deform/procedural_bulge.hpp>
 #include <cmath>
 
 namespace ccm {

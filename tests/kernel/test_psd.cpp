@@ -6,13 +6,13 @@
 // PSD has to learn.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/pose_space.hpp>
-#include <ccm/kernel/psd.hpp>
-#include <ccm/kernel/rbf_interpolator.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/deform/pose_space.hpp>
+#include <ccm/deform/psd.hpp>
+#include <ccm/deform/rbf_interpolator.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
 
 #include "rig_fixtures.hpp"

@@ -1,10 +1,10 @@
 // validate_rig: the checks every deformer relies on before it indexes anything.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/rig.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/core/rig.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
 #include <limits>
 #include <string>

@@ -3,13 +3,13 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/arm_scene.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/mesh_io.hpp>
-#include <ccm/kernel/rig_export.hpp>
-#include <ccm/kernel/rig_import.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/io/mesh_io.hpp>
+#include <ccm/io/rig_export.hpp>
+#include <ccm/io/rig_import.hpp>
+#include <ccm/scenes/arm_scene.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 
 // The malformed files are made with Assimp itself (its lossless "assbin" dump), so that the
 // importer meets exactly the defect under test. ccm_kernel links Assimp; its headers are

@@ -2,9 +2,9 @@
 // root moves the mesh rigidly, and a vertex with a single weight of 1 follows its bone.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 
 namespace ccm {
 namespace {

@@ -2,14 +2,14 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <ccm/kernel/arm_scene.hpp>
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/mesh_topology.hpp>
-#include <ccm/kernel/psd.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/deform/psd.hpp>
+#include <ccm/io/mesh_topology.hpp>
+#include <ccm/scenes/arm_scene.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
 #include <cstring>
 

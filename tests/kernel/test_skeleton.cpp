@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/skeleton.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/core/skeleton.hpp>
 #include <cmath>
 #include <limits>
 #include <string>

@@ -1,8 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/skin_weights.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/core/skin_weights.hpp>
 #include <limits>
 
 namespace ccm {

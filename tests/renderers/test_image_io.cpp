@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <cmath>
 #include <filesystem>

@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
 
 #include "test_meshes.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Small generated meshes for the renderer tests.
-#include <ccm/kernel/mesh.hpp>
+#include <ccm/core/mesh.hpp>
 #include <cmath>
 
 namespace ccm::render::testing {

@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>  // getpid: one shared report per test process
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/rig_export.hpp>
+#include <ccm/io/rig_export.hpp>
 #include <ccm/reports/scenario.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -202,7 +202,7 @@ TEST(BadRig, HugeAccessorCountInAGltf) {
   write_text(file, gltf.dump());
   const auto result = run_on_rig(file);
   EXPECT_EQ(result.exit_code, kExitBadInput);
-  // Refused by the glTF check before Assimp reads it (kernel/src/gltf_file_check.cpp).
+  // Refused by the glTF check before Assimp reads it (kernel/io/src/gltf_file_check.cpp).
   EXPECT_THAT(result.err,
               AllOf(HasSubstr(file.string() + ": accessors[0]: 2147483647 elements of 12 bytes"),
                     HasSubstr("overrun bufferViews[0]")));

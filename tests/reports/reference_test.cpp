@@ -5,11 +5,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/mesh_io.hpp>
-#include <ccm/kernel/rig_export.hpp>
-#include <ccm/kernel/skin_weights.hpp>
+#include <ccm/core/skin_weights.hpp>
+#include <ccm/io/mesh_io.hpp>
+#include <ccm/io/rig_export.hpp>
 #include <ccm/reports/report_json.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 
 #include "../validators/validator_fixtures.hpp"  // soft_weighted_cylinder
 #include "report_test_support.hpp"

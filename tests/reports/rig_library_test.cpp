@@ -3,10 +3,10 @@
 // read is a failed scene with its reason while the others run (also through shards).
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/rig_export.hpp>
+#include <ccm/io/rig_export.hpp>
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/rig_library.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <nlohmann/json.hpp>
 #include <set>
 

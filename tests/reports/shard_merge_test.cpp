@@ -4,7 +4,7 @@
 // together, and bad --shard values, are errors that name them.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/scenario.hpp>

@@ -4,14 +4,14 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/arm_scene.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/rig_export.hpp>
+#include <ccm/io/rig_export.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/reports/joint_focus.hpp>
 #include <ccm/reports/report_json.hpp>
 #include <ccm/reports/sheet_columns.hpp>
 #include <ccm/reports/vertex_heat.hpp>
+#include <ccm/scenes/arm_scene.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <map>
 #include <set>
 

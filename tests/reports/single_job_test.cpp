@@ -1,12 +1,12 @@
 // The single-job commands (deform, render, validate) and the --rig shortcut of run.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/mesh_io.hpp>
-#include <ccm/kernel/rig_export.hpp>
+#include <ccm/io/mesh_io.hpp>
+#include <ccm/io/rig_export.hpp>
 #include <ccm/renderers/image_io.hpp>
 #include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/report_json.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <nlohmann/json.hpp>
 
 #include "report_test_support.hpp"

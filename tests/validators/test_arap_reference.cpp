@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <thread>

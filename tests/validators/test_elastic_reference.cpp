@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/skin_weights.hpp>
+#include <ccm/core/skin_weights.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/elastic_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <chrono>

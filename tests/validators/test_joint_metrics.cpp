@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <cmath>
 #include <thread>

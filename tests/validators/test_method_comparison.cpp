@@ -2,9 +2,9 @@
 // CCM's elbow sample is the DQS pose at 90 degrees, as the reports build it by default.
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <cmath>

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/frame_validator.hpp>
 
 #include "validator_fixtures.hpp"

@@ -25,7 +25,7 @@
 
 #include <algorithm>
 #include <array>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <cstdint>
 #include <span>

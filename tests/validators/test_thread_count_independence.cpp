@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
 

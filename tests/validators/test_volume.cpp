@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/frame_validator.hpp>
 
 #include "validator_fixtures.hpp"

@@ -1,10 +1,10 @@
 #pragma once
 // Small scenes and helpers shared by the validator tests. Meshes stay small (32 x 24) so the
 // whole suite runs in seconds.
-#include <ccm/kernel/animation.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/deformer.hpp>
-#include <ccm/kernel/skin_weights.hpp>
+#include <ccm/core/animation.hpp>
+#include <ccm/core/skin_weights.hpp>
+#include <ccm/deform/deformer.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
 #include <vector>
 

@@ -3,7 +3,7 @@
 // bind shape (Sorkine and Alexa 2007, eq. 3), with the cotangent weights of the bind mesh
 // and each vertex's optimal rotation. CGAL's Surface_mesh_deformation minimises this energy
 // but keeps its own value private, so the convergence test recomputes it here.
-#include <ccm/kernel/mesh.hpp>
+#include <ccm/core/mesh.hpp>
 #include <cstdint>
 #include <span>
 #include <vector>

@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <cmath>
 #include <map>

@@ -5,7 +5,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
-#include <ccm/kernel/mesh_topology.hpp>
+#include <ccm/io/mesh_topology.hpp>
 #include <cmath>
 #include <limits>
 #include <numeric>

@@ -6,7 +6,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
-#include <ccm/kernel/lbs.hpp>
+#include <ccm/deform/lbs.hpp>
 #include <cmath>
 
 #include "elastic_state.hpp"

@@ -2,8 +2,8 @@
 // the rest edge lengths and the joints' regions, each done once per rig.
 #include <fmt/format.h>
 
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/mesh_topology.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/io/mesh_topology.hpp>
 #include <cmath>
 
 #include "frame_validator_state.hpp"

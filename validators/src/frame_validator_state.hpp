@@ -1,7 +1,7 @@
 #pragma once
 // Private to validators: what a FrameValidator prepares once from the bind pose
 // (frame_validator_bind.cpp) and what each measure() step reads (frame_validator.cpp).
-#include <ccm/kernel/mesh_edges.hpp>
+#include <ccm/core/mesh_edges.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <optional>
 #include <span>

@@ -3,7 +3,7 @@
 // cached frame reads back bit for bit.
 #include <fmt/format.h>
 
-#include <ccm/kernel/atomic_file.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <cstdlib>
 #include <cstring>

@@ -3,7 +3,7 @@
 // surface_geometry.cpp compiles CGAL's Polygon Mesh Processing). The topology is fixed at
 // construction; points are replaced per frame. Copying is cheap (flat arrays), which is how
 // concurrent measure() calls each get their own mesh.
-#include <ccm/kernel/geometry_types.hpp>
+#include <ccm/core/geometry_types.hpp>
 #include <cstddef>
 #include <cstdint>
 #include <memory>

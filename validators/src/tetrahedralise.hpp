@@ -2,8 +2,8 @@
 // The volume mesh of the elastic reference: CGAL Mesh_3 on the closed bind surface (a
 // polyhedral domain). The only translation unit that compiles Mesh_3.
 #include <array>
-#include <ccm/kernel/geometry_types.hpp>
-#include <ccm/kernel/mesh.hpp>
+#include <ccm/core/geometry_types.hpp>
+#include <ccm/core/mesh.hpp>
 #include <cstdint>
 #include <string>
 #include <vector>

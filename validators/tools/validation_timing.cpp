@@ -7,12 +7,12 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
-#include <ccm/kernel/arm_scene.hpp>
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/cylinder_scene.hpp>
-#include <ccm/kernel/dqs.hpp>
-#include <ccm/kernel/lbs.hpp>
-#include <ccm/kernel/psd.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <ccm/deform/lbs.hpp>
+#include <ccm/deform/psd.hpp>
+#include <ccm/scenes/arm_scene.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <chrono>

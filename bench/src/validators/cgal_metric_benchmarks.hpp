@@ -4,7 +4,7 @@
 // translation unit of the bench that compiles it.
 #include <benchmark/benchmark.h>
 
-#include <ccm/kernel/mesh.hpp>
+#include <ccm/core/mesh.hpp>
 #include <functional>
 #include <span>
 #include <string>

@@ -2,7 +2,7 @@
 // Cameras and the named views of the reports. A sequence of frames is framed once from the
 // bounding box of the whole animation, so every frame shares one camera and one scale and
 // differences between frames are differences of the mesh, not of the framing.
-#include <ccm/kernel/geometry_types.hpp>
+#include <ccm/core/geometry_types.hpp>
 #include <optional>
 #include <span>
 #include <string>

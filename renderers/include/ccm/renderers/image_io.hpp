@@ -1,8 +1,8 @@
 #pragma once
 // Images to and from disk through OpenImageIO. Writes are atomic (a temporary beside the
 // target, then a rename), so a crash never leaves a half picture that looks whole.
-#include <ccm/kernel/atomic_file.hpp>
 #include <ccm/renderers/image.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <filesystem>
 
 namespace ccm::render {

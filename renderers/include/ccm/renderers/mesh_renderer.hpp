@@ -2,7 +2,7 @@
 // Ray-cast pictures of one mesh topology on Embree 3. The BVH is built once, for the bind
 // positions; update() moves the vertices and refits it, which is what makes rendering every
 // frame of an animation cheap. Embree types stay in the source file (pimpl).
-#include <ccm/kernel/mesh.hpp>
+#include <ccm/core/mesh.hpp>
 #include <ccm/renderers/camera.hpp>
 #include <ccm/renderers/image.hpp>
 #include <ccm/renderers/render_options.hpp>

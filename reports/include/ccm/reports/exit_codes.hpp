@@ -1,7 +1,7 @@
 #pragma once
 // The exit codes of ccm-suite, one per kind of outcome, so that a nightly job can tell a
 // regression from a bad baseline from a crash-free internal failure without parsing text.
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <exception>
 
 namespace ccm::reports {

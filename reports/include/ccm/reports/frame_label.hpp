@@ -2,7 +2,7 @@
 // How a frame is named to people: a generated sweep's frames by their angle ("30 deg"), an
 // imported clip's by their time ("0.533 s"). A clip's frames all carry angle 0, so labelling
 // them by angle would name every frame alike.
-#include <ccm/kernel/animation.hpp>
+#include <ccm/core/animation.hpp>
 #include <ccm/reports/report.hpp>
 #include <string>
 

@@ -2,8 +2,8 @@
 // What the close-up view of an animation looks at: the joint that moves most in it (the elbow
 // of a bend, the wrist of a twist, the busiest joint of an imported clip) and the part of the
 // surface round it, so the inner and outer elbow fill the picture.
-#include <ccm/kernel/animation.hpp>
-#include <ccm/kernel/rig.hpp>
+#include <ccm/core/animation.hpp>
+#include <ccm/core/rig.hpp>
 #include <cstdint>
 #include <optional>
 #include <vector>

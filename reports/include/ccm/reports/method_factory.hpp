@@ -2,9 +2,9 @@
 // Builds the deformer a scenario names for a scene, with the sample shapes PSD and CCM need
 // taken from the reference shapes. The methods, CCM's variants among them, and what each
 // variant overrides are the rows of method_table.hpp.
-#include <ccm/kernel/deformer.hpp>
-#include <ccm/kernel/scene.hpp>
-#include <ccm/kernel/warnings.hpp>
+#include <ccm/core/scene.hpp>
+#include <ccm/core/warnings.hpp>
+#include <ccm/deform/deformer.hpp>
 #include <ccm/reports/scenario.hpp>
 #include <functional>
 #include <memory>

@@ -2,8 +2,8 @@
 // The methods the suite knows, each listed once: the scenario's `methods = [...]`, the
 // command line's `--method` choices, the method factory and the error messages that list
 // the methods all read this table, so adding a method (or a CCM variant) is one row.
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/limb_layout_options.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/rigging/limb_layout_options.hpp>
 #include <optional>
 #include <span>
 #include <string>

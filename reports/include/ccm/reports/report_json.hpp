@@ -1,7 +1,7 @@
 #pragma once
 // report.json: writing, reading back (for compare and baselines) and checking it against the
 // shipped JSON schema (reports/schema/report.schema.json).
-#include <ccm/kernel/errors.hpp>
+#include <ccm/core/errors.hpp>
 #include <ccm/reports/report.hpp>
 #include <filesystem>
 #include <string>

@@ -2,10 +2,10 @@
 // A scenario: which scenes, methods, poses and images a run covers, and the thresholds that
 // judge it. Read from TOML (toml++), where every node carries its source line, so that an
 // error names the file, the line and the key.
-#include <ccm/kernel/cardinal_spline.hpp>
-#include <ccm/kernel/ccm.hpp>
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/limb_layout_options.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/deform/cardinal_spline.hpp>
+#include <ccm/deform/ccm.hpp>
+#include <ccm/rigging/limb_layout_options.hpp>
 #include <cmath>
 #include <filesystem>
 #include <limits>

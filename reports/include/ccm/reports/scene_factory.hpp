@@ -1,9 +1,9 @@
 #pragma once
 // Turns a scenario's scene description into a kernel Scene (generated or imported).
-#include <ccm/kernel/limb_layout_options.hpp>
-#include <ccm/kernel/scene.hpp>
-#include <ccm/kernel/warnings.hpp>
+#include <ccm/core/scene.hpp>
+#include <ccm/core/warnings.hpp>
 #include <ccm/reports/scenario.hpp>
+#include <ccm/rigging/limb_layout_options.hpp>
 
 namespace ccm::reports {
 

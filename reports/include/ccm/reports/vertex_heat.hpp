@@ -2,7 +2,7 @@
 // Per-vertex scalars painted on the surface in the heat-map sheets: where on the mesh a method
 // differs from the reference, and where it stretches or squashes the surface. The report's
 // metrics reduce the same quantities to one number per frame (RMS, max); these keep the place.
-#include <ccm/kernel/mesh.hpp>
+#include <ccm/core/mesh.hpp>
 #include <span>
 #include <vector>
 

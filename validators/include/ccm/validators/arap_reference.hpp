@@ -3,8 +3,8 @@
 // Surface_mesh_deformation): the vertices dominated by one bone (largest weight >= the
 // threshold) are control vertices placed rigidly by that bone; all others are solved. The
 // same reference serves any rig, generated or imported. CGAL stays behind this header.
-#include <ccm/kernel/rig.hpp>
-#include <ccm/kernel/warnings.hpp>
+#include <ccm/core/rig.hpp>
+#include <ccm/core/warnings.hpp>
 #include <cstddef>
 #include <memory>
 #include <span>

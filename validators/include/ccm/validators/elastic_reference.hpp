@@ -5,9 +5,9 @@
 // inner elbow creases instead of passing through itself. Poses are solved in sequence, each
 // warm-started from the previous one. docs/validators.md describes the model in full.
 // CGAL stays behind this header.
-#include <ccm/kernel/errors.hpp>
-#include <ccm/kernel/rig.hpp>
-#include <ccm/kernel/warnings.hpp>
+#include <ccm/core/errors.hpp>
+#include <ccm/core/rig.hpp>
+#include <ccm/core/warnings.hpp>
 #include <cstddef>
 #include <functional>
 #include <memory>

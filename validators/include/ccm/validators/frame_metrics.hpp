@@ -1,7 +1,7 @@
 #pragma once
 // Everything measured on one deformed frame. Field names are the keys of report.json
 // (issue 4). Distances are in units of Rig::limb_radius, angles in degrees.
-#include <ccm/kernel/warnings.hpp>
+#include <ccm/core/warnings.hpp>
 #include <ccm/validators/metric.hpp>
 #include <cstdint>
 #include <string>

@@ -3,7 +3,7 @@
 // depends only on the bind pose (topology checks, hole caps, bind volume, bind joint
 // distances, rest edge lengths, joint regions) is done once in the constructor; measure()
 // then costs one pass of each metric. CGAL stays behind this header.
-#include <ccm/kernel/rig.hpp>
+#include <ccm/core/rig.hpp>
 #include <ccm/validators/frame_metrics.hpp>
 #include <memory>
 #include <span>

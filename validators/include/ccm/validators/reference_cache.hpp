@@ -5,7 +5,7 @@
 // (a frame is warm-started from the ones before it), the solver settings and
 // ElasticReference::kSolverVersion. Files are written atomically; a file that does not read
 // back whole (another version, truncated, other sizes) is a miss and is rewritten.
-#include <ccm/kernel/rig.hpp>
+#include <ccm/core/rig.hpp>
 #include <ccm/validators/elastic_reference.hpp>
 #include <filesystem>
 #include <optional>

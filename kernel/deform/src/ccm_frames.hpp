@@ -1,0 +1,39 @@
+#pragma once
+// Private to the CCM sources (ccm.cpp, ccm_bind.cpp, ccm_deform.cpp): the limb frames every
+// pass of ControlClusterMethod places vertices in, and the grain of its parallel loops.
+#include <ccm/core/skin_weights.hpp>
+#include <ccm/deform/dqs.hpp>
+#include <cstddef>
+#include <span>
+
+namespace ccm::detail {
+
+constexpr std::size_t kCcmGrain = 2048;
+
+// A vertex's blended DQS transform (the kernel's one blend, DualQuaternionBlend): CCM's limb
+// frame, so a free vertex whose chain passes through its bind position lands exactly where
+// DQS puts it.
+using RigidFrame = DualQuaternionSkinning::Frame;
+inline RigidFrame blended_frame(std::span<const Influence> influences,
+                                std::span<const DualQuaternion> bones) {
+  return DualQuaternionSkinning::blended_frame(influences, bones.data());
+}
+
+// The rotation of the same blend, for SplineFrame::kWorld's offsets (no translation), rounded
+// as those were recorded (DualQuaternionBlend::normalise_rotation_by_division). One
+// influence: the bone's own rotation, as it is.
+inline RigidFrame blended_rotation(std::span<const Influence> influences,
+                                   std::span<const DualQuaternion> bones) {
+  RigidFrame f;
+  if (influences.size() == 1) {
+    const Eigen::Vector4d& q = bones[influences[0].bone].real;
+    f.r0 = q[0], f.r1 = q[1], f.r2 = q[2], f.r3 = q[3];
+    return f;
+  }
+  DualQuaternionBlend b = DualQuaternionSkinning::aligned_sum(influences, bones.data());
+  b.normalise_rotation_by_division();
+  f.r0 = b.r0, f.r1 = b.r1, f.r2 = b.r2, f.r3 = b.r3;
+  return f;
+}
+
+}  // namespace ccm::detail

@@ -1,0 +1,15 @@
+#pragma once
+// Reading and writing meshes through OpenMesh (OBJ, PLY, OFF, STL; chosen by extension).
+#include <ccm/core/mesh.hpp>
+#include <filesystem>
+
+namespace ccm {
+
+// Throws MeshError naming the file when it is missing, unreadable, empty or not triangles.
+Mesh read_mesh(const std::filesystem::path& path);
+
+// Writes atomically: a temporary file beside `path`, then a rename. Refuses to replace an
+// existing file unless `overwrite` is set.
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, bool overwrite = false);
+
+}  // namespace ccm
