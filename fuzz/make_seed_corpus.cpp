@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
       const ccm::Mesh& mesh = scene.rig.bind_mesh;
       for (const std::string_view ext : ccm::fuzz::kMeshExtensions) {
         const fs::path file = scratch / (name + "." + std::string(ext));
-        ccm::write_mesh(file, mesh);
+        ccm::write_mesh(file, mesh, ccm::Overwrite::kNo);
         write_seed(mesh_dir, name + "." + std::string(ext),
                    ccm::fuzz::format_index(ccm::fuzz::kMeshExtensions, ext), read_bytes(file));
         ++mesh_seeds;
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
         const fs::path dir = scratch / (name + "-" + std::string(ext));
         fs::create_directories(dir);
         const fs::path file = dir / (name + "." + std::string(ext));
-        ccm::export_rig_scene(file, ext == "dae" ? one_clip : scene);
+        ccm::export_rig_scene(file, ext == "dae" ? one_clip : scene, ccm::Overwrite::kNo);
         const std::string bytes = ext == "gltf" ? inline_gltf_buffer(file) : read_bytes(file);
         write_seed(rig_dir, name + "." + std::string(ext),
                    ccm::fuzz::format_index(ccm::fuzz::kRigExtensions, ext), bytes);
@@ -142,7 +142,7 @@ int main(int argc, char** argv) {
       }
       // A static OBJ through Assimp's reader too (no skeleton: the unskinned path).
       const fs::path obj = scratch / (name + "-static.obj");
-      ccm::export_frame(obj, mesh);
+      ccm::export_frame(obj, mesh, ccm::Overwrite::kNo);
       write_seed(rig_dir, name + ".obj", ccm::fuzz::format_index(ccm::fuzz::kRigExtensions, "obj"),
                  read_bytes(obj));
       ++rig_seeds;

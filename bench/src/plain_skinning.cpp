@@ -1,6 +1,6 @@
 #include "plain_skinning.hpp"
 
-#include <ccm/deform/dual_quaternion.hpp>
+#include <Eigen/Geometry>
 
 namespace ccm::bench {
 
@@ -23,22 +23,39 @@ void plain_linear_blend_skinning(const Rig& rig, const Pose& pose, std::span<Vec
 }
 
 std::vector<Vec3> plain_dual_quaternion_skinning(const Rig& rig, const Pose& pose) {
+  // Kavan et al. 2007 from the textbook, with Eigen's quaternions and none of the kernel's
+  // DQS code: a bone's rigid motion (R, t) is the pair q = quat(R), d = (0, t) q / 2; a vertex
+  // blends the pairs, each sign-aligned with its first influence's q, divides both by |q|,
+  // and moves by the rotation of q and the translation 2 d conj(q).
+  struct Pair {
+    Eigen::Quaterniond real, dual;
+  };
   const std::vector<Mat34> skinning = rig.skeleton.skinning_matrices(pose);
-  std::vector<DualQuaternion> bones;
-  for (const Mat34& s : skinning) bones.push_back(DualQuaternion::from_rigid(s));
+  std::vector<Pair> bones;
+  for (const Mat34& s : skinning) {
+    const Eigen::Quaterniond q(Eigen::Matrix3d(s.leftCols<3>()));
+    const Eigen::Quaterniond t(0.0, s(0, 3), s(1, 3), s(2, 3));
+    Eigen::Quaterniond d = t * q;
+    d.coeffs() *= 0.5;
+    bones.push_back({q, d});
+  }
   const std::vector<Vec3>& bind = rig.bind_mesh.positions;
   std::vector<Vec3> out(bind.size());
-  std::vector<DualQuaternion> vertex_bones;
-  std::vector<double> vertex_weights;
   for (std::size_t v = 0; v < bind.size(); ++v) {
-    vertex_bones.clear();
-    vertex_weights.clear();
-    for (const Influence& influence : rig.weights.of(v)) {
-      vertex_bones.push_back(bones[influence.bone]);
-      vertex_weights.push_back(influence.weight);
+    const auto influences = rig.weights.of(v);
+    const Eigen::Quaterniond& pivot = bones[influences[0].bone].real;
+    Eigen::Vector4d real = Eigen::Vector4d::Zero(), dual = Eigen::Vector4d::Zero();
+    for (const Influence& influence : influences) {
+      const Pair& b = bones[influence.bone];
+      const double w = b.real.dot(pivot) < 0.0 ? -influence.weight : influence.weight;
+      real += w * b.real.coeffs();
+      dual += w * b.dual.coeffs();
     }
-    const Mat34 m = blend_dual_quaternions(vertex_bones, vertex_weights).to_matrix();
-    out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+    const double norm = real.norm();
+    const Eigen::Quaterniond q(Eigen::Vector4d(real / norm));
+    const Eigen::Quaterniond d(Eigen::Vector4d(dual / norm));
+    const Eigen::Quaterniond t = d * q.conjugate();
+    out[v] = q.toRotationMatrix() * bind[v] + 2.0 * t.vec();
   }
   return out;
 }

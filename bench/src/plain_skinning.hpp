@@ -12,8 +12,8 @@ std::vector<Vec3> plain_linear_blend_skinning(const Rig& rig, const Pose& pose);
 // The same loop into `out` (one position per vertex): the baseline_lbs benchmark times it.
 void plain_linear_blend_skinning(const Rig& rig, const Pose& pose, std::span<Vec3> out);
 
-// Per vertex: blend the bones' dual quaternions with the kernel's generic blend function,
-// convert to a matrix and apply it (the kernel's DQS applies the quaternion directly).
+// Per vertex: blend the bones' dual quaternions written out with Eigen's quaternions (none of
+// the kernel's DQS code), convert to a rotation and a translation and apply them.
 std::vector<Vec3> plain_dual_quaternion_skinning(const Rig& rig, const Pose& pose);
 
 }  // namespace ccm::bench

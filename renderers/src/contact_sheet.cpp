@@ -15,17 +15,17 @@ int line_count(const std::string& text) {
 }
 
 void check_shape(const ContactSheet& sheet) {
-  if (sheet.rows.empty()) throw InputError("contact sheet: no rows");
+  if (sheet.rows.empty()) throw LogicError("contact sheet: no rows");
   const std::size_t columns = sheet.rows.front().size();
   for (std::size_t r = 0; r < sheet.rows.size(); ++r)
     if (sheet.rows[r].size() != columns)
-      throw InputError(fmt::format("contact sheet: row {} has {} cells, row 0 has {}", r,
+      throw LogicError(fmt::format("contact sheet: row {} has {} cells, row 0 has {}", r,
                                    sheet.rows[r].size(), columns));
   if (!sheet.row_labels.empty() && sheet.row_labels.size() != sheet.rows.size())
-    throw InputError(fmt::format("contact sheet: {} row labels for {} rows",
+    throw LogicError(fmt::format("contact sheet: {} row labels for {} rows",
                                  sheet.row_labels.size(), sheet.rows.size()));
   if (!sheet.column_labels.empty() && sheet.column_labels.size() != columns)
-    throw InputError(fmt::format("contact sheet: {} column labels for {} columns",
+    throw LogicError(fmt::format("contact sheet: {} column labels for {} columns",
                                  sheet.column_labels.size(), columns));
 }
 

@@ -100,7 +100,7 @@ std::vector<std::vector<render::Image>> render_method_frames(RunState& state,
             image_path(scene, animation, run.method, view.name, static_cast<int>(f));
         {
           StageTimer timer(times.write_s);
-          render::write_png(image, options.folder / relative);
+          render::write_png(image, options.folder / relative, Overwrite::kYes);
         }
         StageTimer timer(times.render_s);
         record.images[view.name] = relative;
@@ -143,8 +143,10 @@ std::vector<render::Image> render_reference_row(RunState& state, const Animation
     }
     {
       StageTimer timer(times.write_s);
-      render::write_png(image, options.folder / image_path(scene, animation, "reference", view.name,
-                                                           static_cast<int>(f)));
+      render::write_png(image,
+                        options.folder / image_path(scene, animation, "reference", view.name,
+                                                    static_cast<int>(f)),
+                        Overwrite::kYes);
     }
     StageTimer timer(times.render_s);
     thumbnails[f] = downscale(image, kThumbnailSize);

@@ -107,7 +107,7 @@ int command_export_rig(const ExportRigArguments& args, const GlobalOptions& glob
       throw UsageError(
           fmt::format("--scene: no scene named '{}' in {}", scene_name, scenario.source));
   }
-  export_rig_scene(out_file, build_scene(*spec), spec->rig_frame_rate, force);
+  export_rig_scene(out_file, build_scene(*spec), overwrite_if(force), spec->rig_frame_rate);
   if (!global.quiet)
     out << fmt::format("ccm-suite export-rig: scene {} written to {}\n", spec->name, out_file);
   return kExitSuccess;

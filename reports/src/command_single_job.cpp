@@ -113,7 +113,7 @@ int command_deform(const SingleJobArguments& args, const GlobalOptions& global, 
   const auto job = prepare_single_job(args);
   Mesh mesh = job->scene.rig.bind_mesh;
   mesh.positions = job->positions;
-  write_mesh(args.out, mesh, args.force);
+  write_mesh(args.out, mesh, overwrite_if(args.force));
   if (!global.quiet)
     out << fmt::format("ccm-suite deform: {} {} {} frame {} ({:g} deg) written to {}\n",
                        job->scene.name, args.method, job->animation->name, job->frame,
@@ -142,7 +142,7 @@ int command_render(const SingleJobArguments& args, const GlobalOptions& global, 
   overlay.highlighted_faces =
       validator.measure(job->animation->frames[job->frame].pose, job->positions)
           .self_intersecting_faces;
-  render::write_png(renderer.render(camera, options, overlay), args.out);
+  render::write_png(renderer.render(camera, options, overlay), args.out, overwrite_if(args.force));
   if (!global.quiet)
     out << fmt::format("ccm-suite render: {} {} {} frame {} ({} view) written to {}\n",
                        job->scene.name, args.method, job->animation->name, job->frame, args.view,

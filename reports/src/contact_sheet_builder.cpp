@@ -34,7 +34,7 @@ render::Image ContactSheetBuilder::assemble() const {
 }
 
 void ContactSheetBuilder::write(const std::filesystem::path& path) const {
-  render::write_png(assemble(), path);
+  render::write_png(assemble(), path, Overwrite::kYes);
 }
 
 namespace {

@@ -101,7 +101,8 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
     {
       Timer timer(times.write_s);
       render::write_png(
-          image, input.folder / fmt::format("{}{}/{}_{:03d}.png", base, subject.label, file, f));
+          image, input.folder / fmt::format("{}{}/{}_{:03d}.png", base, subject.label, file, f),
+          Overwrite::kYes);
     }
     Timer timer(times.render_s);
     sheet.add(row, column, image, caption);
@@ -110,7 +111,7 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
                                const std::string& name) {
     const std::string path = base + name;
     Timer timer(times.write_s);
-    render::write_png(image, input.folder / path);
+    render::write_png(image, input.folder / path, Overwrite::kYes);
     written.push_back({scene.name, animation, view, path});
   };
 

@@ -161,7 +161,7 @@ std::string collada_text() {
   scene.animations.resize(1);
   const fs::path path = write_input("seed.dae", "");
   fs::remove(path);
-  export_rig_scene(path, scene);
+  export_rig_scene(path, scene, Overwrite::kNo);
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();
@@ -221,7 +221,7 @@ nlohmann::json gltf_json(const std::string& stem, fs::path& written) {
   written = write_input(stem + ".gltf", "");
   fs::remove(written);
   fs::remove(fs::path(written).replace_extension(".bin"));
-  export_rig_scene(written, scene);
+  export_rig_scene(written, scene, Overwrite::kNo);
   std::ifstream in(written);
   return nlohmann::json::parse(in);
 }
@@ -263,7 +263,7 @@ TEST(FuzzRegression, GlbChunkLongerThanTheFileIsRefused) {
   Scene scene = make_cylinder_scene({.rings = 4, .segments = 4});
   const fs::path path = write_input("chunk.glb", "");
   fs::remove(path);
-  export_rig_scene(path, scene);
+  export_rig_scene(path, scene, Overwrite::kNo);
   std::ifstream in(path, std::ios::binary);
   std::ostringstream buffer;
   buffer << in.rdbuf();

@@ -26,7 +26,7 @@ TEST_P(MeshRoundTrip, PreservesPositionsAndTriangles) {
   const Mesh mesh = make_cylinder_scene({.rings = 8, .segments = 8}).rig.bind_mesh;
   const fs::path path = scratch("cyl." + GetParam());
   fs::remove(path);
-  write_mesh(path, mesh);
+  write_mesh(path, mesh, Overwrite::kNo);
   const Mesh back = read_mesh(path);
   ASSERT_EQ(back.vertex_count(), mesh.vertex_count());
   ASSERT_EQ(back.triangle_count(), mesh.triangle_count());
@@ -43,7 +43,7 @@ TEST(MeshIo, StlRoundTripKeepsTheVolume) {
   const Mesh mesh = make_cylinder_scene({.rings = 8, .segments = 8}).rig.bind_mesh;
   const fs::path path = scratch("cyl.stl");
   fs::remove(path);
-  write_mesh(path, mesh);
+  write_mesh(path, mesh, Overwrite::kNo);
   const Mesh back = read_mesh(path);
   EXPECT_EQ(back.triangle_count(), mesh.triangle_count());
   EXPECT_NEAR(signed_volume(back), signed_volume(mesh), 1e-4);
@@ -53,9 +53,9 @@ TEST(MeshIo, RefusesToOverwriteUnlessAsked) {
   const Mesh mesh = make_cylinder_scene({.rings = 8, .segments = 8}).rig.bind_mesh;
   const fs::path path = scratch("twice.obj");
   fs::remove(path);
-  write_mesh(path, mesh);
-  EXPECT_THROW(write_mesh(path, mesh), InputError);
-  EXPECT_NO_THROW(write_mesh(path, mesh, true));
+  write_mesh(path, mesh, Overwrite::kNo);
+  EXPECT_THROW(write_mesh(path, mesh, Overwrite::kNo), InputError);
+  EXPECT_NO_THROW(write_mesh(path, mesh, Overwrite::kYes));
 }
 
 TEST(MeshIo, MissingFileIsAClearError) {

@@ -95,7 +95,7 @@ void round_trip(const std::string& extension, const std::vector<std::string>& cl
     return std::find(clips.begin(), clips.end(), a.name) == clips.end();
   });
   const fs::path file = dir / ("arm" + extension);
-  export_rig_scene(file, arm, 30.0);
+  export_rig_scene(file, arm, Overwrite::kNo, 30.0);
   WarningLog warnings;
   const Scene imported = import_rig_scene(file, {}, &warnings);
   EXPECT_EQ(warnings.count("weights_normalised"), 0u);
@@ -114,7 +114,7 @@ TEST(RigExport, PoseShortOfABoneIsALogicError) {
   Scene arm = make_arm_scene(small_arm());
   arm.animations.resize(1);
   arm.animations.front().frames.back().pose.local.pop_back();
-  EXPECT_THROW(export_rig_scene(dir / "arm.glb", arm), LogicError);
+  EXPECT_THROW(export_rig_scene(dir / "arm.glb", arm, Overwrite::kNo), LogicError);
   EXPECT_FALSE(fs::exists(dir / "arm.glb"));
   fs::remove_all(dir);
 }
@@ -137,7 +137,8 @@ TEST(RigImport, FbxRoundTripReproducesGeneratedArmUnderLbs) {
 
 TEST(RigExport, ColladaWithSeveralClipsIsRefused) {
   const fs::path dir = scratch_folder("daeclips");
-  EXPECT_THROW(export_rig_scene(dir / "arm.dae", make_arm_scene(small_arm())), InputError);
+  EXPECT_THROW(export_rig_scene(dir / "arm.dae", make_arm_scene(small_arm()), Overwrite::kNo),
+               InputError);
   EXPECT_FALSE(fs::exists(dir / "arm.dae"));
   fs::remove_all(dir);
 }
@@ -149,7 +150,7 @@ TEST(RigImport, ImportedCylinderHasTheGeneratorsJoint) {
   p.segments = 12;
   p.blend_half_width = 0.5;
   const Scene cylinder = make_cylinder_scene(p);
-  export_rig_scene(dir / "cylinder.glb", cylinder);
+  export_rig_scene(dir / "cylinder.glb", cylinder, Overwrite::kNo);
   const Scene imported = import_and_complete_rig(dir / "cylinder.glb");
   ASSERT_EQ(imported.rig.joints.size(), 1u);
   const Joint& j = imported.rig.joints.front();
@@ -172,7 +173,7 @@ TEST(RigImport, FileWithoutClipGetsABendSweepLikeTheGenerator) {
   Scene cylinder = make_cylinder_scene(p);
   const Animation bend = cylinder.animations.front();
   cylinder.animations.clear();
-  export_rig_scene(dir / "static.glb", cylinder);
+  export_rig_scene(dir / "static.glb", cylinder, Overwrite::kNo);
   RiggingOptions rigging;
   rigging.sweep.last_deg = 90.0;
   rigging.sweep.step_deg = 30.0;
@@ -192,7 +193,7 @@ TEST(RigImport, FileWithoutClipGetsABendSweepLikeTheGenerator) {
 TEST(RigImport, ScaleMultipliesPositionsAndMotion) {
   const fs::path dir = scratch_folder("scale");
   const Scene arm = make_arm_scene(small_arm());
-  export_rig_scene(dir / "arm.glb", arm);
+  export_rig_scene(dir / "arm.glb", arm, Overwrite::kNo);
   RigImportOptions options;
   options.scale = 0.01;
   const Scene imported = import_rig_scene(dir / "arm.glb", options);
@@ -643,9 +644,10 @@ TEST(RigExport, FramesRoundTripThroughEveryFormat) {
   frame.positions = bent;
   for (const std::string ext : {".gltf", ".glb", ".ply", ".obj"}) {
     const fs::path file = dir / ("frame" + ext);
-    export_frame(file, frame);
-    EXPECT_THROW(export_frame(file, frame), InputError) << "refuses to overwrite " << ext;
-    export_frame(file, frame, true);
+    export_frame(file, frame, Overwrite::kNo);
+    EXPECT_THROW(export_frame(file, frame, Overwrite::kNo), InputError)
+        << "refuses to overwrite " << ext;
+    export_frame(file, frame, Overwrite::kYes);
     const Scene back = import_rig_scene(file);  // a static mesh imports as a one-bone rig
     ASSERT_EQ(back.rig.bind_mesh.vertex_count(), frame.vertex_count()) << ext;
     // Some readers (OBJ) reorder vertices: match each one to its nearest.

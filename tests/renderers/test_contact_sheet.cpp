@@ -61,14 +61,17 @@ TEST(ContactSheet, MissingFontIsAClearError) {
 TEST(ContactSheet, MalformedGridsAreRejected) {
   ContactSheet ragged = two_by_three();
   ragged.rows[1].pop_back();
-  EXPECT_THROW(make_contact_sheet(ragged), InputError);
+  EXPECT_THROW(make_contact_sheet(ragged), LogicError);
   ContactSheet labels = two_by_three();
   labels.row_labels.push_back("PSD");
-  EXPECT_THROW(make_contact_sheet(labels), InputError);
+  EXPECT_THROW(make_contact_sheet(labels), LogicError);
+  ContactSheet columns = two_by_three();
+  columns.column_labels.push_back("extra");
+  EXPECT_THROW(make_contact_sheet(columns), LogicError);
   ContactSheet blank;
   blank.rows = {{SheetCell{}}};
   EXPECT_THROW(make_contact_sheet(blank), InputError);
-  EXPECT_THROW(make_contact_sheet(ContactSheet{}), InputError);
+  EXPECT_THROW(make_contact_sheet(ContactSheet{}), LogicError);
 }
 
 }  // namespace

@@ -85,10 +85,10 @@ TEST(ImageComparison, SmallDifferencesWarnWithoutFailing) {
 
 TEST(ImageComparison, FilesAreComparedAsStoredAndSizesMustMatch) {
   const fs::path a = scratch("a.png"), b = scratch("b.png");
-  write_png(pattern(), a);
-  write_png(pattern(), b);
+  write_png(pattern(), a, Overwrite::kYes);
+  write_png(pattern(), b, Overwrite::kYes);
   EXPECT_TRUE(compare_image_files(a, b).passed);
-  write_png(Image(8, 8), b);
+  write_png(Image(8, 8), b, Overwrite::kYes);
   const ImageComparison result = compare_image_files(a, b);
   EXPECT_FALSE(result.passed);
   EXPECT_TRUE(result.sizes_differ);

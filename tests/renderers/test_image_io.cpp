@@ -25,7 +25,7 @@ Image gradient() {
 
 TEST(ImageIo, PngStoresEightBitSrgb) {
   const fs::path path = scratch("gradient.png");
-  write_png(gradient(), path);
+  write_png(gradient(), path, Overwrite::kYes);
   const Image read = read_image(path);
   ASSERT_EQ(read.width, 7);
   ASSERT_EQ(read.height, 5);
@@ -38,7 +38,7 @@ TEST(ImageIo, PngStoresEightBitSrgb) {
 
 TEST(ImageIo, ExrStoresLinearHalfFloats) {
   const fs::path path = scratch("gradient.exr");
-  write_exr(gradient(), path);
+  write_exr(gradient(), path, Overwrite::kYes);
   const Image read = read_image(path);
   const Image expected = gradient();
   for (std::size_t i = 0; i < read.pixels.size(); ++i)
@@ -48,7 +48,7 @@ TEST(ImageIo, ExrStoresLinearHalfFloats) {
 TEST(ImageIo, ZeroSizeImageIsAClearError) {
   EXPECT_THROW(Image(0, 4), ccm::LogicError);
   try {
-    write_png(Image{}, scratch("empty.png"));
+    write_png(Image{}, scratch("empty.png"), Overwrite::kYes);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("empty.png"), std::string::npos) << e.what();
@@ -63,21 +63,21 @@ TEST(ImageIo, UnwritableFolderIsAClearError) {
   { std::ofstream(blocker) << "x"; }
   const fs::path target = blocker / "frames" / "frame.png";
   try {
-    write_png(gradient(), target);
+    write_png(gradient(), target, Overwrite::kYes);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find(target.string()), std::string::npos) << e.what();
   }
-  EXPECT_THROW(write_exr(gradient(), target), InputError);
+  EXPECT_THROW(write_exr(gradient(), target, Overwrite::kYes), InputError);
 }
 
 TEST(ImageIo, FailedWritesLeaveNoFileBehind) {
   const fs::path folder = scratch("atomic");
   fs::remove_all(folder);
   fs::create_directories(folder);
-  EXPECT_THROW(write_png(gradient(), folder / "frame.unknown-format"), InputError);
+  EXPECT_THROW(write_png(gradient(), folder / "frame.unknown-format", Overwrite::kYes), InputError);
   EXPECT_TRUE(fs::is_empty(folder));
-  write_png(gradient(), folder / "frame.png");
+  write_png(gradient(), folder / "frame.png", Overwrite::kYes);
   EXPECT_THROW(write_png(gradient(), folder / "frame.png", Overwrite::kNo), InputError);
   EXPECT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator{}), 1);
 }

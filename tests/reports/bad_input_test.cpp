@@ -180,7 +180,7 @@ TEST(BadRig, TruncatedGltf) {
   params.rings = 8;
   params.segments = 8;
   const fs::path whole = folder / "tube.gltf";
-  export_rig_scene(whole, make_cylinder_scene(params));
+  export_rig_scene(whole, make_cylinder_scene(params), Overwrite::kNo);
   const std::string text = read_text(whole);
   const fs::path cut = folder / "cut.gltf";
   write_text(cut, text.substr(0, text.size() / 2));
@@ -196,7 +196,7 @@ TEST(BadRig, HugeAccessorCountInAGltf) {
   params.rings = 8;
   params.segments = 8;
   const fs::path file = folder / "tube.gltf";
-  export_rig_scene(file, make_cylinder_scene(params));
+  export_rig_scene(file, make_cylinder_scene(params), Overwrite::kNo);
   nlohmann::json gltf = nlohmann::json::parse(read_text(file));
   gltf["accessors"][0]["count"] = 2147483647;
   write_text(file, gltf.dump());

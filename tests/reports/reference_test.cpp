@@ -118,7 +118,7 @@ TEST(ReferenceStage, SoftWeightedRigRunsToCompletionWithNullReferenceMetrics) {
   params.rings = 12;
   params.segments = 8;
   const fs::path rig = folder / "soft.gltf";
-  export_rig_scene(rig, ccm::testing::soft_weighted_cylinder(params));
+  export_rig_scene(rig, ccm::testing::soft_weighted_cylinder(params), Overwrite::kNo);
   for (const std::string kind : {"surface_arap", "elastic"}) {
     const fs::path scenario = folder / (kind + ".toml");
     write_text(scenario,
@@ -158,7 +158,8 @@ TEST(ReferenceStage, UserMeshesAreTheReferenceAndAMismatchNamesTheFile) {
   const Scene scene = make_cylinder_scene(params);
   Mesh sculpt = scene.rig.bind_mesh;
   for (Vec3& p : sculpt.positions) p.y() += 0.01;
-  for (const char* name : {"a.obj", "b.obj", "c.obj"}) write_mesh(folder / name, sculpt);
+  for (const char* name : {"a.obj", "b.obj", "c.obj"})
+    write_mesh(folder / name, sculpt, Overwrite::kNo);
   const std::string head = R"(methods = ["lbs"]
 [[scene]]
 name = "cylinder"
@@ -181,7 +182,7 @@ kind = "meshes"
 
   CylinderParams smaller = params;
   smaller.rings = 8;
-  write_mesh(folder / "b.obj", make_cylinder_scene(smaller).rig.bind_mesh, true);
+  write_mesh(folder / "b.obj", make_cylinder_scene(smaller).rig.bind_mesh, Overwrite::kYes);
   const auto bad = run(scenario, folder / "bad", folder / "cache");
   EXPECT_EQ(bad.exit_code, kExitBadInput);
   EXPECT_THAT(bad.err, HasSubstr((folder / "b.obj").string() + ": reference mesh has"));

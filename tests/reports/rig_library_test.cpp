@@ -28,7 +28,7 @@ void export_tube(const fs::path& file, int rings) {
   params.bend_last_deg = 90.0;
   params.bend_step_deg = 45.0;
   fs::create_directories(file.parent_path());
-  export_rig_scene(file, make_cylinder_scene(params));
+  export_rig_scene(file, make_cylinder_scene(params), Overwrite::kNo);
 }
 
 const std::string kSettings = "[reference]\ncell_size = 0.5\n[images]\nwidth = 32\nheight = 32\n";

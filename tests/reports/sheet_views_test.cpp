@@ -245,7 +245,7 @@ TEST(ImportedRig, GetsTheCloseUpOfItsMovingJointHeatMapsAndAViewer) {
   params.bend_first_deg = 0.0;
   params.bend_last_deg = 90.0;
   params.bend_step_deg = 45.0;
-  export_rig_scene(folder / "tube.gltf", make_cylinder_scene(params));
+  export_rig_scene(folder / "tube.gltf", make_cylinder_scene(params), Overwrite::kNo);
   const auto result = ccm_suite({"--quiet", "run", "--rig", (folder / "tube.gltf").string(),
                                  "--out", (folder / "report").string(), "--methods", "lbs"});
   ASSERT_EQ(result.exit_code, 0) << result.err;

@@ -105,7 +105,7 @@ TEST(RigShortcut, RunsAllFourMethodsOnAnExportedRig) {
   params.bend_last_deg = 90.0;
   params.bend_step_deg = 45.0;
   const fs::path file = folder / "tube.gltf";
-  export_rig_scene(file, make_cylinder_scene(params));
+  export_rig_scene(file, make_cylinder_scene(params), Overwrite::kNo);
   const fs::path out = folder / "report";
   const auto result = ccm_suite({"--quiet", "run", "--rig", file.string(), "--out", out.string()});
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -154,7 +154,7 @@ TEST(RigScenario, PathIsRelativeToTheScenarioAndOptionsAreChecked) {
   params.bend_last_deg = 90.0;
   params.bend_step_deg = 45.0;
   fs::create_directories(folder / "rigs");
-  export_rig_scene(folder / "rigs/tube.gltf", make_cylinder_scene(params));
+  export_rig_scene(folder / "rigs/tube.gltf", make_cylinder_scene(params), Overwrite::kNo);
   testing::write_text(folder / "rig.toml",
                       "methods = [\"lbs\", \"ccm\"]\n[[scene]]\nkind = \"rig\"\nname = \"tube\"\n"
                       "path = \"rigs/tube.gltf\"\nscale = 1.0\nframe_rate = 24.0\n"

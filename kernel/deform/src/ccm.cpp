@@ -18,8 +18,8 @@ constexpr std::size_t kGrain = detail::kCcmGrain;
 
 namespace {
 
-const Rig& checked_rig(const Rig& rig, const CcmLayout& layout) {
-  validate_rig(rig);
+// The rig itself is validated by Deformer's constructor, before this runs.
+CcmLayout checked_layout(const Rig& rig, CcmLayout layout) {
   if (layout.kind.size() != rig.bind_mesh.vertex_count())
     throw InputError(
         fmt::format("ccm: rig '{}' has no CCM layout ({} vertex kinds for {} vertices)", rig.name,
@@ -29,7 +29,7 @@ const Rig& checked_rig(const Rig& rig, const CcmLayout& layout) {
       if (v >= layout.kind.size())
         throw InputError(fmt::format("ccm: rig '{}': a chain lists vertex {} of {}", rig.name, v,
                                      layout.kind.size()));
-  return rig;
+  return layout;
 }
 
 const CcmParams& checked_params(const CcmParams& p) {
@@ -100,8 +100,8 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
 ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& params,
                                            std::vector<ShapeSample> cluster_samples,
                                            CcmLayout layout_in)
-    : rig_(checked_rig(rig, layout_in)),
-      layout_(std::move(layout_in)),
+    : Deformer(rig),
+      layout_(checked_layout(rig, std::move(layout_in))),
       params_(checked_params(params)) {
   const CcmLayout& layout = layout_;
 

@@ -82,11 +82,9 @@ void ControlClusterMethod::place_free_vertices(
       });
 }
 
-void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
-  const std::size_t n = rig_.bind_mesh.vertex_count();
-  if (out.size() != n)
-    throw InputError(fmt::format("ccm: output has {} positions, mesh has {}", out.size(), n));
-  const std::vector<Mat34> skinning = rig_.skeleton.skinning_matrices(pose);
+void ControlClusterMethod::deform_frame(const FrameInputs& frame, std::span<Vec3> out) const {
+  const std::size_t n = out.size();
+  const std::span<const Mat34> skinning = frame.skinning;
   const Vec3* bind = rig_.bind_mesh.positions.data();
   const SkinWeights& weights = rig_.weights;
   const auto lbs_matrix = [&](std::uint32_t v) {
@@ -107,7 +105,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
           ? DualQuaternionSkinning::bone_dual_quaternions(skinning)
           : std::vector<DualQuaternion>{};
   if (!sampled.empty()) {
-    const std::vector<double> blend = sample_cluster_.blend_weights(pose);
+    const std::vector<double> blend = sample_cluster_.blend_weights(frame.pose);
     const auto place_sample = [&](std::size_t i) {
       const std::uint32_t v = sampled[i];
       const Mat34 m = lbs_matrix(v);

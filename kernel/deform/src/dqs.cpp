@@ -1,15 +1,11 @@
-#include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <ccm/core/errors.hpp>
 #include <ccm/deform/dqs.hpp>
 
 namespace ccm {
 
-DualQuaternionSkinning::DualQuaternionSkinning(const Rig& rig) : rig_(rig) {
-  validate_rig(rig);
-}
+DualQuaternionSkinning::DualQuaternionSkinning(const Rig& rig) : Deformer(rig) {}
 
 std::vector<DualQuaternion> DualQuaternionSkinning::bone_dual_quaternions(
     std::span<const Mat34> skinning) {
@@ -19,11 +15,8 @@ std::vector<DualQuaternion> DualQuaternionSkinning::bone_dual_quaternions(
   return out;
 }
 
-void DualQuaternionSkinning::deform(const Pose& pose, std::span<Vec3> out) const {
-  const std::size_t n = rig_.bind_mesh.vertex_count();
-  if (out.size() != n)
-    throw InputError(fmt::format("dqs: output has {} positions, mesh has {}", out.size(), n));
-  const auto bones = bone_dual_quaternions(rig_.skeleton.skinning_matrices(pose));
+void DualQuaternionSkinning::deform_frame(const FrameInputs& frame, std::span<Vec3> out) const {
+  const auto bones = bone_dual_quaternions(frame.skinning);
   const Vec3* bind = rig_.bind_mesh.positions.data();
   const SkinWeights& weights = rig_.weights;
   // A vertex with one influence is moved rigidly by its bone: the bone's dual quaternion as a
@@ -31,23 +24,22 @@ void DualQuaternionSkinning::deform(const Pose& pose, std::span<Vec3> out) const
   // and a dual-quaternion transform. Away from the joints that is most of the mesh.
   std::vector<Mat34> rigid(bones.size());
   for (std::size_t i = 0; i < bones.size(); ++i) rigid[i] = bones[i].to_matrix();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2048), [&](const auto& range) {
-    for (std::size_t v = range.begin(); v != range.end(); ++v) {
-      const std::span<const Influence> influences = weights.of(v);
-      if (influences.size() == 1) {
-        const Mat34& m = rigid[influences[0].bone];
-        out[v] = m.leftCols<3>() * bind[v] + m.col(3);
-      } else {
-        out[v] = skin_point(influences, bones.data(), bind[v]);
-      }
-    }
-  });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), kVertexGrain),
+                    [&](const auto& range) {
+                      for (std::size_t v = range.begin(); v != range.end(); ++v) {
+                        const std::span<const Influence> influences = weights.of(v);
+                        if (influences.size() == 1) {
+                          const Mat34& m = rigid[influences[0].bone];
+                          out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+                        } else {
+                          out[v] = skin_point(influences, bones.data(), bind[v]);
+                        }
+                      }
+                    });
 }
 
 double DualQuaternionSkinning::bytes_per_vertex() const {
-  const double n = static_cast<double>(rig_.bind_mesh.vertex_count());
-  const double influences = static_cast<double>(rig_.weights.influences().size());
-  return 2.0 * sizeof(Vec3) + sizeof(std::uint32_t) + influences / n * sizeof(Influence);
+  return skinning_bytes_per_vertex();
 }
 
 }  // namespace ccm

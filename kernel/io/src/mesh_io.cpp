@@ -121,9 +121,9 @@ Mesh read_mesh(const fs::path& path) {
   return mesh;
 }
 
-void write_mesh(const fs::path& path, const Mesh& mesh, bool overwrite) {
+void write_mesh(const fs::path& path, const Mesh& mesh, Overwrite overwrite) {
   validate_mesh(mesh, path.string());
-  write_atomically(path, overwrite ? Overwrite::kYes : Overwrite::kNo, [&](const fs::path& tmp) {
+  write_atomically(path, overwrite, [&](const fs::path& tmp) {
     detail::OpenTriMesh om;
     if (const auto refused = detail::to_open_mesh(mesh, om); refused != 0)
       throw MeshError(fmt::format("{}: {} faces are non-manifold and cannot be written",

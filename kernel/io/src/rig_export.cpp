@@ -86,8 +86,7 @@ const char* assimp_format(const fs::path& file, bool with_skin) {
 // the final names, then move the side files first and the .gltf last: a reader that finds
 // the .gltf finds its buffer.
 void export_with_assimp(const fs::path& file, const aiScene& scene, const char* format,
-                        bool overwrite) {
-  const Overwrite ow = overwrite ? Overwrite::kYes : Overwrite::kNo;
+                        Overwrite ow) {
   Assimp::Exporter exporter;
   const auto run = [&](const fs::path& target) {
     if (exporter.Export(&scene, format, target.string()) != AI_SUCCESS)
@@ -147,7 +146,7 @@ void decompose(const Affine& a, aiVector3D& t, aiQuaternion& r, aiVector3D& s) {
 
 }  // namespace
 
-void export_frame(const fs::path& file, const Mesh& frame, bool overwrite) {
+void export_frame(const fs::path& file, const Mesh& frame, Overwrite overwrite) {
   validate_mesh(frame, file.string());
   const char* format = assimp_format(file, false);
   if (!format) {
@@ -165,8 +164,8 @@ void export_frame(const fs::path& file, const Mesh& frame, bool overwrite) {
   export_with_assimp(file, scene, format, overwrite);
 }
 
-void export_rig_scene(const fs::path& file, const Scene& source, double frame_rate,
-                      bool overwrite) {
+void export_rig_scene(const fs::path& file, const Scene& source, Overwrite overwrite,
+                      double frame_rate) {
   const char* format = assimp_format(file, true);
   if (!format)
     throw InputError(

@@ -40,7 +40,8 @@ void write_atomically(const fs::path& target, Overwrite overwrite,
     throw InputError(fmt::format("{}: the writer produced no file", target.string()));
   fs::rename(tmp, target, ec);
   if (ec) {
-    fs::remove(tmp, ec);
+    std::error_code ignored;  // the rename's error is the one to report
+    fs::remove(tmp, ignored);
     throw InputError(fmt::format("{}: cannot move the finished file into place: {}",
                                  target.string(), ec.message()));
   }

@@ -31,8 +31,8 @@ struct SheetStyle {
   std::filesystem::path font = default_font();
 };
 
-// Throws InputError when the grid is ragged, labels do not match it, no cell holds an image,
-// or the font is missing.
+// Throws LogicError when the grid is empty or ragged or its labels do not match it (the
+// caller built it); InputError when no cell holds an image or the font is missing.
 Image make_contact_sheet(const ContactSheet& sheet, const SheetStyle& style = {});
 
 }  // namespace ccm::render

@@ -9,12 +9,10 @@ namespace ccm::render {
 
 // 8-bit sRGB PNG for reports. Throws InputError naming the file when the image is empty,
 // the folder cannot be written, or OpenImageIO fails.
-void write_png(const Image& image, const std::filesystem::path& path,
-               Overwrite overwrite = Overwrite::kYes);
+void write_png(const Image& image, const std::filesystem::path& path, Overwrite overwrite);
 
 // Half-float, linear EXR, for when exact values matter. Same errors.
-void write_exr(const Image& image, const std::filesystem::path& path,
-               Overwrite overwrite = Overwrite::kYes);
+void write_exr(const Image& image, const std::filesystem::path& path, Overwrite overwrite);
 
 // Reads any format OpenImageIO knows into an Image. Values are as stored: an 8-bit sRGB PNG
 // reads back as its encoded values in [0, 1], an EXR as linear values. Grey images are

@@ -93,7 +93,6 @@ class ControlClusterMethod final : public Deformer {
   ControlClusterMethod(const Rig& rig, const CcmParams& params,
                        std::vector<ShapeSample> cluster_samples, CcmLayout layout);
   std::string_view name() const override { return "ccm"; }
-  void deform(const Pose& pose, std::span<Vec3> out) const override;
   double bytes_per_vertex() const override;
 
   // Vertices a user must sculpt: the size of the sample clusters.
@@ -142,7 +141,8 @@ class ControlClusterMethod final : public Deformer {
   // SplineFrame::kBone: shared_frame_of_ and shared_frame_rows_ when they pay.
   void bind_shared_frames();
 
-  const Rig& rig_;
+  void deform_frame(const FrameInputs& frame, std::span<Vec3> out) const override;
+
   CcmLayout layout_;  // rig_.layout, or the ablation's layout
   CcmParams params_;
   std::size_t sample_cluster_size_ = 0;

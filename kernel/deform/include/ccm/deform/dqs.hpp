@@ -12,7 +12,6 @@ class DualQuaternionSkinning final : public Deformer {
  public:
   explicit DualQuaternionSkinning(const Rig& rig);
   std::string_view name() const override { return "dqs"; }
-  void deform(const Pose& pose, std::span<Vec3> out) const override;
   double bytes_per_vertex() const override;
 
   // The aligned sum of one vertex's bones (DualQuaternionBlend), not normalised.
@@ -87,7 +86,7 @@ class DualQuaternionSkinning final : public Deformer {
   }
 
  private:
-  const Rig& rig_;
+  void deform_frame(const FrameInputs& frame, std::span<Vec3> out) const override;
 };
 
 }  // namespace ccm

@@ -10,7 +10,6 @@ class LinearBlendSkinning final : public Deformer {
   // Keeps a reference to `rig`, which must outlive the deformer.
   explicit LinearBlendSkinning(const Rig& rig);
   std::string_view name() const override { return "lbs"; }
-  void deform(const Pose& pose, std::span<Vec3> out) const override;
   double bytes_per_vertex() const override;
 
   // The blended matrix M(theta) = sum_i w_i S_i of one vertex, for methods built on LBS.
@@ -38,7 +37,7 @@ class LinearBlendSkinning final : public Deformer {
   }
 
  private:
-  const Rig& rig_;
+  void deform_frame(const FrameInputs& frame, std::span<Vec3> out) const override;
 };
 
 }  // namespace ccm

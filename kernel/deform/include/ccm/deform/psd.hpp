@@ -23,7 +23,6 @@ class PoseSpaceDeformation final : public Deformer {
   PoseSpaceDeformation(const Rig& rig, std::vector<ShapeSample> samples,
                        const PsdParams& params = {});
   std::string_view name() const override { return "psd"; }
-  void deform(const Pose& pose, std::span<Vec3> out) const override;
   double bytes_per_vertex() const override;
 
   // Vertices whose sample displacement is non-zero: what a user must sculpt.
@@ -32,7 +31,7 @@ class PoseSpaceDeformation final : public Deformer {
 
  private:
   static constexpr std::uint32_t kNoRow = 0xffffffffu;
-  const Rig& rig_;
+  void deform_frame(const FrameInputs& frame, std::span<Vec3> out) const override;
   PoseSpaceSamples samples_;
   std::vector<std::uint32_t> row_of_vertex_;  // displacement row, or kNoRow
 };

@@ -1,6 +1,7 @@
 #pragma once
 // Reading and writing meshes through OpenMesh (OBJ, PLY, OFF, STL; chosen by extension).
 #include <ccm/core/mesh.hpp>
+#include <ccm/util/atomic_file.hpp>
 #include <filesystem>
 
 namespace ccm {
@@ -9,7 +10,7 @@ namespace ccm {
 Mesh read_mesh(const std::filesystem::path& path);
 
 // Writes atomically: a temporary file beside `path`, then a rename. Refuses to replace an
-// existing file unless `overwrite` is set.
-void write_mesh(const std::filesystem::path& path, const Mesh& mesh, bool overwrite = false);
+// existing file unless `overwrite` is Overwrite::kYes.
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, Overwrite overwrite);
 
 }  // namespace ccm

@@ -8,7 +8,13 @@
 
 namespace ccm {
 
+// Whether a writer may replace an existing file. Every writer of the suite takes one, with no
+// default: the caller decides, in view, at every call.
 enum class Overwrite { kNo, kYes };
+// A command's --force flag as an Overwrite.
+constexpr Overwrite overwrite_if(bool force) {
+  return force ? Overwrite::kYes : Overwrite::kNo;
+}
 
 // Calls `write(temporary_path)`; the temporary keeps the target's extension (writers such
 // as OpenMesh and OpenImageIO choose the format by it). Throws InputError naming `target`
