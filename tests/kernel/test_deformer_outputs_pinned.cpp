@@ -77,6 +77,9 @@ std::vector<Case> cases() {
   paper.alpha = 0.5;
   CcmParams world_rbf = world;
   world_rbf.sample_blend = SampleBlend::kPoseSpaceRbf;
+  // The default report's and the bench's CCM: no bulge (a push of exactly zero every frame).
+  CcmParams no_bulge;
+  no_bulge.bulge_amplitude = 0.0;
   return {
       {"lbs", [](const Rig& r) { return std::make_unique<LinearBlendSkinning>(r); }},
       {"dqs", [](const Rig& r) { return std::make_unique<DualQuaternionSkinning>(r); }},
@@ -90,6 +93,7 @@ std::vector<Case> cases() {
       {"ccm_paper_centripetal", ccm(paper, {90})},
       {"ccm_world_rbf", ccm(world_rbf, {90})},
       {"ccm_no_samples", ccm({}, {})},
+      {"ccm_no_bulge", ccm(no_bulge, {90})},
   };
 }
 
