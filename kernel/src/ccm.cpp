@@ -162,12 +162,18 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   lbs_vertices_.insert(lbs_vertices_.end(), lbs.begin(), lbs.end());
   bind_free_vertices();
   std::sort(lbs_vertices_.begin(), lbs_vertices_.end());
+  const auto run_bone = [&](std::uint32_t v) {
+    const auto influences = rig.weights.of(v);
+    return influences.size() == 1 && influences[0].weight == 1.0 ? influences[0].bone
+                                                                 : kBlendedRun;
+  };
   for (const std::uint32_t v : lbs_vertices_) {
-    if (!lbs_runs_.empty() && lbs_runs_.back().second > v) continue;  // listed twice
-    if (lbs_runs_.empty() || lbs_runs_.back().second != v ||
-        lbs_runs_.back().second - lbs_runs_.back().first >= kGrain)
-      lbs_runs_.emplace_back(v, v);
-    ++lbs_runs_.back().second;
+    if (!lbs_runs_.empty() && lbs_runs_.back().last > v) continue;  // listed twice
+    const std::uint32_t bone = run_bone(v);
+    if (lbs_runs_.empty() || lbs_runs_.back().last != v || lbs_runs_.back().bone != bone ||
+        lbs_runs_.back().last - lbs_runs_.back().first >= kGrain)
+      lbs_runs_.push_back({v, v, bone});
+    ++lbs_runs_.back().last;
   }
 }
 
@@ -177,9 +183,12 @@ double ControlClusterMethod::bytes_per_vertex() const {
   const auto cluster = [&](std::uint32_t v) {
     return sizeof(std::uint32_t) + sizeof(Vec3) + influence_row_bytes(w, v);
   };
-  // Pass 1 reads runs, not an index per vertex.
-  for (const std::uint32_t v : lbs_vertices_) total += sizeof(Vec3) + influence_row_bytes(w, v);
-  total += static_cast<double>(lbs_runs_.size() * 2 * sizeof(std::uint32_t));
+  // Pass 1 reads runs, not an index per vertex, and the weights only in blended runs.
+  for (const LbsRun& run : lbs_runs_) {
+    total += sizeof(LbsRun);
+    for (std::uint32_t v = run.first; v != run.last; ++v)
+      total += sizeof(Vec3) + (run.bone == kBlendedRun ? influence_row_bytes(w, v) : 0.0);
+  }
   for (const std::uint32_t v : sample_cluster_.vertices())
     total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
   total += static_cast<double>(collapse_at_sample_.size() * (sizeof(Vec3) + sizeof(double)));

@@ -95,9 +95,18 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
 
   // Pass 1: cluster vertices, each by its group's deformer.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lbs_runs_.size(), 1), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i)
-      for (std::uint32_t v = lbs_runs_[i].first; v != lbs_runs_[i].second; ++v)
-        out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const LbsRun& run = lbs_runs_[i];
+      if (run.bone == kBlendedRun) {
+        for (std::uint32_t v = run.first; v != run.last; ++v)
+          out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
+        continue;
+      }
+      // skin_point's expression for one influence of weight 1.
+      const Mat34& m = skinning[run.bone];
+      for (std::uint32_t v = run.first; v != run.last; ++v)
+        out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+    }
   });
   const auto& sampled = sample_cluster_.vertices();
   const bool collapse_blend = !collapse_at_sample_.empty();

@@ -35,8 +35,15 @@ struct HermiteSegment {
 
   Vec3 position(double u) const;
   Vec3 position(const HermiteBasis& b) const {
-    return b.start * start + b.start_tangent * start_tangent + b.end * end +
-           b.end_tangent * end_tangent;
+    return {coordinate(b, start[0], start_tangent[0], end[0], end_tangent[0]),
+            coordinate(b, start[1], start_tangent[1], end[1], end_tangent[1]),
+            coordinate(b, start[2], start_tangent[2], end[2], end_tangent[2])};
+  }
+  // One coordinate of position(b) from that coordinate of start, start_tangent, end and
+  // end_tangent: the form a loop over many segments stored coordinate by coordinate
+  // vectorises (CCM's free vertices), with position()'s operations, so its bits.
+  static double coordinate(const HermiteBasis& b, double s, double st, double e, double et) {
+    return b.start * s + b.start_tangent * st + b.end * e + b.end_tangent * et;
   }
   Vec3 derivative(double u) const;         // dC/du
   Vec3 second_derivative(double u) const;  // d2C/du2

@@ -150,8 +150,16 @@ class ControlClusterMethod final : public Deformer {
   std::vector<std::uint32_t> lbs_vertices_;  // LBS clusters and every fallback
   // lbs_vertices_ as runs of consecutive vertices [first, last), none longer than a parallel
   // task: pass 1 walks them as LBS walks the mesh, without an index per vertex (a limb's
-  // LBS vertices are whole rings, so runs are long).
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> lbs_runs_;
+  // LBS vertices are whole rings, so runs are long). In a run with a bone every vertex has
+  // that bone alone with weight 1, so pass 1 applies its matrix without reading the weights
+  // (LBS's own shortcut for such a vertex, the same bits): most of a limb, and a third of
+  // the bytes LBS reads per vertex. kBlendedRun: each vertex blends its own influences.
+  static constexpr std::uint32_t kBlendedRun = 0xffffffffu;
+  struct LbsRun {
+    std::uint32_t first = 0, last = 0;
+    std::uint32_t bone = kBlendedRun;
+  };
+  std::vector<LbsRun> lbs_runs_;
   PoseSpaceSamples sample_cluster_;  // displaced sample-cluster vertices
   // SampleBlend::kCollapse, per row of sample_cluster_.vertices(): the sample's correction
   // in the frame of the vertex's blended DQS rotation at the sample pose, and the vertex's

@@ -49,8 +49,16 @@ class DualQuaternionSkinning final : public Deformer {
     [[gnu::always_inline]] Vec3 unrotate(const Vec3& p) const { return rotate(-r1, -r2, -r3, p); }
     // DualQuaternion::transform.
     [[gnu::always_inline]] Vec3 apply(const Vec3& p) const {
-      const Vec3 r = rotate(p);
-      return {r[0] + tx, r[1] + ty, r[2] + tz};
+      Vec3 r;
+      apply(p[0], p[1], p[2], r[0], r[1], r[2]);
+      return r;
+    }
+    // The same on coordinates, the form a loop over many points vectorises (CCM's free
+    // vertices): the same operations, so the same bits.
+    [[gnu::always_inline]] void apply(double px, double py, double pz, double& x, double& y,
+                                      double& z) const {
+      rotate(r1, r2, r3, px, py, pz, x, y, z);
+      x += tx, y += ty, z += tz;
     }
     // The inverse transform: the inverse rotation of p minus the translation.
     [[gnu::always_inline]] Vec3 unapply(const Vec3& p) const {
@@ -59,12 +67,18 @@ class DualQuaternionSkinning final : public Deformer {
 
    private:
     [[gnu::always_inline]] Vec3 rotate(double v1, double v2, double v3, const Vec3& p) const {
-      const double px = p[0], py = p[1], pz = p[2];
+      Vec3 r;
+      rotate(v1, v2, v3, p[0], p[1], p[2], r[0], r[1], r[2]);
+      return r;
+    }
+    [[gnu::always_inline]] void rotate(double v1, double v2, double v3, double px, double py,
+                                       double pz, double& x, double& y, double& z) const {
       const double ax = (v2 * pz - v3 * py) + r0 * px;
       const double ay = (v3 * px - v1 * pz) + r0 * py;
       const double az = (v1 * py - v2 * px) + r0 * pz;
-      return {px + 2.0 * (v2 * az - v3 * ay), py + 2.0 * (v3 * ax - v1 * az),
-              pz + 2.0 * (v1 * ay - v2 * ax)};
+      x = px + 2.0 * (v2 * az - v3 * ay);
+      y = py + 2.0 * (v3 * ax - v1 * az);
+      z = pz + 2.0 * (v1 * ay - v2 * ax);
     }
   };
 
