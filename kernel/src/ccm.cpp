@@ -149,11 +149,15 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
       bulge_.full_angle_rad = params_.bulge_full_angle_deg * M_PI / 180.0;
       const std::vector<Vec3> normals = vertex_normals(rig.bind_mesh);
       procedural_vertices_ = procedural;
+      procedural_normals_bounded_ = true;
       for (const std::uint32_t v : procedural) {
         procedural_normals_.push_back(normals[v]);
         procedural_weights_.push_back(layout.procedural_weight.empty()
                                           ? 1.0
                                           : std::clamp(layout.procedural_weight[v], 0.0, 1.0));
+        procedural_normals_bounded_ = procedural_normals_bounded_ &&
+                                      (normals[v].array().abs() <= 2.0).all() &&
+                                      !std::isnan(procedural_weights_.back());
       }
     }
   }
@@ -164,8 +168,7 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   std::sort(lbs_vertices_.begin(), lbs_vertices_.end());
   const auto run_bone = [&](std::uint32_t v) {
     const auto influences = rig.weights.of(v);
-    return influences.size() == 1 && influences[0].weight == 1.0 ? influences[0].bone
-                                                                 : kBlendedRun;
+    return influences.size() == 1 && influences[0].weight == 1.0 ? influences[0].bone : kBlendedRun;
   };
   for (const std::uint32_t v : lbs_vertices_) {
     if (!lbs_runs_.empty() && lbs_runs_.back().last > v) continue;  // listed twice

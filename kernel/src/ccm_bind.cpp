@@ -237,6 +237,52 @@ void ControlClusterMethod::bind_free_vertices() {
                                      [&](std::uint32_t v) { return bound[v]; }),
                       rest_knots_.end());
   }
+  bind_free_runs();
+}
+
+void ControlClusterMethod::bind_free_runs() {
+  const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
+  // The transform a run would place free vertex i by, or kGeneralRun.
+  const auto frame_of = [&](std::size_t i) -> std::uint32_t {
+    if (!bone_frame || binding_offsets_[i + 1] - binding_offsets_[i] != 1 ||
+        bindings_[binding_offsets_[i]].offset != kNoOffset)
+      return kGeneralRun;
+    const auto influences = rig_.weights.of(free_vertices_[i]);
+    if (influences.size() == 1)
+      return influences[0].bone < kRigidRun ? kRigidRun | influences[0].bone : kGeneralRun;
+    return shared_frame_of_.empty() || shared_frame_of_[i] >= kRigidRun ? kGeneralRun
+                                                                        : shared_frame_of_[i];
+  };
+  const auto add_runs = [&](std::size_t begin, std::size_t end) {
+    const std::size_t level_start = free_runs_.size();
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint32_t frame = frame_of(i);
+      bool extend = free_runs_.size() > level_start;
+      if (extend) {
+        const FreeRun& run = free_runs_.back();
+        extend = run.frame == frame && run.last - run.first < detail::kCcmGrain;
+        if (extend && frame != kGeneralRun)
+          extend = free_vertices_[i] == free_vertices_[i - 1] + 1 &&
+                   bindings_[binding_offsets_[i]].segment ==
+                       bindings_[binding_offsets_[i - 1]].segment + 1;
+      }
+      if (!extend) {
+        const auto first = static_cast<std::uint32_t>(i);
+        free_runs_.push_back({first, first, frame});
+      }
+      ++free_runs_.back().last;
+    }
+  };
+  add_runs(0, level1_begin_);
+  level1_run_begin_ = free_runs_.size();
+  add_runs(level1_begin_, free_vertices_.size());
+
+  if (!bone_frame) return;
+  std::vector<bool> derived(rig_.bind_mesh.vertex_count(), false);
+  for (const SegmentJob& job : level1_segments_)
+    for (const std::uint32_t k : job.knots) derived[k] = true;
+  for (std::size_t i = 0; i < level1_begin_; ++i)
+    if (derived[free_vertices_[i]]) derived_knots_.push_back(static_cast<std::uint32_t>(i));
 }
 
 void ControlClusterMethod::bind_shared_frames() {

@@ -11,6 +11,7 @@
 #include <ccm/kernel/errors.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/kernel/vertex_normals.hpp>
+#include <cmath>
 
 #include "ccm_frames.hpp"
 
@@ -29,55 +30,165 @@ HermiteSegment ControlClusterMethod::job_segment(const SegmentJob& job,
                           params_.alpha, params_.tension, params_.tangent_rule);
 }
 
+void ControlClusterMethod::SegmentColumns::store(std::uint32_t slot,
+                                                 const HermiteSegment& segment) const {
+  const Vec3* parts[4] = {&segment.start, &segment.start_tangent, &segment.end,
+                          &segment.end_tangent};
+  for (int p = 0; p < 4; ++p)
+    for (int k = 0; k < 3; ++k) data[(3 * p + k) * count + slot] = (*parts[p])[k];
+}
+
+Vec3 ControlClusterMethod::SegmentColumns::point(std::uint32_t slot,
+                                                 const HermiteBasis& basis) const {
+  Vec3 p;
+  for (int k = 0; k < 3; ++k)
+    p[k] = HermiteSegment::coordinate(basis, column(k)[slot], column(3 + k)[slot],
+                                      column(6 + k)[slot], column(9 + k)[slot]);
+  return p;
+}
+
+Vec3 ControlClusterMethod::rest_point(std::size_t i, const SegmentColumns& segments) const {
+  const std::uint32_t first = binding_offsets_[i], last = binding_offsets_[i + 1];
+  // In rest space the offsets are already in the bind frame.
+  Vec3 sum = Vec3::Zero();
+  for (std::uint32_t b = first; b != last; ++b) {
+    const FreeBinding& fb = bindings_[b];
+    const Vec3 on_chain = segments.point(fb.segment, HermiteBasis::at(fb.u));
+    if (fb.offset == kNoOffset)
+      sum += on_chain;
+    else
+      sum += on_chain + detail_offsets_[fb.offset];
+  }
+  return last - first == 1 ? sum : Vec3(sum / double(last - first));
+}
+
+void ControlClusterMethod::place_run(const FreeRun& run, const SegmentColumns& segments,
+                                     std::span<const Mat34> rigid,
+                                     std::span<const DualQuaternionSkinning::Frame> shared,
+                                     std::span<Vec3> out) const {
+  // rest_point and the vertex-by-vertex placement below, written over coordinates for a
+  // block of the run: the same operations on the same numbers, so the same bits.
+  const FreeBinding* bindings = &bindings_[binding_offsets_[run.first]];
+  const std::uint32_t slot = bindings[0].segment;
+  const double* c[12];
+  for (int k = 0; k < 12; ++k) c[k] = segments.column(k) + slot;
+  Vec3* const o = out.data() + free_vertices_[run.first];
+  const std::size_t n = run.last - run.first;
+  constexpr std::size_t kBlock = 64;
+  double x[kBlock], y[kBlock], z[kBlock];
+  // rest_point of vertex j0 + j of the run, with its sum's start at +0 (0 + a coordinate of
+  // -0 is +0).
+  const auto point = [&](std::size_t s, double& px, double& py, double& pz) {
+    const HermiteBasis h = HermiteBasis::at(bindings[s].u);
+    px = 0.0 + HermiteSegment::coordinate(h, c[0][s], c[3][s], c[6][s], c[9][s]);
+    py = 0.0 + HermiteSegment::coordinate(h, c[1][s], c[4][s], c[7][s], c[10][s]);
+    pz = 0.0 + HermiteSegment::coordinate(h, c[2][s], c[5][s], c[8][s], c[11][s]);
+  };
+  if (run.frame & kRigidRun) {
+    const Mat34& r = rigid[run.frame & ~kRigidRun];
+    for (std::size_t j0 = 0; j0 < n; j0 += kBlock) {
+      const std::size_t m = std::min(kBlock, n - j0);
+      for (std::size_t j = 0; j < m; ++j) point(j0 + j, x[j], y[j], z[j]);
+      for (std::size_t j = 0; j < m; ++j)
+        o[j0 + j] = r.leftCols<3>() * Vec3(x[j], y[j], z[j]) + r.col(3);
+    }
+    return;
+  }
+  const DualQuaternionSkinning::Frame f = shared[run.frame];
+  for (std::size_t j0 = 0; j0 < n; j0 += kBlock) {
+    const std::size_t m = std::min(kBlock, n - j0);
+    for (std::size_t j = 0; j < m; ++j) {
+      double px, py, pz;
+      point(j0 + j, px, py, pz);
+      f.apply(px, py, pz, x[j], y[j], z[j]);
+    }
+    for (std::size_t j = 0; j < m; ++j) o[j0 + j] = Vec3(x[j], y[j], z[j]);
+  }
+}
+
 void ControlClusterMethod::place_free_vertices(
-    std::size_t first_vertex, std::size_t last_vertex, std::span<const HermiteSegment> segments,
-    std::span<const DualQuaternion> bone_dqs, std::span<const DualQuaternionSkinning::Frame> shared,
-    std::span<Vec3> out, Vec3* rest) const {
+    std::size_t first_run, std::size_t last_run, const SegmentColumns& segments,
+    std::span<const DualQuaternion> bone_dqs, std::span<const Mat34> rigid,
+    std::span<const DualQuaternionSkinning::Frame> shared, std::span<Vec3> out) const {
   const SkinWeights& weights = rig_.weights;
   const bool bone_frame = params_.spline_frame == SplineFrame::kBone;
-  // A vertex with one influence moves rigidly with its bone: its frame as a matrix, formed
-  // once per bone, costs 9 multiply-adds instead of a blend and a normalisation (DQS's own
-  // shortcut, so the result is DQS's). Between the knot rings that is most free vertices.
-  std::vector<Mat34> rigid;
-  if (bone_frame)
-    for (const DualQuaternion& b : bone_dqs) rigid.push_back(b.to_matrix());
+  const auto place_one = [&](std::size_t i) {
+    const std::uint32_t v = free_vertices_[i];
+    if (bone_frame) {
+      const Vec3 at_rest = rest_point(i, segments);
+      const auto influences = weights.of(v);
+      if (influences.size() == 1) {
+        // One influence: its bone's rigid frame as a matrix (DQS's own shortcut).
+        const Mat34& m = rigid[influences[0].bone];
+        out[v] = m.leftCols<3>() * at_rest + m.col(3);
+      } else {
+        out[v] = shared_frame_of_.empty()
+                     ? DualQuaternionSkinning::skin_point(influences, bone_dqs.data(), at_rest)
+                     : shared[shared_frame_of_[i]].apply(at_rest);
+      }
+      return;
+    }
+    const std::uint32_t first = binding_offsets_[i], last = binding_offsets_[i + 1];
+    RigidFrame frame;
+    if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
+    Vec3 sum = Vec3::Zero();
+    for (std::uint32_t b = first; b != last; ++b) {
+      const FreeBinding& fb = bindings_[b];
+      sum += segments.point(fb.segment, HermiteBasis::at(fb.u));
+      if (fb.offset != kNoOffset) sum += frame.rotate(detail_offsets_[fb.offset]);
+    }
+    out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(first_run, last_run, 1), [&](const auto& r) {
+    for (std::size_t k = r.begin(); k != r.end(); ++k) {
+      const FreeRun& run = free_runs_[k];
+      if (run.frame == kGeneralRun)
+        for (std::size_t i = run.first; i != run.last; ++i) place_one(i);
+      else
+        place_run(run, segments, rigid, shared, out);
+    }
+  });
+}
+
+void ControlClusterMethod::place_procedural(std::span<const Mat34> skinning,
+                                            std::span<Vec3> out) const {
+  const Vec3* bind = rig_.bind_mesh.positions.data();
+  const SkinWeights& weights = rig_.weights;
+  const double push = bulge_.push(joint_bend_angle(rig_.joints[bulge_joint_], skinning));
+  // With no push (no bulge, or the bind pose) a vertex's offset along its normal is a zero
+  // of either sign, and adding it to the LBS position changes no bit unless a coordinate is
+  // -0 (which may become +0), provided the normal is finite: it is while the bind normals
+  // are unit or zero (procedural_normals_bounded_) and every skinning matrix entry is below
+  // 1e100 in magnitude (cofactors below 1e201). Then the normal is not formed at all.
+  bool no_push = push == 0.0 && procedural_normals_bounded_;
+  for (const Mat34& s : skinning) no_push = no_push && (s.array().abs() <= 1e100).all();
+  const auto negative_zero = [](const Vec3& x) {
+    for (int k = 0; k < 3; ++k)
+      if (x[k] == 0.0 && std::signbit(x[k])) return true;
+    return false;
+  };
+  // A vertex on one bone with weight 1 has that bone's matrix (1 * S is S to the bit), so
+  // its normals' cofactor matrix is formed once per bone, not per vertex.
+  std::vector<Eigen::Matrix3d> bone_normal_matrix;
+  if (!no_push)
+    for (const Mat34& s : skinning) bone_normal_matrix.push_back(normal_matrix(s));
   tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(first_vertex, last_vertex, kGrain), [&](const auto& r) {
+      tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const std::uint32_t v = free_vertices_[i];
-          const std::uint32_t first = binding_offsets_[i], last = binding_offsets_[i + 1];
-          Vec3 sum = Vec3::Zero();
-          if (bone_frame) {
-            // In rest space the offsets are already in the bind frame.
-            for (std::uint32_t b = first; b != last; ++b) {
-              const FreeBinding& fb = bindings_[b];
-              const Vec3 on_chain = segments[fb.segment].position(HermiteBasis::at(fb.u));
-              if (fb.offset == kNoOffset)
-                sum += on_chain;
-              else
-                sum += on_chain + detail_offsets_[fb.offset];
-            }
-            const Vec3 at_rest = last - first == 1 ? sum : Vec3(sum / double(last - first));
-            if (rest) rest[v] = at_rest;  // a derived knot of a level-1 chain
-            const auto influences = weights.of(v);
-            if (influences.size() == 1) {
-              const Mat34& m = rigid[influences[0].bone];
-              out[v] = m.leftCols<3>() * at_rest + m.col(3);
-            } else {
-              out[v] = shared_frame_of_.empty() ? DualQuaternionSkinning::skin_point(
-                                                      influences, bone_dqs.data(), at_rest)
-                                                : shared[shared_frame_of_[i]].apply(at_rest);
-            }
+          const std::uint32_t v = procedural_vertices_[i];
+          const auto influences = weights.of(v);
+          const bool one_bone = influences.size() == 1 && influences[0].weight == 1.0;
+          const Mat34 m = one_bone ? skinning[influences[0].bone]
+                                   : LinearBlendSkinning::blended_matrix(influences, skinning);
+          const Vec3 lbs = m.leftCols<3>() * bind[v] + m.col(3);
+          if (no_push && !negative_zero(lbs)) {
+            out[v] = lbs;
             continue;
           }
-          RigidFrame frame;
-          if (needs_frame_[i]) frame = blended_rotation(weights.of(v), bone_dqs);
-          for (std::uint32_t b = first; b != last; ++b) {
-            const FreeBinding& fb = bindings_[b];
-            sum += segments[fb.segment].position(HermiteBasis::at(fb.u));
-            if (fb.offset != kNoOffset) sum += frame.rotate(detail_offsets_[fb.offset]);
-          }
-          out[v] = last - first == 1 ? sum : Vec3(sum / double(last - first));
+          const double offset = push * procedural_weights_[i];
+          const Eigen::Matrix3d normals =
+              one_bone && !no_push ? bone_normal_matrix[influences[0].bone] : normal_matrix(m);
+          out[v] = lbs + offset * deformed_normal(normals, procedural_normals_[i]);
         }
       });
 }
@@ -142,32 +253,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) place_sample(i);
                       });
   }
-  if (!procedural_vertices_.empty()) {
-    const double push = bulge_.push(joint_bend_angle(rig_.joints[bulge_joint_], skinning));
-    // A vertex on one bone with weight 1 has that bone's matrix (1 * S is S to the bit), so
-    // its normals' cofactor matrix is formed once per bone, not per vertex.
-    std::vector<Eigen::Matrix3d> bone_normal_matrix;
-    for (const Mat34& s : skinning) bone_normal_matrix.push_back(normal_matrix(s));
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain),
-        [&](const auto& r) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            const std::uint32_t v = procedural_vertices_[i];
-            const auto influences = weights.of(v);
-            const double offset = push * procedural_weights_[i];
-            if (influences.size() == 1 && influences[0].weight == 1.0) {
-              const Mat34& m = skinning[influences[0].bone];
-              out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
-                       offset * deformed_normal(bone_normal_matrix[influences[0].bone],
-                                                procedural_normals_[i]);
-              continue;
-            }
-            const Mat34 m = lbs_matrix(v);
-            out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
-                     offset * deformed_normal(normal_matrix(m), procedural_normals_[i]);
-          }
-        });
-  }
+  if (!procedural_vertices_.empty()) place_procedural(skinning, out);
 
   // Pass 2: the chain segments through the deformed knots, chain by chain (t recomputed);
   // under SplineFrame::kBone through the knots taken back to rest space by their own DQS.
@@ -175,20 +261,25 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   // whose knots are all cluster vertices, then for those whose end knots the first pass 3
   // has just placed (the chains round a sample ring).
   std::unique_lock<std::mutex> buffer_lock(segment_buffer_mutex_, std::try_to_lock);
-  std::vector<HermiteSegment> own_segments;
+  std::vector<double> own_segments;
   std::vector<Vec3> own_rest;
-  std::vector<HermiteSegment>& segments = buffer_lock.owns_lock() ? segment_buffer_ : own_segments;
-  segments.resize(read_segment_count_);  // every element is rewritten below
+  std::vector<double>& segment_data = buffer_lock.owns_lock() ? segment_buffer_ : own_segments;
+  segment_data.resize(12 * read_segment_count_);  // every element is rewritten below
+  const SegmentColumns segments{segment_data.data(), read_segment_count_};
   Vec3* rest = nullptr;
+  // A vertex with one influence moves rigidly with its bone: its frame as a matrix, formed
+  // once per bone, costs 9 multiply-adds instead of a blend and a normalisation (DQS's own
+  // shortcut, so the result is DQS's). Between the knot rings that is most free vertices.
+  std::vector<Mat34> rigid;
   if (bone_frame) {
+    for (const DualQuaternion& b : bone_dqs) rigid.push_back(b.to_matrix());
     std::vector<Vec3>& buffer = buffer_lock.owns_lock() ? rest_buffer_ : own_rest;
     buffer.resize(n);  // only the knots' entries are read, each after it is written
     rest = buffer.data();
-    // The inverse of each bone's rigid frame, for the knots with one influence (see
-    // place_free_vertices).
+    // The inverse of each bone's rigid frame, for the knots with one influence.
     std::vector<Mat34> inverse(bone_dqs.size());
     for (std::size_t b = 0; b < bone_dqs.size(); ++b) {
-      const Mat34 m = bone_dqs[b].to_matrix();
+      const Mat34& m = rigid[b];
       inverse[b].leftCols<3>() = m.leftCols<3>().transpose();
       inverse[b].col(3) = -(m.leftCols<3>().transpose() * m.col(3));
     }
@@ -211,7 +302,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
   const auto build = [&](const std::vector<SegmentJob>& jobs) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, jobs.size(), 256), [&](const auto& r) {
       for (std::size_t k = r.begin(); k != r.end(); ++k)
-        segments[jobs[k].slot] = job_segment(jobs[k], knots);
+        segments.store(jobs[k].slot, job_segment(jobs[k], knots));
     });
   };
   std::vector<DualQuaternionSkinning::Frame> shared(shared_frame_rows_.size());
@@ -221,12 +312,13 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
           DualQuaternionSkinning::blended_frame(weights.of(shared_frame_rows_[k]), bone_dqs.data());
   });
   build(level0_segments_);
-  place_free_vertices(0, level1_begin_, segments, bone_dqs, shared, out,
-                      level1_segments_.empty() ? nullptr : rest);
+  place_free_vertices(0, level1_run_begin_, segments, bone_dqs, rigid, shared, out);
   if (!level1_segments_.empty()) {
+    // The level-1 chains' derived knots, in rest space under SplineFrame::kBone.
+    for (const std::uint32_t i : derived_knots_) rest[free_vertices_[i]] = rest_point(i, segments);
     build(level1_segments_);
-    place_free_vertices(level1_begin_, free_vertices_.size(), segments, bone_dqs, shared, out,
-                        nullptr);
+    place_free_vertices(level1_run_begin_, free_runs_.size(), segments, bone_dqs, rigid, shared,
+                        out);
   }
 }
 

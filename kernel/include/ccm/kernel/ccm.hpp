@@ -126,21 +126,53 @@ class ControlClusterMethod final : public Deformer {
     bool phantom_before = false, phantom_after = false;
   };
 
+  // A frame's chain segments coordinate by coordinate (12 columns of `count` doubles: start,
+  // start_tangent, end, end_tangent, x y z each), so that a run of free vertices reading
+  // consecutive segments loads each coordinate of several at once. The span is not kept.
+  struct SegmentColumns {
+    double* data = nullptr;
+    std::size_t count = 0;
+    const double* column(int c) const { return data + c * count; }
+    void store(std::uint32_t slot, const HermiteSegment& segment) const;
+    Vec3 point(std::uint32_t slot, const HermiteBasis& basis) const;  // segment.position(basis)
+  };
+  // Free vertices as runs [first, last) of free_vertices_ indices, none longer than a parallel
+  // task. In a run with a frame (SplineFrame::kBone) the vertices are consecutive, each has
+  // one binding without offset, the bindings read consecutive segments, and all are placed
+  // by one transform: shared frame `frame`, or with kRigidRun set the matrix of bone
+  // `frame & ~kRigidRun`. Pass 3 evaluates such a run as a loop over coordinates that the
+  // compiler vectorises, with the operations (so the bits) of the vertex-by-vertex path.
+  // A generated limb's free vertices are rings of such runs.
+  static constexpr std::uint32_t kGeneralRun = 0xffffffffu;  // each vertex on its own
+  static constexpr std::uint32_t kRigidRun = 0x80000000u;
+  struct FreeRun {
+    std::uint32_t first = 0, last = 0;
+    std::uint32_t frame = kGeneralRun;
+  };
+
   // The segment of `job` through `positions` (cardinal_segment, as the bind segments are),
   // so a frame reproduces the bind segments to the last bit.
   HermiteSegment job_segment(const SegmentJob& job, std::span<const Vec3> positions) const;
   void bind_free_vertices();
   void bind_collapse_blend(const ShapeSample& sample);
-  // Pass 3 of a frame for free_vertices_[first, last): each placed by its chains, in world
-  // space or (SplineFrame::kBone) in rest space then by its own blended DQS transform.
-  // `shared` holds the frame's blended DQS transform of each shared_frame_rows_ entry.
-  void place_free_vertices(std::size_t first, std::size_t last,
-                           std::span<const HermiteSegment> segments,
-                           std::span<const DualQuaternion> bone_dqs,
+  // Pass 3 of a frame for free_runs_[first_run, last_run): each vertex placed by its chains,
+  // in world space or (SplineFrame::kBone) in rest space then by its own blended DQS
+  // transform (`rigid` for one influence, `shared` for a shared_frame_rows_ entry).
+  void place_free_vertices(std::size_t first_run, std::size_t last_run,
+                           const SegmentColumns& segments, std::span<const DualQuaternion> bone_dqs,
+                           std::span<const Mat34> rigid,
                            std::span<const DualQuaternionSkinning::Frame> shared,
-                           std::span<Vec3> out, Vec3* rest) const;
+                           std::span<Vec3> out) const;
+  void place_run(const FreeRun& run, const SegmentColumns& segments, std::span<const Mat34> rigid,
+                 std::span<const DualQuaternionSkinning::Frame> shared, std::span<Vec3> out) const;
+  // The procedural cluster: LBS plus the bulge along each vertex's deformed normal.
+  void place_procedural(std::span<const Mat34> skinning, std::span<Vec3> out) const;
+  // SplineFrame::kBone: free vertex i in rest space, the mean of its chains' points.
+  Vec3 rest_point(std::size_t i, const SegmentColumns& segments) const;
   // SplineFrame::kBone: shared_frame_of_ and shared_frame_rows_ when they pay.
   void bind_shared_frames();
+  // free_runs_, level1_run_begin_ and derived_knots_.
+  void bind_free_runs();
 
   const Rig& rig_;
   CcmLayout layout_;  // rig_.layout, or the ablation's layout
@@ -171,6 +203,9 @@ class ControlClusterMethod final : public Deformer {
   std::vector<std::uint32_t> procedural_vertices_;
   std::vector<Vec3> procedural_normals_;  // bind normals
   std::vector<double> procedural_weights_;
+  // Every bind normal has coordinates of at most 2 in magnitude (unit or zero) and every
+  // weight is a number: what place_procedural needs to skip a zero push.
+  bool procedural_normals_bounded_ = false;
   ProceduralBulge bulge_;
   int bulge_joint_ = -1;
 
@@ -216,13 +251,20 @@ class ControlClusterMethod final : public Deformer {
   // empty and every vertex blends its own.
   std::vector<std::uint32_t> shared_frame_of_;    // per free vertex: its row's frame
   std::vector<std::uint32_t> shared_frame_rows_;  // per shared frame: a vertex of that row
+  // free_runs_[0, level1_run_begin_) cover free_vertices_[0, level1_begin_), the rest the
+  // level-1 free vertices.
+  std::vector<FreeRun> free_runs_;
+  std::size_t level1_run_begin_ = 0;
+  // SplineFrame::kBone: level-0 free vertices (free_vertices_ indices) that are knots of a
+  // level-1 segment, taken to rest space after the level-0 free vertices are placed.
+  std::vector<std::uint32_t> derived_knots_;
   // The per-frame chain segments, kept between frames so a frame does not allocate and zero
   // them again (a single-threaded fill that cost more than the spline pass). A concurrent
   // deform() that finds the buffer taken uses its own.
   mutable std::mutex segment_buffer_mutex_;
-  mutable std::vector<HermiteSegment> segment_buffer_;
-  mutable std::vector<Vec3> rest_buffer_;  // kBone: rest-space knots, indexed by vertex
-  bool any_frame_ = false;                 // some needs_frame_ entry is set
+  mutable std::vector<double> segment_buffer_;  // SegmentColumns of read_segment_count_
+  mutable std::vector<Vec3> rest_buffer_;       // kBone: rest-space knots, indexed by vertex
+  bool any_frame_ = false;                      // some needs_frame_ entry is set
 };
 
 }  // namespace ccm
