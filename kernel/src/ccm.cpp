@@ -170,6 +170,14 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
     const auto influences = rig.weights.of(v);
     return influences.size() == 1 && influences[0].weight == 1.0 ? influences[0].bone : kBlendedRun;
   };
+  for (std::size_t i = 0; i < procedural_vertices_.size(); ++i) {
+    const std::uint32_t v = procedural_vertices_[i], bone = run_bone(v);
+    std::vector<LbsRun>& runs = procedural_runs_;
+    if (runs.empty() || procedural_vertices_[i - 1] + 1 != v || runs.back().bone != bone ||
+        runs.back().last - runs.back().first >= kGrain)
+      runs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i), bone});
+    ++runs.back().last;
+  }
   for (const std::uint32_t v : lbs_vertices_) {
     if (!lbs_runs_.empty() && lbs_runs_.back().last > v) continue;  // listed twice
     const std::uint32_t bone = run_bone(v);

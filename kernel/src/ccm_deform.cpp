@@ -172,25 +172,41 @@ void ControlClusterMethod::place_procedural(std::span<const Mat34> skinning,
   std::vector<Eigen::Matrix3d> bone_normal_matrix;
   if (!no_push)
     for (const Mat34& s : skinning) bone_normal_matrix.push_back(normal_matrix(s));
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, procedural_vertices_.size(), kGrain), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i) {
-          const std::uint32_t v = procedural_vertices_[i];
-          const auto influences = weights.of(v);
-          const bool one_bone = influences.size() == 1 && influences[0].weight == 1.0;
-          const Mat34 m = one_bone ? skinning[influences[0].bone]
-                                   : LinearBlendSkinning::blended_matrix(influences, skinning);
-          const Vec3 lbs = m.leftCols<3>() * bind[v] + m.col(3);
-          if (no_push && !negative_zero(lbs)) {
-            out[v] = lbs;
-            continue;
-          }
-          const double offset = push * procedural_weights_[i];
-          const Eigen::Matrix3d normals =
-              one_bone && !no_push ? bone_normal_matrix[influences[0].bone] : normal_matrix(m);
-          out[v] = lbs + offset * deformed_normal(normals, procedural_normals_[i]);
-        }
-      });
+  // Vertex i of the cluster with its push.
+  const auto place = [&](std::size_t i) {
+    const std::uint32_t v = procedural_vertices_[i];
+    const auto influences = weights.of(v);
+    const double offset = push * procedural_weights_[i];
+    if (influences.size() == 1 && influences[0].weight == 1.0) {
+      const Mat34& m = skinning[influences[0].bone];
+      const Eigen::Matrix3d normals =
+          no_push ? normal_matrix(m) : bone_normal_matrix[influences[0].bone];
+      out[v] = m.leftCols<3>() * bind[v] + m.col(3) +
+               offset * deformed_normal(normals, procedural_normals_[i]);
+      return;
+    }
+    const Mat34 m = LinearBlendSkinning::blended_matrix(influences, skinning);
+    const Vec3 lbs = m.leftCols<3>() * bind[v] + m.col(3);
+    out[v] = no_push && !negative_zero(lbs)
+                 ? lbs
+                 : Vec3(lbs + offset * deformed_normal(normal_matrix(m), procedural_normals_[i]));
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, procedural_runs_.size(), 1),
+                    [&](const auto& r) {
+                      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+                        const LbsRun& run = procedural_runs_[k];
+                        if (!no_push || run.bone == kBlendedRun) {
+                          for (std::size_t i = run.first; i != run.last; ++i) place(i);
+                          continue;
+                        }
+                        // As LBS, then again with the (zero) push where it may differ.
+                        const std::uint32_t v0 = procedural_vertices_[run.first];
+                        const auto v1 = static_cast<std::uint32_t>(v0 + (run.last - run.first));
+                        detail::rigid_lbs(skinning[run.bone], bind, out.data(), v0, v1);
+                        for (std::uint32_t v = v0; v != v1; ++v)
+                          if (negative_zero(out[v])) place(run.first + (v - v0));
+                      }
+                    });
 }
 
 void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
@@ -213,10 +229,7 @@ void ControlClusterMethod::deform(const Pose& pose, std::span<Vec3> out) const {
           out[v] = LinearBlendSkinning::skin_point(weights.of(v), skinning.data(), bind[v]);
         continue;
       }
-      // skin_point's expression for one influence of weight 1.
-      const Mat34& m = skinning[run.bone];
-      for (std::uint32_t v = run.first; v != run.last; ++v)
-        out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+      detail::rigid_lbs(skinning[run.bone], bind, out.data(), run.first, run.last);
     }
   });
   const auto& sampled = sample_cluster_.vertices();

@@ -4,11 +4,21 @@
 #include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/skin_weights.hpp>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 
 namespace ccm::detail {
 
 constexpr std::size_t kCcmGrain = 2048;
+
+// out[v] = bone's matrix applied to bind[v] for v in [first, last): LinearBlendSkinning::
+// skin_point's expression for a vertex whose one influence has weight 1, so its bits. The
+// matrix is copied so that the stores to out cannot alias it and it stays in registers.
+inline void rigid_lbs(const Mat34& bone, const Vec3* bind, Vec3* out, std::uint32_t first,
+                      std::uint32_t last) {
+  const Mat34 m = bone;
+  for (std::uint32_t v = first; v != last; ++v) out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+}
 
 // A vertex's blended DQS transform (the kernel's one blend, DualQuaternionBlend): CCM's limb
 // frame, so a free vertex whose chain passes through its bind position lands exactly where

@@ -203,6 +203,9 @@ class ControlClusterMethod final : public Deformer {
   std::vector<std::uint32_t> procedural_vertices_;
   std::vector<Vec3> procedural_normals_;  // bind normals
   std::vector<double> procedural_weights_;
+  // procedural_vertices_ as LbsRuns over its indices [first, last), the vertices of a run
+  // consecutive: with no push the one-bone runs are placed as pass 1 places its runs.
+  std::vector<LbsRun> procedural_runs_;
   // Every bind normal has coordinates of at most 2 in magnitude (unit or zero) and every
   // weight is a number: what place_procedural needs to skip a zero push.
   bool procedural_normals_bounded_ = false;
