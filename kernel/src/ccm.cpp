@@ -203,23 +203,40 @@ double ControlClusterMethod::bytes_per_vertex() const {
   for (const std::uint32_t v : sample_cluster_.vertices())
     total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
   total += static_cast<double>(collapse_at_sample_.size() * (sizeof(Vec3) + sizeof(double)));
-  for (const std::uint32_t v : procedural_vertices_)
-    total += cluster(v) + sizeof(Vec3) + sizeof(double);
-  // Each segment a frame builds reads its job and its four knots; its Hermite form is
+  // With a zero amplitude the push is zero every frame and a one-bone run reads only the
+  // bind positions (place_procedural).
+  const bool no_push = bulge_.amplitude == 0.0 && procedural_normals_bounded_;
+  for (const LbsRun& run : procedural_runs_) {
+    total += sizeof(LbsRun);
+    for (std::uint32_t i = run.first; i != run.last; ++i)
+      total += no_push && run.bone != kBlendedRun
+                   ? sizeof(Vec3)
+                   : cluster(procedural_vertices_[i]) + sizeof(Vec3) + sizeof(double);
+  }
+  // Each segment a frame builds reads its job and its four knots; its 12 coordinates are
   // written once and read by its free vertices (counted once: it stays in cache).
   const std::size_t jobs = level0_segments_.size() + level1_segments_.size();
-  total += static_cast<double>(
-      jobs * (sizeof(SegmentJob) + 4 * sizeof(Vec3) + 2 * sizeof(HermiteSegment)));
-  for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
-    total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
-    total +=
-        static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) * sizeof(FreeBinding));
-    for (std::uint32_t b = binding_offsets_[i]; b != binding_offsets_[i + 1]; ++b)
-      if (bindings_[b].offset != kNoOffset) total += sizeof(Vec3);
-    // SplineFrame::kBone places every free vertex by its blended DQS transform.
-    if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
-      total += influence_row_bytes(w, free_vertices_[i]);
-    if (!shared_frame_of_.empty()) total += sizeof(std::uint32_t);
+  total +=
+      static_cast<double>(jobs * (sizeof(SegmentJob) + 4 * sizeof(Vec3) + 2 * 12 * sizeof(double)));
+  // A run with a frame reads one binding per vertex; the others read per vertex its index,
+  // its bindings, and what places it.
+  for (const FreeRun& run : free_runs_) {
+    total += sizeof(FreeRun);
+    if (run.frame != kGeneralRun) {
+      total += static_cast<double>((run.last - run.first) * sizeof(FreeBinding));
+      continue;
+    }
+    for (std::size_t i = run.first; i != run.last; ++i) {
+      total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
+      total += static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) *
+                                   sizeof(FreeBinding));
+      for (std::uint32_t b = binding_offsets_[i]; b != binding_offsets_[i + 1]; ++b)
+        if (bindings_[b].offset != kNoOffset) total += sizeof(Vec3);
+      // SplineFrame::kBone places every free vertex by its blended DQS transform.
+      if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
+        total += influence_row_bytes(w, free_vertices_[i]);
+      if (!shared_frame_of_.empty()) total += sizeof(std::uint32_t);
+    }
   }
   // kBone: each rest-space knot is read, taken back and written once per frame.
   for (const std::uint32_t v : rest_knots_) total += 2 * sizeof(Vec3) + influence_row_bytes(w, v);
