@@ -149,11 +149,15 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
       bulge_.full_angle_rad = params_.bulge_full_angle_deg * M_PI / 180.0;
       const std::vector<Vec3> normals = vertex_normals(rig.bind_mesh);
       procedural_vertices_ = procedural;
+      procedural_normals_bounded_ = true;
       for (const std::uint32_t v : procedural) {
         procedural_normals_.push_back(normals[v]);
         procedural_weights_.push_back(layout.procedural_weight.empty()
                                           ? 1.0
                                           : std::clamp(layout.procedural_weight[v], 0.0, 1.0));
+        procedural_normals_bounded_ = procedural_normals_bounded_ &&
+                                      (normals[v].array().abs() <= 2.0).all() &&
+                                      !std::isnan(procedural_weights_.back());
       }
     }
   }
@@ -162,12 +166,25 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
   lbs_vertices_.insert(lbs_vertices_.end(), lbs.begin(), lbs.end());
   bind_free_vertices();
   std::sort(lbs_vertices_.begin(), lbs_vertices_.end());
+  const auto run_bone = [&](std::uint32_t v) {
+    const auto influences = rig.weights.of(v);
+    return influences.size() == 1 && influences[0].weight == 1.0 ? influences[0].bone : kBlendedRun;
+  };
+  for (std::size_t i = 0; i < procedural_vertices_.size(); ++i) {
+    const std::uint32_t v = procedural_vertices_[i], bone = run_bone(v);
+    std::vector<LbsRun>& runs = procedural_runs_;
+    if (runs.empty() || procedural_vertices_[i - 1] + 1 != v || runs.back().bone != bone ||
+        runs.back().last - runs.back().first >= kGrain)
+      runs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i), bone});
+    ++runs.back().last;
+  }
   for (const std::uint32_t v : lbs_vertices_) {
-    if (!lbs_runs_.empty() && lbs_runs_.back().second > v) continue;  // listed twice
-    if (lbs_runs_.empty() || lbs_runs_.back().second != v ||
-        lbs_runs_.back().second - lbs_runs_.back().first >= kGrain)
-      lbs_runs_.emplace_back(v, v);
-    ++lbs_runs_.back().second;
+    if (!lbs_runs_.empty() && lbs_runs_.back().last > v) continue;  // listed twice
+    const std::uint32_t bone = run_bone(v);
+    if (lbs_runs_.empty() || lbs_runs_.back().last != v || lbs_runs_.back().bone != bone ||
+        lbs_runs_.back().last - lbs_runs_.back().first >= kGrain)
+      lbs_runs_.push_back({v, v, bone});
+    ++lbs_runs_.back().last;
   }
 }
 
@@ -177,29 +194,49 @@ double ControlClusterMethod::bytes_per_vertex() const {
   const auto cluster = [&](std::uint32_t v) {
     return sizeof(std::uint32_t) + sizeof(Vec3) + influence_row_bytes(w, v);
   };
-  // Pass 1 reads runs, not an index per vertex.
-  for (const std::uint32_t v : lbs_vertices_) total += sizeof(Vec3) + influence_row_bytes(w, v);
-  total += static_cast<double>(lbs_runs_.size() * 2 * sizeof(std::uint32_t));
+  // Pass 1 reads runs, not an index per vertex, and the weights only in blended runs.
+  for (const LbsRun& run : lbs_runs_) {
+    total += sizeof(LbsRun);
+    for (std::uint32_t v = run.first; v != run.last; ++v)
+      total += sizeof(Vec3) + (run.bone == kBlendedRun ? influence_row_bytes(w, v) : 0.0);
+  }
   for (const std::uint32_t v : sample_cluster_.vertices())
     total += cluster(v) + sample_cluster_.bytes_per_displaced_vertex();
   total += static_cast<double>(collapse_at_sample_.size() * (sizeof(Vec3) + sizeof(double)));
-  for (const std::uint32_t v : procedural_vertices_)
-    total += cluster(v) + sizeof(Vec3) + sizeof(double);
-  // Each segment a frame builds reads its job and its four knots; its Hermite form is
+  // With a zero amplitude the push is zero every frame and a one-bone run reads only the
+  // bind positions (place_procedural).
+  const bool no_push = bulge_.amplitude == 0.0 && procedural_normals_bounded_;
+  for (const LbsRun& run : procedural_runs_) {
+    total += sizeof(LbsRun);
+    for (std::uint32_t i = run.first; i != run.last; ++i)
+      total += no_push && run.bone != kBlendedRun
+                   ? sizeof(Vec3)
+                   : cluster(procedural_vertices_[i]) + sizeof(Vec3) + sizeof(double);
+  }
+  // Each segment a frame builds reads its job and its four knots; its 12 coordinates are
   // written once and read by its free vertices (counted once: it stays in cache).
   const std::size_t jobs = level0_segments_.size() + level1_segments_.size();
-  total += static_cast<double>(
-      jobs * (sizeof(SegmentJob) + 4 * sizeof(Vec3) + 2 * sizeof(HermiteSegment)));
-  for (std::size_t i = 0; i < free_vertices_.size(); ++i) {
-    total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
-    total +=
-        static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) * sizeof(FreeBinding));
-    for (std::uint32_t b = binding_offsets_[i]; b != binding_offsets_[i + 1]; ++b)
-      if (bindings_[b].offset != kNoOffset) total += sizeof(Vec3);
-    // SplineFrame::kBone places every free vertex by its blended DQS transform.
-    if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
-      total += influence_row_bytes(w, free_vertices_[i]);
-    if (!shared_frame_of_.empty()) total += sizeof(std::uint32_t);
+  total +=
+      static_cast<double>(jobs * (sizeof(SegmentJob) + 4 * sizeof(Vec3) + 2 * 12 * sizeof(double)));
+  // A run with a frame reads one binding per vertex; the others read per vertex its index,
+  // its bindings, and what places it.
+  for (const FreeRun& run : free_runs_) {
+    total += sizeof(FreeRun);
+    if (run.frame != kGeneralRun) {
+      total += static_cast<double>((run.last - run.first) * sizeof(FreeBinding));
+      continue;
+    }
+    for (std::size_t i = run.first; i != run.last; ++i) {
+      total += 2 * sizeof(std::uint32_t) + sizeof(std::uint8_t);
+      total += static_cast<double>((binding_offsets_[i + 1] - binding_offsets_[i]) *
+                                   sizeof(FreeBinding));
+      for (std::uint32_t b = binding_offsets_[i]; b != binding_offsets_[i + 1]; ++b)
+        if (bindings_[b].offset != kNoOffset) total += sizeof(Vec3);
+      // SplineFrame::kBone places every free vertex by its blended DQS transform.
+      if (needs_frame_[i] || params_.spline_frame == SplineFrame::kBone)
+        total += influence_row_bytes(w, free_vertices_[i]);
+      if (!shared_frame_of_.empty()) total += sizeof(std::uint32_t);
+    }
   }
   // kBone: each rest-space knot is read, taken back and written once per frame.
   for (const std::uint32_t v : rest_knots_) total += 2 * sizeof(Vec3) + influence_row_bytes(w, v);
