@@ -38,9 +38,36 @@ Image encode_srgb(const Image& linear) {
   return encoded;
 }
 
+EncodedImage quantise_srgb(const Image& linear) {
+  EncodedImage encoded{linear.width, linear.height, {}};
+  encoded.bytes.resize(linear.pixels.size());
+  for (std::size_t i = 0; i < linear.pixels.size(); ++i)
+    encoded.bytes[i] = detail::linear_to_srgb_byte(linear.pixels[i]);
+  return encoded;
+}
+
 void write_png(const Image& image, const std::filesystem::path& path, Overwrite overwrite) {
   require_pixels(image, path);
-  write_with_format(encode_srgb(image), path, overwrite, OIIO::TypeDesc::UINT8, "sRGB");
+  write_png(quantise_srgb(image), path, overwrite);
+}
+
+void write_png(const EncodedImage& image, const std::filesystem::path& path, Overwrite overwrite) {
+  if (image.width <= 0 || image.height <= 0)
+    throw InputError(fmt::format("{}: cannot write an empty image ({}x{})", path.string(),
+                                 image.width, image.height));
+  if (image.bytes.size() !=
+      static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)
+    throw InputError(fmt::format("{}: image claims {}x{} pixels but holds {} values", path.string(),
+                                 image.width, image.height, image.bytes.size()));
+  write_atomically(path, overwrite, [&](const std::filesystem::path& temporary) {
+    OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    // ImageBuf wants a writable buffer; writing a file only reads it.
+    OIIO::ImageBuf buffer(spec, const_cast<std::uint8_t*>(image.bytes.data()));
+    buffer.set_write_format(OIIO::TypeDesc::UINT8);
+    if (!buffer.write(temporary.string()))
+      throw InputError(fmt::format("{}: cannot write image: {}", path.string(), buffer.geterror()));
+  });
 }
 
 void write_exr(const Image& image, const std::filesystem::path& path, Overwrite overwrite) {

@@ -4,6 +4,7 @@
 #include <OpenImageIO/imagebuf.h>
 
 #include <ccm/renderers/image.hpp>
+#include <cstdint>
 
 namespace ccm::render::detail {
 
@@ -25,5 +26,8 @@ inline Image copy_from(const OIIO::ImageBuf& buffer) {
 
 float srgb_to_linear(float encoded);
 float linear_to_srgb(float linear);
+// The byte OpenImageIO's float-to-8-bit conversion gives linear_to_srgb(linear), without
+// computing it (see srgb.cpp).
+std::uint8_t linear_to_srgb_byte(float linear);
 
 }  // namespace ccm::render::detail

@@ -4,12 +4,12 @@
 
 #include <ccm/kernel/errors.hpp>
 #include <ccm/renderers/camera.hpp>
-#include <ccm/renderers/image_io.hpp>
 #include <ccm/renderers/mesh_renderer.hpp>
 #include <ccm/reports/frame_label.hpp>
 #include <ccm/reports/sheet_columns.hpp>
 
 #include "animation_sheets.hpp"
+#include "background_writes.hpp"
 #include "contact_sheet_builder.hpp"
 #include "frame_stages.hpp"
 #include "matrix_steps.hpp"
@@ -71,10 +71,18 @@ ViewCamera view_camera(const std::string& view_name, const Scenario& scenario,
 
 // Every frame of every method in one view: its picture file and thumbnail (per method and
 // frame; empty: no picture, the frame failed).
+// A frame's picture on its way to disk.
+struct FrameWrite {
+  std::size_t method;
+  std::size_t frame;
+  std::size_t ticket;
+};
+
 std::vector<std::vector<render::Image>> render_method_frames(RunState& state,
                                                              AnimationPictures& pictures,
                                                              render::MeshRenderer& renderer,
-                                                             const ViewCamera& view) {
+                                                             const ViewCamera& view,
+                                                             BackgroundWrites& writes) {
   const RunOptions& options = state.options;
   StageTimes& times = state.report.times;
   const std::string& scene = pictures.scene.name;
@@ -82,6 +90,7 @@ std::vector<std::vector<render::Image>> render_method_frames(RunState& state,
   const std::size_t frame_count = pictures.frame_count();
   std::vector<std::vector<render::Image>> thumbnails(pictures.runs.size(),
                                                      std::vector<render::Image>(frame_count));
+  std::vector<FrameWrite> tickets;
   for (std::size_t m = 0; m < pictures.runs.size(); ++m) {
     MethodFrames& run = pictures.runs[m];
     for (std::size_t f = 0; f < frame_count; ++f) {
@@ -99,21 +108,31 @@ std::vector<std::vector<render::Image>> render_method_frames(RunState& state,
         const std::string relative =
             image_path(scene, animation, run.method, view.name, static_cast<int>(f));
         {
-          StageTimer timer(times.write_s);
-          render::write_png(image, options.folder / relative);
+          StageTimer timer(times.render_s);
+          thumbnails[m][f] = downscale(image, kThumbnailSize);
+          if (options.shard)
+            write_thumbnail(thumbnails[m][f],
+                            options.folder / thumbnail_path(scene, animation, run.method, view.name,
+                                                            static_cast<int>(f)));
         }
-        StageTimer timer(times.render_s);
         record.images[view.name] = relative;
-        thumbnails[m][f] = downscale(image, kThumbnailSize);
-        if (options.shard)
-          write_thumbnail(thumbnails[m][f],
-                          options.folder / thumbnail_path(scene, animation, run.method, view.name,
-                                                          static_cast<int>(f)));
+        tickets.push_back({m, f, writes.png(std::move(image), options.folder / relative)});
       });
       if (view.name == state.scenario.images.views.front())
         state.progress.step(fmt::format("{}/{}/{} frame {}/{} render", scene, animation, run.method,
                                         f + 1, frame_count));
     }
+  }
+  // A picture that cannot be written fails its frame, as if written inline: no image in the
+  // record, no thumbnail in the sheets.
+  std::map<std::size_t, std::exception_ptr> failures = writes.wait();
+  for (const FrameWrite& write : tickets) {
+    const auto failure = failures.find(write.ticket);
+    if (failure == failures.end()) continue;
+    FrameRecord& record = pictures.runs[write.method].record.frames[write.frame];
+    record.images.erase(view.name);
+    thumbnails[write.method][write.frame] = render::Image();
+    guard_stage(record, FrameStage::kRender, [&] { std::rethrow_exception(failure->second); });
   }
   return thumbnails;
 }
@@ -123,7 +142,7 @@ std::vector<std::vector<render::Image>> render_method_frames(RunState& state,
 // blank.
 std::vector<render::Image> render_reference_row(RunState& state, const AnimationPictures& pictures,
                                                 render::MeshRenderer& renderer,
-                                                const ViewCamera& view) {
+                                                const ViewCamera& view, BackgroundWrites& writes) {
   const RunOptions& options = state.options;
   StageTimes& times = state.report.times;
   const std::string& scene = pictures.scene.name;
@@ -142,25 +161,29 @@ std::vector<render::Image> render_reference_row(RunState& state, const Animation
       continue;
     }
     {
-      StageTimer timer(times.write_s);
-      render::write_png(image, options.folder / image_path(scene, animation, "reference", view.name,
-                                                           static_cast<int>(f)));
+      StageTimer timer(times.render_s);
+      thumbnails[f] = downscale(image, kThumbnailSize);
+      if (options.shard)
+        write_thumbnail(thumbnails[f],
+                        options.folder / thumbnail_path(scene, animation, "reference", view.name,
+                                                        static_cast<int>(f)));
     }
-    StageTimer timer(times.render_s);
-    thumbnails[f] = downscale(image, kThumbnailSize);
-    if (options.shard)
-      write_thumbnail(thumbnails[f],
-                      options.folder / thumbnail_path(scene, animation, "reference", view.name,
-                                                      static_cast<int>(f)));
+    writes.png(std::move(image), options.folder / image_path(scene, animation, "reference",
+                                                             view.name, static_cast<int>(f)));
   }
+  // The reference's pictures are not a frame's: one that cannot be written fails the run.
+  writes.rethrow_first();
   return thumbnails;
 }
 
 void write_view_sheets(RunState& state, const AnimationPictures& pictures,
                        const std::string& view_name,
                        const std::vector<std::vector<render::Image>>& thumbnails,
-                       const std::vector<render::Image>& reference_thumbnails) {
-  StageTimer timer(state.report.times.render_s);
+                       const std::vector<render::Image>& reference_thumbnails,
+                       BackgroundWrites& writes) {
+  // Assembling is rendering; handing the sheets over is writes.caller_seconds()'s.
+  const double handed_over = writes.caller_seconds();
+  const Clock::time_point start = Clock::now();
   AnimationSheetInput sheets;
   sheets.scene = pictures.scene.name;
   sheets.animation = pictures.animation.name;
@@ -178,7 +201,8 @@ void write_view_sheets(RunState& state, const AnimationPictures& pictures,
     return pictures.runs[m].record.frames[f];
   };
   sheets.reference_caption = [&](std::size_t f) { return pictures.reference_captions[f]; };
-  write_animation_sheets(sheets, state.options.folder, state.report.contact_sheets);
+  write_animation_sheets(sheets, state.options.folder, state.report.contact_sheets, writes);
+  state.report.times.render_s += seconds_since(start) - (writes.caller_seconds() - handed_over);
 }
 
 // The rows of the close-ups, heat maps and 3D viewer: the methods, then the reference.
@@ -262,27 +286,37 @@ void render_animation(RunState& state, const Scene& scene, const Animation& anim
     state.options.shard_manifest->column_labels[where] = pictures.column_labels;
     state.options.shard_manifest->reference_captions[where] = pictures.reference_captions;
   }
+  // Every picture is encoded and written on TBB tasks while the next is rendered; the step
+  // waits for them before it returns (the runs' positions, which the viewer's data reads, live
+  // until then). What the writes still cost the run's thread counts as writing.
+  BackgroundWrites writes;
   for (const std::string& view_name : scenario.images.views) {
     const ViewCamera view = view_camera(view_name, scenario, pictures.bounds);
     const std::vector<std::vector<render::Image>> thumbnails =
-        render_method_frames(state, pictures, renderer, view);
+        render_method_frames(state, pictures, renderer, view, writes);
     const std::vector<render::Image> reference_thumbnails =
-        render_reference_row(state, pictures, renderer, view);
+        render_reference_row(state, pictures, renderer, view, writes);
     throw_if_interrupted();
     // A shard lacks the other shards' rows: `merge` writes the sheets.
     if (!state.options.shard)
-      write_view_sheets(state, pictures, view_name, thumbnails, reference_thumbnails);
+      write_view_sheets(state, pictures, view_name, thumbnails, reference_thumbnails, writes);
   }
   // Close-ups of the joint and heat maps on the first view, in the sheets' columns, and the
   // 3D viewer's data; a shard stores its rows for `merge` instead.
-  if (scenario.images.views.empty()) return;
-  const AnimationViewsInput input = views_input(pictures, scenario.images.views.front());
-  if (state.options.shard) return write_shard_subjects(state, pictures, input);
-  SheetViewsTimes view_times;
-  write_animation_views(input, renderer, state.options.folder, state.viewer_scripts, state.report,
-                        view_times);
-  state.report.times.render_s += view_times.render_s;
-  state.report.times.write_s += view_times.write_s;
+  if (!scenario.images.views.empty()) {
+    const AnimationViewsInput input = views_input(pictures, scenario.images.views.front());
+    if (state.options.shard) {
+      write_shard_subjects(state, pictures, input);
+    } else {
+      SheetViewsTimes view_times;
+      write_animation_views(input, renderer, state.options.folder, state.viewer_scripts,
+                            state.report, writes, view_times);
+      state.report.times.render_s += view_times.render_s;
+      state.report.times.write_s += view_times.write_s;
+    }
+  }
+  writes.rethrow_first();
+  state.report.times.write_s += writes.caller_seconds();
 }
 
 }  // namespace ccm::reports::detail

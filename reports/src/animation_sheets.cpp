@@ -21,8 +21,8 @@ namespace {
 // thumbnails as the main sheet. Writes nothing when the run has none of its methods, the
 // animation none of its poses, or every frame of it failed.
 void write_paper_sheet(const PaperSheet& paper, const AnimationSheetInput& input,
-                       const std::filesystem::path& folder,
-                       std::vector<ContactSheetRecord>& sheets) {
+                       const std::filesystem::path& folder, std::vector<ContactSheetRecord>& sheets,
+                       BackgroundWrites& writes) {
   const std::vector<std::size_t> frames = paper_sheet_frames(paper, input.angles_deg);
   const std::vector<std::string> rows = paper_sheet_rows(paper, input.methods);
   if (frames.empty() || rows.empty()) return;
@@ -41,7 +41,7 @@ void write_paper_sheet(const PaperSheet& paper, const AnimationSheetInput& input
   if (builder.empty()) return;
   const std::string path =
       fmt::format("images/{}/{}/{}_{}.png", input.scene, input.animation, paper.name, input.view);
-  builder.write(folder / path);
+  writes.png(builder.assemble(), folder / path);
   sheets.push_back(
       {input.scene, input.animation, fmt::format("{} {}", paper.name, input.view), path});
 }
@@ -49,7 +49,7 @@ void write_paper_sheet(const PaperSheet& paper, const AnimationSheetInput& input
 }  // namespace
 
 void write_animation_sheets(const AnimationSheetInput& input, const std::filesystem::path& folder,
-                            std::vector<ContactSheetRecord>& sheets) {
+                            std::vector<ContactSheetRecord>& sheets, BackgroundWrites& writes) {
   const std::vector<std::string>& methods = input.methods;
   const std::size_t frame_count = input.column_labels.size();
   std::vector<std::string> rows = methods;
@@ -77,12 +77,12 @@ void write_animation_sheets(const AnimationSheetInput& input, const std::filesys
   throw_if_interrupted();
   // A sheet whose every frame failed has nothing to show (and none is listed).
   if (!sheet.empty()) {
-    sheet.write(folder / sheet_path);
+    writes.png(sheet.assemble(), folder / sheet_path);
     sheets.push_back({input.scene, input.animation, input.view, sheet_path});
   }
   for (const PaperSheet& paper : paper_sheets())
     if (paper.animation == input.animation && paper.view == input.view)
-      write_paper_sheet(paper, input, folder, sheets);
+      write_paper_sheet(paper, input, folder, sheets, writes);
 }
 
 Eigen::AlignedBox3d animation_box(const Rig& rig, const Animation& animation,
@@ -114,7 +114,7 @@ std::vector<std::size_t> viewer_frames(std::size_t frame_count, std::size_t rows
 
 void write_animation_views(const AnimationViewsInput& input, render::MeshRenderer& renderer,
                            const std::filesystem::path& folder, std::string& viewer_scripts,
-                           Report& report, SheetViewsTimes& times) {
+                           Report& report, BackgroundWrites& writes, SheetViewsTimes& times) {
   const Scene& scene = *input.scene;
   const Animation& animation = *input.animation;
   const std::vector<std::vector<Vec3>>& references = *input.subjects.back().positions;
@@ -133,14 +133,16 @@ void write_animation_views(const AnimationViewsInput& input, render::MeshRendere
   views.thumbnail_size = kThumbnailSize;
   views.margin = kFramingMargin;
   views.folder = folder;
-  for (ContactSheetRecord& record : render_sheet_views(views, renderer, times))
+  for (ContactSheetRecord& record : render_sheet_views(views, renderer, writes, times))
     report.contact_sheets.push_back(std::move(record));
 
   // The 3D viewer's data.
-  const auto start = std::chrono::steady_clock::now();
   if (viewer_scripts.empty()) {
+    const auto start = std::chrono::steady_clock::now();
     const std::string why_not = install_viewer_scripts(folder);
     viewer_scripts = why_not.empty() ? "ok" : why_not;
+    times.write_s +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   if (viewer_scripts == "ok") {
     const std::vector<std::size_t> shown =
@@ -149,13 +151,16 @@ void write_animation_views(const AnimationViewsInput& input, render::MeshRendere
     std::vector<std::string> labels;
     for (const std::size_t f : shown) labels.push_back(input.column_labels[f]);
     const std::string path = fmt::format("viewer/data/{}_{}.js", scene.name, animation.name);
-    write_viewer_data(folder / path, fmt::format("{}/{}", scene.name, animation.name),
-                      scene.rig.bind_mesh, input.subjects, shown, labels);
+    // Reads the rows' positions: they outlive the writes (the caller waits for them first).
+    writes.run([&bind = scene.rig.bind_mesh, subjects = input.subjects, shown,
+                labels = std::move(labels), file = folder / path,
+                key = fmt::format("{}/{}", scene.name, animation.name)] {
+      write_viewer_data(file, key, bind, subjects, shown, labels);
+    });
     report.viewers.push_back({scene.name, animation.name, path});
   } else {
     ++report.warnings["viewer_without_three_js"];
   }
-  times.write_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace ccm::reports::detail

@@ -42,9 +42,10 @@ struct AnimationSheetInput {
   std::function<std::string(std::size_t f)> reference_caption;
 };
 
-// Writes the sheets below `folder` and appends their records, in the report's order.
+// Writes the sheets below `folder` through `writes` (complete once it is waited for) and
+// appends their records, in the report's order.
 void write_animation_sheets(const AnimationSheetInput& input, const std::filesystem::path& folder,
-                            std::vector<ContactSheetRecord>& sheets);
+                            std::vector<ContactSheetRecord>& sheets, BackgroundWrites& writes);
 
 // The box every picture of an animation is framed on: the reference shapes (not the methods'
 // output: a change in one method must not move the camera of the others), else LBS's frames,
@@ -77,9 +78,10 @@ struct AnimationViewsInput {
 
 // Writes below `folder` and appends to report.contact_sheets, report.viewers (or counts the
 // warning viewer_without_three_js). `viewer_scripts` is "" before the first viewer of a report
-// and then remembers whether its scripts could be installed.
+// and then remembers whether its scripts could be installed. The files go through `writes`:
+// the caller waits for it while the rows' positions are still alive.
 void write_animation_views(const AnimationViewsInput& input, render::MeshRenderer& renderer,
                            const std::filesystem::path& folder, std::string& viewer_scripts,
-                           Report& report, SheetViewsTimes& times);
+                           Report& report, BackgroundWrites& writes, SheetViewsTimes& times);
 
 }  // namespace ccm::reports::detail

@@ -24,6 +24,7 @@
 #include <sstream>
 
 #include "animation_sheets.hpp"
+#include "background_writes.hpp"
 #include "thumbnail_file.hpp"
 
 namespace ccm::reports {
@@ -334,7 +335,9 @@ MergeResult merge_shard_reports(const MergeOptions& options, const fs::path& fol
         input.record = [&](std::size_t m, std::size_t f) -> const FrameRecord& {
           return rows[m]->frames[f];
         };
-        detail::write_animation_sheets(input, folder, report.contact_sheets);
+        detail::BackgroundWrites writes;
+        detail::write_animation_sheets(input, folder, report.contact_sheets, writes);
+        writes.rethrow_first();
       }
       // The close-ups, heat maps and viewer need every row: an animation with a missing unit
       // (an incomplete merge) has none.
@@ -376,7 +379,9 @@ MergeResult merge_shard_reports(const MergeOptions& options, const fs::path& fol
       views.lbs_frames = &lbs_frames;
       render::MeshRenderer renderer(built.rig.bind_mesh, built.name);
       detail::SheetViewsTimes times;
-      detail::write_animation_views(views, renderer, folder, viewer_scripts, report, times);
+      detail::BackgroundWrites writes;
+      detail::write_animation_views(views, renderer, folder, viewer_scripts, report, writes, times);
+      writes.rethrow_first();
     }
   }
 

@@ -6,7 +6,6 @@
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/renderers/colour_bar.hpp>
 #include <ccm/renderers/colour_map.hpp>
-#include <ccm/renderers/image_io.hpp>
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/joint_focus.hpp>
 #include <ccm/reports/vertex_heat.hpp>
@@ -72,6 +71,7 @@ std::vector<std::string> row_labels(const std::vector<const SheetSubject*>& rows
 
 std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
                                                    render::MeshRenderer& renderer,
+                                                   BackgroundWrites& writes,
                                                    SheetViewsTimes& times) {
   const Scene& scene = *input.scene;
   const Rig& rig = scene.rig;
@@ -99,18 +99,16 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
       return;
     }
     {
-      Timer timer(times.write_s);
-      render::write_png(
-          image, input.folder / fmt::format("{}{}/{}_{:03d}.png", base, subject.label, file, f));
+      Timer timer(times.render_s);
+      sheet.add(row, column, image, caption);
     }
-    Timer timer(times.render_s);
-    sheet.add(row, column, image, caption);
+    writes.png(std::move(image),
+               input.folder / fmt::format("{}{}/{}_{:03d}.png", base, subject.label, file, f));
   };
-  const auto write_sheet = [&](const render::Image& image, const std::string& view,
+  const auto write_sheet = [&](render::Image image, const std::string& view,
                                const std::string& name) {
     const std::string path = base + name;
-    Timer timer(times.write_s);
-    render::write_png(image, input.folder / path);
+    writes.png(std::move(image), input.folder / path);
     written.push_back({scene.name, animation, view, path});
   };
 
@@ -148,7 +146,7 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
           Timer timer(times.render_s);
           image = sheet.assemble();
         }
-        write_sheet(image, "closeup", "contact_sheet_closeup.png");
+        write_sheet(std::move(image), "closeup", "contact_sheet_closeup.png");
       }
     }
   }
@@ -227,7 +225,7 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
       Timer timer(times.render_s);
       image = with_legend(sheet.assemble(), heat.colormap, scale, heat.label);
     }
-    write_sheet(image, fmt::format("{} {}", heat.name, input.view_name),
+    write_sheet(std::move(image), fmt::format("{} {}", heat.name, input.view_name),
                 fmt::format("contact_sheet_{}_{}.png", heat.name, input.view_name));
   }
   return written;

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "background_writes.hpp"
+
 namespace ccm::reports::detail {
 
 // One row of the sheets: a method's frames, or the reference's.
@@ -50,11 +52,14 @@ struct SheetViewsTimes {
   double write_s = 0.0;
 };
 
-// Writes the pictures and their sheets below input.folder/images/<scene>/<animation>/ and
-// returns the sheets written (in the order close-up, heat_distance, heat_strain). A picture that
-// cannot be rendered (non-finite positions) leaves its cell blank.
+// Writes the pictures and their sheets below input.folder/images/<scene>/<animation>/ (through
+// `writes`: the files are complete once it is waited for) and returns the sheets written (in
+// the order close-up, heat_distance, heat_strain). A picture that cannot be rendered
+// (non-finite positions) leaves its cell blank. `times` gets the rendering; the writes' cost
+// is writes.caller_seconds().
 std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
                                                    render::MeshRenderer& renderer,
+                                                   BackgroundWrites& writes,
                                                    SheetViewsTimes& times);
 
 }  // namespace ccm::reports::detail

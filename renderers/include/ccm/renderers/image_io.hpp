@@ -3,13 +3,33 @@
 // target, then a rename), so a crash never leaves a half picture that looks whole.
 #include <ccm/kernel/atomic_file.hpp>
 #include <ccm/renderers/image.hpp>
+#include <cstdint>
 #include <filesystem>
+#include <vector>
 
 namespace ccm::render {
 
 // 8-bit sRGB PNG for reports. Throws InputError naming the file when the image is empty,
 // the folder cannot be written, or OpenImageIO fails.
 void write_png(const Image& image, const std::filesystem::path& path,
+               Overwrite overwrite = Overwrite::kYes);
+
+// A picture as a PNG stores it: 8-bit sRGB, row-major RGB, top row first.
+struct EncodedImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> bytes;  // width * height * 3
+};
+
+// The 8-bit sRGB values write_png stores for a linear image, each the byte OpenImageIO's own
+// conversion gives encode_srgb's value (so a PNG of it is the same file), found in a table
+// instead of a pow() per value. Quantising is a tenth of a write's cost: a caller can do it
+// and hand the encoding and the file to another thread, which then holds a quarter the bytes.
+EncodedImage quantise_srgb(const Image& linear);
+
+// The PNG of quantised pixels; the same file as write_png of the image they came from, with
+// the same errors.
+void write_png(const EncodedImage& image, const std::filesystem::path& path,
                Overwrite overwrite = Overwrite::kYes);
 
 // Half-float, linear EXR, for when exact values matter. Same errors.
