@@ -14,8 +14,10 @@
 #include <ccm/reports/method_factory.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <ccm/validators/reference_cache.hpp>
+#include <cstring>
 #include <map>
 #include <memory>
+#include <span>
 
 #include "frame_record_from_metrics.hpp"
 #include "frame_stages.hpp"
@@ -66,7 +68,7 @@ class MatrixRun {
   MethodFrames deform(BoundScene& bound, const Animation& animation,
                       const AnimationReferences& references, const std::string& method);
   void measure(BoundScene& bound, const Animation& animation, const AnimationReferences& references,
-               MethodFrames& run);
+               std::span<const MethodFrames> earlier, MethodFrames& run);
   void append(std::vector<MethodFrames>& runs);
 
   void add_warning(const std::string& scene, const std::string& source, const std::string& key,
@@ -184,7 +186,7 @@ void MatrixRun::run_animation(BoundScene& bound, const std::string& animation_na
   std::vector<MethodFrames> runs;
   for (const std::string& method : methods) {
     MethodFrames& run = runs.emplace_back(deform(bound, animation, references, method));
-    measure(bound, animation, references, run);
+    measure(bound, animation, references, std::span(runs).first(runs.size() - 1), run);
   }
   if (state_.options.render)
     detail::render_animation(state_, scene, animation, references, runs, plan_.methods);
@@ -283,9 +285,28 @@ MethodFrames MatrixRun::deform(BoundScene& bound, const Animation& animation,
   return run;
 }
 
-// Every frame of one method against its reference shape, in parallel across frames.
+// The metrics of an earlier method's frame `f` whose deformed positions are bit for bit
+// `positions` (the rest pose, variants that coincide on a twist): measure() is deterministic
+// and the pose and reference of a frame are every method's, so they are what measuring would
+// give. Null when no earlier method measured that shape.
+const validators::FrameMetrics* same_shape_measured(std::span<const MethodFrames> earlier,
+                                                    std::size_t f,
+                                                    const std::vector<Vec3>& positions) {
+  for (const MethodFrames& other : earlier) {
+    if (other.record.frames[f].failed()) continue;
+    const std::vector<Vec3>& theirs = other.positions[f];
+    if (theirs.size() == positions.size() &&
+        std::memcmp(theirs.data(), positions.data(), positions.size() * sizeof(Vec3)) == 0)
+      return &other.metrics[f];
+  }
+  return nullptr;
+}
+
+// Every frame of one method against its reference shape, in parallel across frames; a frame
+// whose shape an earlier method of the animation already had takes that frame's metrics.
 void MatrixRun::measure(BoundScene& bound, const Animation& animation,
-                        const AnimationReferences& references, MethodFrames& run) {
+                        const AnimationReferences& references,
+                        std::span<const MethodFrames> earlier, MethodFrames& run) {
   const std::string& scene = bound.scene.name;
   const std::size_t frame_count = animation.frames.size();
   RunRecord& record = run.record;
@@ -296,8 +317,12 @@ void MatrixRun::measure(BoundScene& bound, const Animation& animation,
       detail::guard_stage(record.frames[f], FrameStage::kValidate, [&] {
         detail::enter_stage(state_.options,
                             {scene, animation.name, run.method, f, FrameStage::kValidate});
-        run.metrics[f] = bound.validator->measure(animation.frames[f].pose, run.positions[f],
-                                                  references.positions[f]);
+        if (const validators::FrameMetrics* same =
+                same_shape_measured(earlier, f, run.positions[f]))
+          run.metrics[f] = *same;
+        else
+          run.metrics[f] = bound.validator->measure(animation.frames[f].pose, run.positions[f],
+                                                    references.positions[f]);
       });
     });
     for (std::size_t f = 0; f < frame_count; ++f) {
