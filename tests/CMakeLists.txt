@@ -30,6 +30,12 @@ if(TARGET ccm-validators-tests)
   target_link_libraries(ccm-validators-tests PRIVATE CGAL::CGAL)
 endif()
 
+# test_image_io.cpp checks the PNG bytes against OpenImageIO's own conversion (ccm_renderers
+# links it privately).
+if(TARGET ccm-renderers-tests)
+  target_link_libraries(ccm-renderers-tests PRIVATE OpenImageIO::OpenImageIO)
+endif()
+
 # The interrupt test signals the real program, not the in-process command line.
 if(TARGET ccm-reports-tests)
   target_compile_definitions(ccm-reports-tests PRIVATE CCM_SUITE_BINARY="$<TARGET_FILE:ccm-suite>")

@@ -6,10 +6,12 @@
 // sets.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <ccm/reports/exit_codes.hpp>
 #include <ccm/reports/report_comparison.hpp>
 #include <ccm/reports/report_json.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -137,6 +139,65 @@ INSTANTIATE_TEST_SUITE_P(EveryStage, FailedFrame,
                          [](const ::testing::TestParamInfo<FrameStage>& info) {
                            return std::string(to_string(info.param));
                          });
+
+// Pictures are written on TBB tasks while the run renders on: one that cannot be written still
+// fails its frame at the render stage, as if it had been written inline (no image in the
+// record, a blank cell in the sheet), and the report is the same with one or two threads.
+// The hook puts a folder where the picture's file goes (the staging folder is the report's
+// sibling named after the process), so that moving the finished file into place fails.
+TEST(FailedFrame, APictureThatCannotBeWrittenFailsItsFrameTheSameWithOneOrTwoThreads) {
+  const fs::path folder = fresh_folder();
+  std::map<std::string, std::string> reports;
+  for (const char* threads : {"1", "2"}) {
+    const fs::path out = folder / fmt::format("threads{}", threads);
+    CommandLineHooks hooks;
+    hooks.before_frame_stage = [&](const FrameStageEvent& event) {
+      if (event.stage != FrameStage::kRender || event.method != "ccm" || event.frame != 1) return;
+      const fs::path staging =
+          out.parent_path() / fmt::format("threads{}.partial-{}", threads, ::getpid());
+      fs::create_directories(staging / "images/cylinder/bend/ccm/side_001.png/in-the-way");
+    };
+    const auto result =
+        ccm_suite({"--threads", threads, "run", "--scenario", testing::smoke_scenario().string(),
+                   "--out", out.string(), "--scenes", "cylinder", "--methods", "lbs,ccm"},
+                  hooks);
+    ASSERT_EQ(result.exit_code, kExitFramesFailed) << result.err;
+    const Report report = read_report_folder(out);
+    ASSERT_EQ(report.runs.size(), 2u);
+    for (const RunRecord& run : report.runs)
+      for (const FrameRecord& frame : run.frames) {
+        const bool should_fail = run.method == "ccm" && frame.index == 1;
+        ASSERT_EQ(frame.failed(), should_fail) << run.key() << " frame " << frame.index;
+        if (should_fail) {
+          EXPECT_EQ(frame.failed_stage, "render");
+          EXPECT_NE(frame.error.find("side_001.png"), std::string::npos) << frame.error;
+          EXPECT_TRUE(frame.images.empty());
+        } else {
+          ASSERT_EQ(frame.images.count("side"), 1u) << run.key() << " frame " << frame.index;
+          EXPECT_TRUE(fs::is_regular_file(out / frame.images.at("side")));
+        }
+      }
+    EXPECT_FALSE(report.contact_sheets.empty());
+    for (const ContactSheetRecord& sheet : report.contact_sheets)
+      EXPECT_TRUE(fs::is_regular_file(out / sheet.path)) << sheet.path;
+    nlohmann::json json = nlohmann::json::parse(read_text(out / "report.json"));
+    for (const char* key : {"created_utc", "machine", "timing_s", "reference_cache"})
+      json.erase(key);
+    for (auto& run : json["runs"])
+      for (auto& frame : run["frames"]) frame.erase("frame_ms");
+    // The error names the file, in this run's folder.
+    std::string text = json.dump(1);
+    for (auto at = text.find(out.filename().string()); at != std::string::npos;
+         at = text.find(out.filename().string(), at))
+      text.replace(at, out.filename().string().size(), "threadsN");
+    reports[threads] = text;
+    // The sheet's cell of the failed frame is blank: the sheets are the same bytes too.
+    reports[std::string(threads) + " sheet"] =
+        read_text(out / "images/cylinder/bend/contact_sheet_side.png");
+  }
+  EXPECT_TRUE(reports.at("1") == reports.at("2"));
+  EXPECT_TRUE(reports.at("1 sheet") == reports.at("2 sheet"));
+}
 
 TEST(FailedFrameCompare, NewlyFailedIsARegressionStillFailingIsNot) {
   const fs::path folder = fresh_folder();
