@@ -133,7 +133,11 @@ std::vector<std::vector<render::Image>> render_method_frames(RunState& state,
     record.images.erase(view.name);
     thumbnails[write.method][write.frame] = render::Image();
     guard_stage(record, FrameStage::kRender, [&] { std::rethrow_exception(failure->second); });
+    failures.erase(failure);
   }
+  // What is left was queued before (the previous view's sheets): not a frame's, it fails
+  // the run, as it would have inline.
+  if (!failures.empty()) std::rethrow_exception(failures.begin()->second);
   return thumbnails;
 }
 
