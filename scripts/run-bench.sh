@@ -10,6 +10,9 @@
 #   CCM_BENCH_REPS       repetitions per benchmark (default 3; the median is quoted)
 #   CCM_BENCH_MIN_TIME   seconds per repetition (default 0.2)
 #   CCM_BENCH_END_TO_END 0 skips timing `ccm-suite run` (default 1)
+#   CCM_BENCH_SWEEP      0 skips timing the big-mesh sweep, scenarios/bench_sweep.toml
+#                        (default 1; its reference cache is kept in $CCM_BENCH_OUT/sweep-cache,
+#                        so only the first run solves the references)
 set -euo pipefail
 
 build_dir="${1:-build}"
@@ -41,13 +44,17 @@ echo "run-bench.sh: $bench, $reps repetitions of >= ${min_time}s each, into $jso
 # wall time of the whole command (process start, scene generation, exit) is added beside.
 end_to_end_args=()
 suite="$build_dir/bin/ccm-suite"
-if [[ "${CCM_BENCH_END_TO_END:-1}" != 0 && -x "$suite" ]]; then
-  stages="$out_dir/.end_to_end.json"
-  report_dir="$out_dir/end-to-end-report"
-  log="$out_dir/end-to-end.log"
-  echo "run-bench.sh: timing '$suite run --out $report_dir --force'"
+
+# time_suite NAME STAGES_JSON ARGS...: runs `ccm-suite run ARGS` into $out_dir/NAME-report and
+# writes its stages ("timing_s" of report.json: deform, reference, validate, render, write,
+# total) and the wall time of the whole command (process start, scene generation, exit).
+time_suite() {
+  local name="$1" stages="$2"
+  shift 2
+  local report_dir="$out_dir/$name-report" log="$out_dir/$name.log" start end status
+  echo "run-bench.sh: timing '$suite run --out $report_dir --force $*'"
   start=$(date +%s.%N)
-  if "$suite" run --out "$report_dir" --force >"$log" 2>&1; then status=0; else status=$?; fi
+  if "$suite" run --out "$report_dir" --force "$@" >"$log" 2>&1; then status=0; else status=$?; fi
   end=$(date +%s.%N)
   "$python" - "$report_dir/report.json" "$start" "$end" "$status" "$stages" <<'PY'
 import json, sys
@@ -63,10 +70,24 @@ rows.append({"stage": f"command wall time (exit status {status})", "seconds": en
 with open(out, "w") as f:
     json.dump(rows, f, indent=1)
 PY
-  end_to_end_args=(--end-to-end "$stages")
   [[ $status == 0 ]] || echo "run-bench.sh: ccm-suite run exited with $status (see $log)" >&2
-elif [[ ! -x "$suite" ]]; then
-  echo "run-bench.sh: $suite not built; the end-to-end figure is skipped" >&2
+}
+
+if [[ ! -x "$suite" ]]; then
+  echo "run-bench.sh: $suite not built; the end-to-end figures are skipped" >&2
+else
+  # The default report end to end, split into its stages.
+  if [[ "${CCM_BENCH_END_TO_END:-1}" != 0 ]]; then
+    time_suite end-to-end "$out_dir/.end_to_end.json"
+    end_to_end_args+=(--end-to-end "$out_dir/.end_to_end.json")
+  fi
+  # The validator on big meshes: the cylinder bend at 12k, 49k and 197k vertices, 4 methods,
+  # 16 poses, no images (docs/bench.md, "Measuring big meshes").
+  if [[ "${CCM_BENCH_SWEEP:-1}" != 0 ]]; then
+    time_suite sweep "$out_dir/.sweep.json" --scenario "$here/../scenarios/bench_sweep.toml" \
+      --no-images --cache-dir "$out_dir/sweep-cache"
+    end_to_end_args+=(--sweep "$out_dir/.sweep.json")
+  fi
 fi
 
 "$python" "$here/../bench/tools/bench_summary.py" "$partial" --html "$out_dir/bench.html" \

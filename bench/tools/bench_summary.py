@@ -8,7 +8,7 @@ the same JSON under the key "ccm_summary" (Google Benchmark's compare.py reads o
 "benchmarks", so the file stays comparable) and writes a self-contained HTML page with a
 log-log plot of vertices per second against mesh size.
 
-Usage: bench_summary.py BENCH_JSON [--html FILE] [--end-to-end STAGES_JSON]
+Usage: bench_summary.py BENCH_JSON [--html FILE] [--end-to-end STAGES_JSON] [--sweep STAGES_JSON]
 Standard library only (no pip on the build machines).
 """
 
@@ -284,6 +284,9 @@ def print_summary(s, out=sys.stdout):
     if s.get("end_to_end"):
         out.write("\nDefault report end to end (ccm-suite run):\n")
         print_table(s["end_to_end"], [("stage", "stage"), ("seconds", "seconds")], out)
+    if s.get("sweep"):
+        out.write("\nBig-mesh sweep end to end (scenarios/bench_sweep.toml, --no-images):\n")
+        print_table(s["sweep"], [("stage", "stage"), ("seconds", "seconds")], out)
     if s["errors"]:
         out.write("\nBenchmarks that reported an error (their checks failed):\n")
         for name, msg in s["errors"].items():
@@ -404,6 +407,7 @@ def main():
     p.add_argument("bench_json")
     p.add_argument("--html", help="write the throughput plot and the tables to this HTML file")
     p.add_argument("--end-to-end", help="JSON list of {stage, seconds} from timing ccm-suite run")
+    p.add_argument("--sweep", help="the same for the big-mesh sweep (scenarios/bench_sweep.toml)")
     p.add_argument("--no-store", action="store_true", help="do not add ccm_summary to BENCH_JSON")
     args = p.parse_args()
     data = load(args.bench_json)
@@ -414,6 +418,12 @@ def main():
                 summary["end_to_end"] = json.load(f)
         except (OSError, json.JSONDecodeError) as e:
             fail(f"cannot read {args.end_to_end}: {e}")
+    if args.sweep:
+        try:
+            with open(args.sweep) as f:
+                summary["sweep"] = json.load(f)
+        except (OSError, json.JSONDecodeError) as e:
+            fail(f"cannot read {args.sweep}: {e}")
     summary["plot_series"] = [{"label": l, "points": pts} for l, pts in throughput_series(summary)]
     print_summary(summary)
     if not args.no_store:

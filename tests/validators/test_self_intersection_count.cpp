@@ -18,17 +18,29 @@
 // `m.self_intersecting_faces = std::move(si.faces)`, and surface_geometry.cpp's pair loop
 // and face mapping: a halved, doubled or deduplicated-by-face count fails here.
 //
-// This is the one test translation unit that compiles CGAL (its exact kernel): keep it so.
+// The validator runs CGAL's own steps with a certificate in front of CGAL's pair test
+// (surface_geometry.cpp); the last tests hold its pairs equal to PMP::self_intersections
+// itself, one for one, on the sweeps the suite measures.
+//
+// This is the one test translation unit that compiles CGAL (its exact kernel, and
+// PMP::self_intersections for the comparison): keep it so.
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Surface_mesh.h>
 #include <CGAL/intersections.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <ccm/kernel/arm_scene.hpp>
+#include <ccm/kernel/dqs.hpp>
 #include <ccm/kernel/lbs.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <cstdint>
+#include <set>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "validator_fixtures.hpp"
@@ -349,6 +361,103 @@ TEST(SelfIntersectionCount, VertexOrFacePushedThroughTheOppositeWallEqualsTheBru
     EXPECT_GT(count, 0u) << moved.size() << " vertices moved";
     RecordProperty(moved.size() == 1 ? "vertex_pairs" : "face_pairs", static_cast<int>(count));
   }
+}
+
+// CGAL's PMP::self_intersections on the frame as it is, sequentially: the pairs as triangle
+// indices (the test meshes are manifold: face k is triangle k).
+std::set<std::pair<std::uint32_t, std::uint32_t>> cgal_pairs(const Mesh& mesh,
+                                                             std::span<const Vec3> frame) {
+  using Inexact = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using SurfaceMesh = CGAL::Surface_mesh<Inexact::Point_3>;
+  SurfaceMesh m;
+  for (const Vec3& p : frame) m.add_vertex(Inexact::Point_3(p.x(), p.y(), p.z()));
+  for (const Triangle& t : mesh.triangles)
+    EXPECT_NE(m.add_face(SurfaceMesh::Vertex_index(t[0]), SurfaceMesh::Vertex_index(t[1]),
+                         SurfaceMesh::Vertex_index(t[2])),
+              SurfaceMesh::null_face());
+  std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
+  CGAL::Polygon_mesh_processing::self_intersections<CGAL::Sequential_tag>(
+      m, std::back_inserter(pairs));
+  std::set<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (const auto& [a, b] : pairs) {
+    EXPECT_NE(a, b) << "the sweeps here have no degenerate face";
+    out.insert(
+        std::minmax(static_cast<std::uint32_t>(a.idx()), static_cast<std::uint32_t>(b.idx())));
+  }
+  EXPECT_EQ(out.size(), pairs.size()) << "CGAL reports each pair once";
+  return out;
+}
+
+// Every frame of the sweep, by every method: the validator's count and faces equal CGAL's.
+// Returns the total of pairs, so a caller can insist the sweep intersects somewhere.
+std::size_t expect_sweep_equals_cgal(const Scene& scene, const std::string& animation,
+                                     const std::vector<const Deformer*>& methods) {
+  ValidatorOptions options;
+  options.compute_hausdorff = false;
+  const FrameValidator validator(scene.rig, options);
+  const Animation* a = scene.find_animation(animation);
+  EXPECT_NE(a, nullptr) << animation;
+  if (!a) return 0;
+  std::size_t total = 0;
+  for (const Deformer* method : methods)
+    for (const Frame& frame : a->frames) {
+      const std::vector<Vec3> positions = ccm::testing::deformed(*method, scene.rig, frame.pose);
+      const FrameMetrics m = validator.measure(frame.pose, positions);
+      const auto expected = cgal_pairs(scene.rig.bind_mesh, positions);
+      std::vector<std::uint32_t> faces;
+      for (const auto& [f, g] : expected) faces.insert(faces.end(), {f, g});
+      std::sort(faces.begin(), faces.end());
+      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+      EXPECT_TRUE(m.self_intersections.defined()) << m.self_intersections.reason;
+      if (!m.self_intersections.defined()) continue;
+      EXPECT_EQ(*m.self_intersections.value, static_cast<double>(expected.size()))
+          << scene.name << " " << animation << " at " << frame.angle_deg;
+      EXPECT_EQ(m.self_intersecting_faces, faces)
+          << scene.name << " " << animation << " at " << frame.angle_deg;
+      total += expected.size();
+    }
+  return total;
+}
+
+TEST(SelfIntersectionCount, CylinderBendSweepEqualsCgalsOwnCount) {
+  // The default cylinder (64 x 48), every 10 degrees to 150: LBS and DQS overlap at the inner
+  // elbow from about 60 degrees, so the sweep holds both empty and crowded frames.
+  const Scene& scene = ccm::testing::default_cylinder();
+  const LinearBlendSkinning lbs(scene.rig);
+  const DualQuaternionSkinning dqs(scene.rig);
+  const std::size_t total = expect_sweep_equals_cgal(scene, "bend", {&lbs, &dqs});
+  EXPECT_GT(total, 0u);
+  RecordProperty("pairs", static_cast<int>(total));
+}
+
+TEST(SelfIntersectionCount, ArmSweepsEqualCgalsOwnCount) {
+  // The arm: tapered, elliptic, a biceps bump (no cylinder's flat directions), bent and
+  // twisted; a coarser arm than the default keeps the test quick.
+  ArmParams params;
+  params.rings = 48;
+  params.segments = 24;
+  params.bend_step_deg = 30.0;
+  params.twist_step_deg = 45.0;
+  const Scene scene = make_arm_scene(params);
+  const LinearBlendSkinning lbs(scene.rig);
+  const DualQuaternionSkinning dqs(scene.rig);
+  EXPECT_GT(expect_sweep_equals_cgal(scene, "bend", {&lbs, &dqs}), 0u);
+  expect_sweep_equals_cgal(scene, "twist", {&lbs, &dqs});
+}
+
+TEST(SelfIntersectionCount, CrossingTubesEqualCgalsOwnCount) {
+  // Two tubes through each other at right angles: pairs of faces that share no vertex.
+  const Mesh& tube = coarse_cylinder().rig.bind_mesh;
+  const Mesh crossing = ccm::testing::crossing_tubes(tube);
+  const Rig rig = ccm::testing::single_bone_rig(crossing, "crossing-tubes");
+  ValidatorOptions options;
+  options.compute_hausdorff = false;
+  const FrameValidator validator(rig, options);
+  const FrameMetrics m = validator.measure(Pose::identity(1), crossing.positions);
+  const auto expected = cgal_pairs(crossing, crossing.positions);
+  EXPECT_GT(expected.size(), 0u);
+  ASSERT_TRUE(m.self_intersections.defined());
+  EXPECT_EQ(*m.self_intersections.value, static_cast<double>(expected.size()));
 }
 
 }  // namespace
