@@ -94,11 +94,11 @@ bool certainly_apart(const PointOf& point, const std::array<std::uint32_t, 3>& f
 
 // A certificate that two faces meet nowhere, or only in the edge or vertex they share, so
 // CGAL's pair test (PMP::internal::do_faces_intersect, below) would answer "no"; false when
-// it cannot tell, and the exact test decides. It replaces nothing but work: on a fine mesh nearly
-// every candidate pair is a pair of neighbours, most of them coplanar or nearly (a cylinder's
-// quads, its flat direction), where CGAL's filtered predicates fall back to exact arithmetic.
+// it cannot tell, and the exact test decides. It replaces nothing but work: on a fine mesh
+// nearly every candidate pair is a pair of neighbours, most of them coplanar or nearly (a
+// cylinder's quads, its flat direction), where CGAL's filtered predicates fall back to exact
+// arithmetic. Interval arithmetic makes each answer certain for the double coordinates.
 //   No shared vertex: certainly_apart above.
-// Interval arithmetic makes each answer certain for the double coordinates.
 //   Shared edge uv, apexes w and x: CGAL reports the pair only when the four points are
 //   coplanar and w and x lie on the same side of uv. (v-u)x(w-u) . (v-u)x(x-u) < 0 puts them
 //   on opposite sides in any plane through uv, coplanar or not.
