@@ -412,18 +412,14 @@ def main():
     args = p.parse_args()
     data = load(args.bench_json)
     summary = summarise(data)
-    if args.end_to_end:
+    for key, path in (("end_to_end", args.end_to_end), ("sweep", args.sweep)):
+        if not path:
+            continue
         try:
-            with open(args.end_to_end) as f:
-                summary["end_to_end"] = json.load(f)
+            with open(path) as f:
+                summary[key] = json.load(f)
         except (OSError, json.JSONDecodeError) as e:
-            fail(f"cannot read {args.end_to_end}: {e}")
-    if args.sweep:
-        try:
-            with open(args.sweep) as f:
-                summary["sweep"] = json.load(f)
-        except (OSError, json.JSONDecodeError) as e:
-            fail(f"cannot read {args.sweep}: {e}")
+            fail(f"cannot read {path}: {e}")
     summary["plot_series"] = [{"label": l, "points": pts} for l, pts in throughput_series(summary)]
     print_summary(summary)
     if not args.no_store:
