@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include <algorithm>
+#include <ccm/core/errors.hpp>
 #include <ccm/deform/ccm.hpp>
 #include <ccm/deform/dqs.hpp>
 #include <ccm/deform/lbs.hpp>
@@ -45,7 +46,7 @@ std::string show(const validators::Metric& m, int precision = 4) {
 Pose pose_at(const Animation& bend, double angle) {
   for (const Frame& f : bend.frames)
     if (std::abs(f.angle_deg - angle) < 1e-9) return f.pose;
-  throw std::runtime_error(fmt::format("no frame at {} degrees", angle));
+  throw ccm::InputError(fmt::format("no frame at {} degrees", angle));
 }
 
 void run(const Scene& scene, int repeats) {
