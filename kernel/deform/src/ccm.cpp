@@ -14,8 +14,6 @@
 
 namespace ccm {
 
-constexpr std::size_t kGrain = detail::kCcmGrain;
-
 namespace {
 
 // The rig itself is validated by Deformer's constructor, before this runs.
@@ -174,7 +172,7 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
     const std::uint32_t v = procedural_vertices_[i], bone = run_bone(v);
     std::vector<LbsRun>& runs = procedural_runs_;
     if (runs.empty() || procedural_vertices_[i - 1] + 1 != v || runs.back().bone != bone ||
-        runs.back().last - runs.back().first >= kGrain)
+        runs.back().last - runs.back().first >= kVertexGrain)
       runs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i), bone});
     ++runs.back().last;
   }
@@ -182,7 +180,7 @@ ControlClusterMethod::ControlClusterMethod(const Rig& rig, const CcmParams& para
     if (!lbs_runs_.empty() && lbs_runs_.back().last > v) continue;  // listed twice
     const std::uint32_t bone = run_bone(v);
     if (lbs_runs_.empty() || lbs_runs_.back().last != v || lbs_runs_.back().bone != bone ||
-        lbs_runs_.back().last - lbs_runs_.back().first >= kGrain)
+        lbs_runs_.back().last - lbs_runs_.back().first >= kVertexGrain)
       lbs_runs_.push_back({v, v, bone});
     ++lbs_runs_.back().last;
   }

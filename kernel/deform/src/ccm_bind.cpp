@@ -260,7 +260,7 @@ void ControlClusterMethod::bind_free_runs() {
       bool extend = free_runs_.size() > level_start;
       if (extend) {
         const FreeRun& run = free_runs_.back();
-        extend = run.frame == frame && run.last - run.first < detail::kCcmGrain;
+        extend = run.frame == frame && run.last - run.first < kVertexGrain;
         if (extend && frame != kGeneralRun)
           extend = free_vertices_[i] == free_vertices_[i - 1] + 1 &&
                    bindings_[binding_offsets_[i]].segment ==

@@ -20,8 +20,6 @@ namespace ccm {
 using detail::blended_frame;
 using detail::blended_rotation;
 using detail::RigidFrame;
-constexpr std::size_t kGrain = detail::kCcmGrain;
-
 HermiteSegment ControlClusterMethod::job_segment(const SegmentJob& job,
                                                  std::span<const Vec3> positions) const {
   return cardinal_segment(segment_knots(job.phantom_before ? nullptr : &positions[job.knots[0]],
@@ -259,7 +257,7 @@ void ControlClusterMethod::deform_frame(const FrameInputs& frame, std::span<Vec3
       if (scale > 0.0)
         out[v] += scale * blended_rotation(influences, bone_dqs).rotate(collapse_offsets_[i]);
     };
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sampled.size(), kGrain),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, sampled.size(), kVertexGrain),
                       [&](const auto& r) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) place_sample(i);
                       });
@@ -294,7 +292,7 @@ void ControlClusterMethod::deform_frame(const FrameInputs& frame, std::span<Vec3
       inverse[b].leftCols<3>() = m.leftCols<3>().transpose();
       inverse[b].col(3) = -(m.leftCols<3>().transpose() * m.col(3));
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rest_knots_.size(), kGrain),
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rest_knots_.size(), kVertexGrain),
                       [&](const auto& r) {
                         for (std::size_t i = r.begin(); i != r.end(); ++i) {
                           const std::uint32_t v = rest_knots_[i];

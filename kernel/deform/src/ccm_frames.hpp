@@ -1,6 +1,7 @@
 #pragma once
 // Private to the CCM sources (ccm.cpp, ccm_bind.cpp, ccm_deform.cpp): the limb frames every
-// pass of ControlClusterMethod places vertices in, and the grain of its parallel loops.
+// pass of ControlClusterMethod places vertices in. (Its parallel loops take Deformer's
+// kVertexGrain.)
 #include <ccm/core/skin_weights.hpp>
 #include <ccm/deform/dqs.hpp>
 #include <cstddef>
@@ -8,8 +9,6 @@
 #include <span>
 
 namespace ccm::detail {
-
-constexpr std::size_t kCcmGrain = 2048;
 
 // out[v] = bone's matrix applied to bind[v] for v in [first, last): LinearBlendSkinning::
 // skin_point's expression for a vertex whose one influence has weight 1, so its bits. The
