@@ -88,6 +88,8 @@ FrameValidator::FrameValidator(const Rig& rig, ValidatorOptions options)
   if (!(rig.limb_radius > 0.0))
     throw InputError(fmt::format("{}: limb_radius must be positive", rig.name));
   state_->prepare_surface();
+  if (state_->surface)
+    state_->shared_faces.emplace(state_->surface->face_triangles(), rig.bind_mesh.vertex_count());
   state_->prepare_volume();
   state_->prepare_edges();
   state_->prepare_joints();
@@ -132,7 +134,7 @@ FrameMetrics FrameValidator::measure(const Pose& pose, std::span<const Vec3> pos
     frame.set_points(positions);
     const detail::SelfIntersections si = s.measure_self_intersections(frame, m);
     s.measure_volume(frame, si, m);
-    s.measure_hausdorff(frame, si, reference, problems, max_vertex_distance, m);
+    s.measure_hausdorff(frame, si, positions, reference, problems, max_vertex_distance, m);
     s.measure_joints(frame, positions, skinning, m);
   } else {
     mark_surface_unmeasured(rig, problems, m);
@@ -257,6 +259,7 @@ void FrameValidator::State::measure_volume(const detail::SurfaceGeometry& frame,
 
 void FrameValidator::State::measure_hausdorff(const detail::SurfaceGeometry& frame,
                                               const detail::SelfIntersections& si,
+                                              std::span<const Vec3> positions,
                                               std::span<const Vec3> reference,
                                               const detail::FrameProblems& problems,
                                               std::optional<double> max_vertex_distance,
@@ -278,9 +281,15 @@ void FrameValidator::State::measure_hausdorff(const detail::SurfaceGeometry& fra
     const double error_bound = options.hausdorff_error_bound * unit;
     double hausdorff = max_vertex_distance.value_or(std::numeric_limits<double>::infinity());
     if (!(hausdorff <= error_bound)) {
-      detail::SurfaceGeometry ref(*surface);
-      ref.set_points(reference);
-      hausdorff = std::min(hausdorff, frame.symmetric_hausdorff(ref, error_bound));
+      if (options.hausdorff_method == HausdorffMethod::kCgal) {
+        detail::SurfaceGeometry ref(*surface);
+        ref.set_points(reference);
+        hausdorff = std::min(hausdorff, frame.symmetric_hausdorff(ref, error_bound));
+      } else {
+        hausdorff = std::min(hausdorff, detail::same_faces_symmetric_hausdorff(
+                                            *shared_faces, positions, reference, error_bound)
+                                            .lower);
+      }
     }
     m.hausdorff_to_reference = Metric::of(hausdorff / unit);
   }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "same_faces_hausdorff.hpp"
 #include "surface_geometry.hpp"
 
 namespace ccm::validators {
@@ -38,7 +39,8 @@ struct FrameValidator::State {
   // Non-empty when the volume cannot be measured (open and not capped, ...).
   std::string volume_problem;
   std::vector<Triangle> caps;
-  std::optional<detail::SurfaceGeometry> surface;  // bind triangles then caps
+  std::optional<detail::SurfaceGeometry> surface;   // bind triangles then caps
+  std::optional<detail::SharedFaces> shared_faces;  // surface's faces, for the Hausdorff distance
   std::size_t original_faces = 0;
   bool volume_capped = false;
   double orientation_sign = 1.0;  // -1 when the bind mesh is inward oriented
@@ -71,7 +73,8 @@ struct FrameValidator::State {
   void measure_volume(const detail::SurfaceGeometry& frame, const detail::SelfIntersections& si,
                       FrameMetrics& m) const;
   void measure_hausdorff(const detail::SurfaceGeometry& frame, const detail::SelfIntersections& si,
-                         std::span<const Vec3> reference, const detail::FrameProblems& problems,
+                         std::span<const Vec3> positions, std::span<const Vec3> reference,
+                         const detail::FrameProblems& problems,
                          std::optional<double> max_vertex_distance, FrameMetrics& m) const;
   void measure_joints(const detail::SurfaceGeometry& frame, std::span<const Vec3> positions,
                       std::span<const Mat34> skinning, FrameMetrics& m) const;

@@ -31,6 +31,8 @@ class SurfaceGeometry {
   std::size_t rejected_faces() const;
   std::size_t isolated_vertices() const;  // on no face; left out of every CGAL computation
   std::size_t face_count() const;
+  // The faces CGAL's structure holds, in its order (the triangles minus the refused ones).
+  std::vector<Triangle> face_triangles() const;
   void set_points(std::span<const Vec3> points);
 
   bool is_closed() const;

@@ -10,9 +10,17 @@
 
 namespace ccm::validators {
 
+// How the symmetric Hausdorff distance to the reference is found. Both return a distance some
+// point attains, at most the error bound below the true one, so they agree to within it.
+enum class HausdorffMethod {
+  kSharedFaces,  // uses that a frame and its reference share their faces (docs/validators.md)
+  kCgal,         // PMP::bounded_error_symmetric_Hausdorff_distance, knowing nothing shared
+};
+
 struct ValidatorOptions {
   // Error bound of the bounded-error Hausdorff distance, in units of Rig::limb_radius.
   double hausdorff_error_bound = 1e-3;
+  HausdorffMethod hausdorff_method = HausdorffMethod::kSharedFaces;
   // Skip the symmetric Hausdorff distance (the most expensive metric) when false.
   bool compute_hausdorff = true;
   // Close an open bind mesh's holes once (PMP hole filling, no new vertices) so its volume
