@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 
 #include "validator_fixtures.hpp"
 
@@ -56,6 +57,44 @@ TEST(ElasticReference, TetrahedralisesTheCylinderWithCoresOnBothBones) {
   std::cout << "[ ELASTIC  ] " << reference.tet_count() << " tets, cores " << sizes[0] << " "
             << sizes[1] << " " << sizes[2] << "\n";
   for (const std::size_t size : sizes) EXPECT_GT(size, 3u);
+}
+
+// Each bind-mesh vertex moves with the tet whose smallest barycentric coordinate is largest
+// (the containing tet, or the nearest one for a vertex outside the tetrahedralised volume),
+// and its coordinates there reproduce it. Checked by brute force over every tet with
+// coordinates from volume ratios, not the reference's own solve: it pins the embedding
+// search of elastic_model.cpp, the tets it skips unsolved included. On the tiny cylinder
+// about half of the vertices lie outside (the tets' boundary is inscribed in the surface).
+TEST(ElasticReference, EachVertexMovesWithTheTetWhoseSmallestCoordinateIsLargest) {
+  const Rig& rig = tiny_cylinder().rig;
+  const ElasticReference& reference = tiny_reference();
+  const std::vector<std::array<Vec3, 4>> tets = reference.rest_tets();
+  const std::vector<ElasticReference::Embedding> embedding = reference.surface_embedding();
+  ASSERT_EQ(embedding.size(), rig.bind_mesh.vertex_count());
+  const auto volume = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    return (b - a).cross(c - a).dot(d - a);
+  };
+  const auto smallest = [&](const std::array<Vec3, 4>& t, const Vec3& p) {
+    return std::min({volume(p, t[1], t[2], t[3]), volume(t[0], p, t[2], t[3]),
+                     volume(t[0], t[1], p, t[3]), volume(t[0], t[1], t[2], p)}) /
+           volume(t[0], t[1], t[2], t[3]);
+  };
+  std::size_t outside = 0;
+  for (std::size_t v = 0; v < embedding.size(); ++v) {
+    const Vec3& p = rig.bind_mesh.positions[v];
+    const ElasticReference::Embedding& e = embedding[v];
+    Vec3 reproduced = Vec3::Zero();
+    for (int i = 0; i < 4; ++i) reproduced += e.coordinates[i] * e.tet[i];
+    EXPECT_LT((reproduced - p).norm(), 1e-12) << "vertex " << v;
+    EXPECT_NEAR(e.coordinates.sum(), 1.0, 1e-12) << "vertex " << v;
+    double best = -std::numeric_limits<double>::infinity();
+    for (const auto& t : tets) best = std::max(best, smallest(t, p));
+    EXPECT_NEAR(smallest(e.tet, p), best, 1e-9) << "vertex " << v;
+    EXPECT_NEAR(e.coordinates.minCoeff(), best, 1e-9) << "vertex " << v;
+    if (best < 0.0) ++outside;
+  }
+  EXPECT_GT(outside, 0u);  // the outside case is exercised
+  EXPECT_LT(outside, embedding.size());
 }
 
 TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {

@@ -27,8 +27,8 @@ double hausdorff(const Rig& rig, HausdorffMethod method, double error_bound,
   options.hausdorff_method = method;
   options.hausdorff_error_bound = error_bound;
   const FrameValidator validator(rig, options);
-  const FrameMetrics m = validator.measure(Pose::identity(rig.skeleton.bone_count()), frame,
-                                           reference);
+  const FrameMetrics m =
+      validator.measure(Pose::identity(rig.skeleton.bone_count()), frame, reference);
   EXPECT_TRUE(m.hausdorff_to_reference.defined()) << m.hausdorff_to_reference.reason;
   return m.hausdorff_to_reference.value.value_or(-1.0);
 }
@@ -41,8 +41,7 @@ double expect_agreement(const Rig& rig, const std::vector<Vec3>& frame,
   const double cgal = hausdorff(rig, HausdorffMethod::kCgal, kBound, frame, reference);
   EXPECT_NEAR(shared, cgal, kBound) << what;
   // Symmetric: the distance does not depend on which shape is the reference.
-  const double swapped =
-      hausdorff(rig, HausdorffMethod::kSharedFaces, kBound, reference, frame);
+  const double swapped = hausdorff(rig, HausdorffMethod::kSharedFaces, kBound, reference, frame);
   EXPECT_NEAR(shared, swapped, kBound) << what << " (swapped)";
   return shared;
 }

@@ -125,32 +125,60 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
 
   // Embed each surface vertex in the tet where its smallest barycentric coordinate is
   // largest: the containing tet, or the nearest one for a vertex just outside the volume.
+  // Of the tets in the cells around the vertex, the first (in the grid's order) with the
+  // largest coordinate. Most tets there cannot be it, and are skipped unsolved: a point at
+  // distance d from a tet's box has a coordinate below -d / (3 * the box's diagonal) in that
+  // tet (p = sum l_i x_i with the negative l_i summing to -N puts p within N * diameter of
+  // the tet), so a tet whose bound is below a coordinate already solved for loses. The bound
+  // is mathematical and the solve rounded, hence the margin; ties keep the grid's order.
   Eigen::AlignedBox3d bounds;
   for (const Vec3& p : X) bounds.extend(p);
   for (const Vec3& p : bind.positions) bounds.extend(p);
   {
     BoxGrid grid(bounds, largest_extent);
+    std::vector<Eigen::AlignedBox3d> tet_box(nt);
+    std::vector<double> tet_diagonal(nt);
     for (std::size_t t = 0; t < nt; ++t) {
-      Eigen::AlignedBox3d box;
-      for (const std::uint32_t v : s.tets.tets[t]) box.extend(X[v]);
-      grid.insert(box, static_cast<std::uint32_t>(t));
+      for (const std::uint32_t v : s.tets.tets[t]) tet_box[t].extend(X[v]);
+      tet_diagonal[t] = tet_box[t].diagonal().norm();
+      grid.insert(tet_box[t], static_cast<std::uint32_t>(t));
     }
+    constexpr double kRoundingMargin = 1e-7;  // far above the solve's rounding on any sane tet
     s.embedding_tet.resize(bind.vertex_count());
     s.embedding.resize(bind.vertex_count());
+    std::vector<std::uint32_t> around;
+    std::vector<double> bound;
     for (std::size_t v = 0; v < bind.vertex_count(); ++v) {
-      double best = -std::numeric_limits<double>::infinity();
-      for (int ring = 1;
-           ring <= grid.max_ring() && best == -std::numeric_limits<double>::infinity(); ring *= 2)
-        grid.visit(bind.positions[v], ring, [&](std::uint32_t t) {
-          const Tet& q = s.tets.tets[t];
-          const Eigen::Vector4d b =
-              barycentric({X[q[0]], X[q[1]], X[q[2]], X[q[3]]}, bind.positions[v]);
+      const Vec3& p = bind.positions[v];
+      const auto smallest_coordinate = [&](std::uint32_t t) {
+        const Tet& q = s.tets.tets[t];
+        return barycentric({X[q[0]], X[q[1]], X[q[2]], X[q[3]]}, p);
+      };
+      for (int ring = 1; ring <= grid.max_ring(); ring *= 2) {
+        around.clear();
+        grid.visit(p, ring, [&](std::uint32_t t) { around.push_back(t); });
+        if (around.empty()) continue;
+        // A coordinate to beat: the tet whose box is nearest (first of equals).
+        bound.resize(around.size());
+        std::size_t nearest = 0;
+        for (std::size_t k = 0; k < around.size(); ++k) {
+          const std::uint32_t t = around[k];
+          bound[k] = -std::sqrt(tet_box[t].squaredExteriorDistance(p)) / (3.0 * tet_diagonal[t]);
+          if (bound[k] > bound[nearest]) nearest = k;
+        }
+        const double to_beat = smallest_coordinate(around[nearest]).minCoeff();
+        double best = -std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < around.size(); ++k) {
+          if (bound[k] + kRoundingMargin < to_beat) continue;
+          const Eigen::Vector4d b = smallest_coordinate(around[k]);
           if (b.minCoeff() > best) {
             best = b.minCoeff();
-            s.embedding_tet[v] = q;
+            s.embedding_tet[v] = s.tets.tets[around[k]];
             s.embedding[v] = b;
           }
-        });
+        }
+        break;
+      }
     }
   }
 

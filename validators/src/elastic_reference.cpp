@@ -86,6 +86,26 @@ std::size_t ElasticReference::tet_count() const {
 std::size_t ElasticReference::tet_vertex_count() const {
   return state_->tets.vertices.size();
 }
+std::vector<std::array<Vec3, 4>> ElasticReference::rest_tets() const {
+  const detail::TetMesh& m = state_->tets;
+  std::vector<std::array<Vec3, 4>> out;
+  out.reserve(m.tets.size());
+  for (const auto& t : m.tets)
+    out.push_back({m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]});
+  return out;
+}
+std::vector<ElasticReference::Embedding> ElasticReference::surface_embedding() const {
+  const State& s = *state_;
+  std::vector<Embedding> out;
+  out.reserve(s.embedding.size());
+  for (std::size_t v = 0; v < s.embedding.size(); ++v) {
+    const auto& t = s.embedding_tet[v];
+    out.push_back({{s.tets.vertices[t[0]], s.tets.vertices[t[1]], s.tets.vertices[t[2]],
+                    s.tets.vertices[t[3]]},
+                   s.embedding[v]});
+  }
+  return out;
+}
 std::size_t ElasticReference::core_vertex_count() const {
   return state_->core_vertices.size();
 }

@@ -5,6 +5,7 @@
 // inner elbow creases instead of passing through itself. Poses are solved in sequence, each
 // warm-started from the previous one. docs/validators.md describes the model in full.
 // CGAL stays behind this header.
+#include <array>
 #include <ccm/core/errors.hpp>
 #include <ccm/core/rig.hpp>
 #include <ccm/core/warnings.hpp>
@@ -76,6 +77,16 @@ class ElasticReference {
 
   std::size_t tet_count() const;
   std::size_t tet_vertex_count() const;
+  // The tets in the bind pose (corners positively oriented), and per bind-mesh vertex the
+  // tet it moves with and its barycentric coordinates there: the tet, of those near it,
+  // whose smallest coordinate is largest (the containing one, or the nearest for a vertex
+  // just outside the tetrahedralised volume). For tests and diagnostics.
+  std::vector<std::array<Vec3, 4>> rest_tets() const;
+  struct Embedding {
+    std::array<Vec3, 4> tet;
+    Eigen::Vector4d coordinates;
+  };
+  std::vector<Embedding> surface_embedding() const;
   std::size_t core_vertex_count() const;
   // Tet vertices in each core: one entry per bone, then one per joint (Rig::joints order).
   std::vector<std::size_t> core_sizes() const;
