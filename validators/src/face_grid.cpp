@@ -32,28 +32,16 @@ FaceGrid::FaceGrid(std::span<const Triangle> faces, std::span<const Vec3> points
   }
   // Cells of about two edge lengths hold a handful of faces each on an even mesh.
   const double mean_edge = edge_sum / (3.0 * static_cast<double>(faces.size()));
-  const Vec3 extent = high - low;
-  double size = 2.0 * mean_edge;
-  if (!(size > 0.0) || !std::isfinite(size)) size = std::max(extent.maxCoeff(), 1.0);
-  auto count = [&](double s) {
-    return (std::floor(extent.x() / s) + 1) * (std::floor(extent.y() / s) + 1) *
-           (std::floor(extent.z() / s) + 1);
-  };
-  // Dense cells, so never many more than the faces: memory and clearing stay linear.
-  const double max_cells = 2.0 * static_cast<double>(faces.size()) + 1024.0;
-  while (count(size) > max_cells) size *= 1.25;
-  cell_size_ = size;
-  origin_ = low;
-  for (int k = 0; k < 3; ++k) cells_[k] = static_cast<int>(std::floor(extent[k] / size)) + 1;
+  grid_ = CellGrid(low, high, 2.0 * mean_edge, 2.0 * static_cast<double>(faces.size()) + 1024.0);
 
-  const std::size_t cell_count = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
+  const std::size_t cell_count = grid_.cell_count();
   cell_start_.assign(cell_count + 1, 0);
   std::vector<std::array<int, 6>> ranges(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const Triangle& t = faces[f];
     const Vec3 lo = points[t[0]].cwiseMin(points[t[1]]).cwiseMin(points[t[2]]);
     const Vec3 hi = points[t[0]].cwiseMax(points[t[1]]).cwiseMax(points[t[2]]);
-    const std::array<int, 3> a = cell_of(lo), b = cell_of(hi);
+    const std::array<int, 3> a = grid_.cell_of(lo), b = grid_.cell_of(hi);
     ranges[f] = {a[0], a[1], a[2], b[0], b[1], b[2]};
     const std::size_t spanned = static_cast<std::size_t>(b[0] - a[0] + 1) * (b[1] - a[1] + 1) *
                                 static_cast<std::size_t>(b[2] - a[2] + 1);
@@ -63,9 +51,7 @@ FaceGrid::FaceGrid(std::span<const Triangle> faces, std::span<const Vec3> points
       ranges[f][0] = -1;
       continue;
     }
-    for (int x = a[0]; x <= b[0]; ++x)
-      for (int y = a[1]; y <= b[1]; ++y)
-        for (int z = a[2]; z <= b[2]; ++z) ++cell_start_[cell_index(x, y, z) + 1];
+    for_cells(a, b, [&](const std::array<int, 3>& c) { ++cell_start_[grid_.index(c) + 1]; });
   }
   for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_faces_.resize(cell_start_[cell_count]);
@@ -73,24 +59,10 @@ FaceGrid::FaceGrid(std::span<const Triangle> faces, std::span<const Vec3> points
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const std::array<int, 6>& r = ranges[f];
     if (r[0] < 0) continue;
-    for (int x = r[0]; x <= r[3]; ++x)
-      for (int y = r[1]; y <= r[4]; ++y)
-        for (int z = r[2]; z <= r[5]; ++z)
-          cell_faces_[fill[cell_index(x, y, z)]++] = static_cast<std::uint32_t>(f);
+    for_cells({r[0], r[1], r[2]}, {r[3], r[4], r[5]}, [&](const std::array<int, 3>& c) {
+      cell_faces_[fill[grid_.index(c)]++] = static_cast<std::uint32_t>(f);
+    });
   }
-}
-
-std::array<int, 3> FaceGrid::cell_of(const Vec3& p) const {
-  std::array<int, 3> c{};
-  for (int k = 0; k < 3; ++k) {
-    const double u = std::floor((p[k] - origin_[k]) / cell_size_);
-    c[k] = u <= 0.0 ? 0 : (u >= cells_[k] - 1 ? cells_[k] - 1 : static_cast<int>(u));
-  }
-  return c;
-}
-
-std::size_t FaceGrid::cell_index(int x, int y, int z) const {
-  return (static_cast<std::size_t>(z) * cells_[1] + y) * cells_[0] + x;
 }
 
 double FaceGrid::squared_distance_to_box(const Vec3& p, const Box& box) const {
@@ -117,21 +89,23 @@ NearestFace FaceGrid::nearest(const Vec3& p, NearestFace bound) const {
     if (squared_distance_to_box(p, large_boxes_[i]) <= best.distance * best.distance)
       visit(p, large_faces_[i], best);
   if (cell_faces_.empty()) return best;
-  const std::array<int, 3> c = cell_of(p);
+  const std::array<int, 3> c = grid_.cell_of(p);
+  const std::array<int, 3>& cells = grid_.cells();
+  const double size = grid_.cell_size();
   int last_shell = 0;
-  for (int k = 0; k < 3; ++k) last_shell = std::max({last_shell, c[k], cells_[k] - 1 - c[k]});
+  for (int k = 0; k < 3; ++k) last_shell = std::max({last_shell, c[k], cells[k] - 1 - c[k]});
   auto visit_cell = [&](int x, int y, int z) {
-    if (x < 0 || y < 0 || z < 0 || x >= cells_[0] || y >= cells_[1] || z >= cells_[2]) return;
-    const Vec3 low = origin_ + cell_size_ * Vec3(x, y, z);
-    if (squared_distance_to_box(p, {low, low + Vec3::Constant(cell_size_)}) >
+    if (!grid_.contains(x, y, z)) return;
+    const Vec3 low = grid_.low_corner({x, y, z});
+    if (squared_distance_to_box(p, {low, low + Vec3::Constant(size)}) >
         best.distance * best.distance)
       return;
-    const std::size_t cell = cell_index(x, y, z);
+    const std::size_t cell = grid_.index({x, y, z});
     for (std::uint32_t i = cell_start_[cell]; i < cell_start_[cell + 1]; ++i)
       visit(p, cell_faces_[i], best);
   };
   for (int k = 0; k <= last_shell; ++k) {
-    if (static_cast<double>(k - 1) * cell_size_ > best.distance) break;
+    if (static_cast<double>(k - 1) * size > best.distance) break;
     for (int dx = -k; dx <= k; ++dx)
       for (int dy = -k; dy <= k; ++dy) {
         if (std::abs(dx) == k || std::abs(dy) == k) {

@@ -9,6 +9,8 @@
 #include <span>
 #include <vector>
 
+#include "cell_grid.hpp"
+
 namespace ccm::validators::detail {
 
 struct NearestFace {
@@ -32,16 +34,12 @@ class FaceGrid {
   struct Box {
     Vec3 low, high;
   };
-  std::array<int, 3> cell_of(const Vec3& p) const;
-  std::size_t cell_index(int x, int y, int z) const;
   double squared_distance_to_box(const Vec3& p, const Box& box) const;
   void visit(const Vec3& p, std::uint32_t face, NearestFace& best) const;
 
   std::span<const Triangle> faces_;
   std::span<const Vec3> points_;
-  Vec3 origin_ = Vec3::Zero();
-  double cell_size_ = 1.0;
-  std::array<int, 3> cells_{1, 1, 1};
+  CellGrid grid_;
   std::vector<std::uint32_t> cell_start_;  // CSR: faces of cell c in [start[c], start[c+1])
   std::vector<std::uint32_t> cell_faces_;
   // Faces whose box spans many cells (a cap's long fan triangles): kept out of the cells and

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cell_grid.hpp"
+
 namespace ccm::validators::detail {
 namespace {
 
@@ -16,59 +18,17 @@ bool intersect(const AxisBox& a, const AxisBox& b) {
          b.low.y() <= a.high.y() && a.low.z() <= b.high.z() && b.low.z() <= a.high.z();
 }
 
-class Grid {
- public:
-  explicit Grid(std::span<const AxisBox> boxes) {
-    Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity()), high = -low;
-    double extent_sum = 0.0;
-    for (const AxisBox& b : boxes) {
-      low = low.cwiseMin(b.low);
-      high = high.cwiseMax(b.high);
-      extent_sum += (b.high - b.low).maxCoeff();
-    }
-    const Vec3 extent = high - low;
-    // Cells the size of a typical box: each box meets a few cells, each cell a few boxes.
-    double size = extent_sum / static_cast<double>(boxes.size());
-    if (!(size > 0.0) || !std::isfinite(size)) size = std::max(extent.maxCoeff(), 1.0);
-    auto count = [&](double s) {
-      return (std::floor(extent.x() / s) + 1) * (std::floor(extent.y() / s) + 1) *
-             (std::floor(extent.z() / s) + 1);
-    };
-    // Dense cells, so never many more than the boxes: memory and clearing stay linear.
-    const double max_cells = 8.0 * static_cast<double>(boxes.size()) + 1024.0;
-    while (count(size) > max_cells) size *= 1.25;
-    size_ = size;
-    origin_ = low;
-    for (int k = 0; k < 3; ++k) cells_[k] = static_cast<int>(std::floor(extent[k] / size)) + 1;
+CellGrid fit_grid(std::span<const AxisBox> boxes) {
+  Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity()), high = -low;
+  double extent_sum = 0.0;
+  for (const AxisBox& b : boxes) {
+    low = low.cwiseMin(b.low);
+    high = high.cwiseMax(b.high);
+    extent_sum += (b.high - b.low).maxCoeff();
   }
-
-  std::array<int, 3> cell_of(const Vec3& p) const {
-    std::array<int, 3> c{};
-    for (int k = 0; k < 3; ++k) {
-      const double u = std::floor((p[k] - origin_[k]) / size_);
-      c[k] = u <= 0.0 ? 0 : (u >= cells_[k] - 1 ? cells_[k] - 1 : static_cast<int>(u));
-    }
-    return c;
-  }
-  std::size_t index(const std::array<int, 3>& c) const {
-    return (static_cast<std::size_t>(c[2]) * cells_[1] + c[1]) * cells_[0] + c[0];
-  }
-  const std::array<int, 3>& cells() const { return cells_; }
-  std::size_t cell_count() const {
-    return static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
-  }
-
- private:
-  Vec3 origin_ = Vec3::Zero();
-  double size_ = 1.0;
-  std::array<int, 3> cells_{1, 1, 1};
-};
-
-template <class Visit>
-void for_cells(const std::array<int, 3>& a, const std::array<int, 3>& b, Visit visit) {
-  for (int z = a[2]; z <= b[2]; ++z)
-    for (int y = a[1]; y <= b[1]; ++y)
-      for (int x = a[0]; x <= b[0]; ++x) visit(std::array<int, 3>{x, y, z});
+  // Cells the size of a typical box: each box meets a few cells, each cell a few boxes.
+  return CellGrid(low, high, extent_sum / static_cast<double>(boxes.size()),
+                  8.0 * static_cast<double>(boxes.size()) + 1024.0);
 }
 
 }  // namespace
@@ -80,7 +40,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> overlapping_box_pairs(
     std::span<const AxisBox> boxes) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   if (boxes.size() < 2) return pairs;
-  const Grid grid(boxes);
+  const CellGrid grid = fit_grid(boxes);
   const std::array<int, 3> cells = grid.cells();
   std::vector<std::uint32_t> start(grid.cell_count() + 1, 0), large;
   std::vector<std::array<int, 6>> range(boxes.size());
