@@ -38,12 +38,21 @@ const ValidatorFrame& validator_frame(std::int64_t triangles, int bend_deg) {
   return cache[key] = std::move(f);
 }
 
-const validators::FrameValidator& frame_validator(std::int64_t triangles, bool hausdorff) {
-  static std::map<std::pair<std::int64_t, bool>, std::unique_ptr<validators::FrameValidator>> cache;
+// Which Hausdorff distance a validate_frame benchmark measures: none, the suite's default
+// (shared faces) or CGAL's bounded-error one.
+enum class HausdorffRun { kNone, kSharedFaces, kCgal };
+
+const validators::FrameValidator& frame_validator(std::int64_t triangles, HausdorffRun hausdorff) {
+  static std::map<std::pair<std::int64_t, HausdorffRun>,
+                  std::unique_ptr<validators::FrameValidator>>
+      cache;
   const auto key = std::make_pair(triangles, hausdorff);
   if (auto it = cache.find(key); it != cache.end()) return *it->second;
   validators::ValidatorOptions options;
-  options.compute_hausdorff = hausdorff;
+  options.compute_hausdorff = hausdorff != HausdorffRun::kNone;
+  options.hausdorff_method = hausdorff == HausdorffRun::kCgal
+                                 ? validators::HausdorffMethod::kCgal
+                                 : validators::HausdorffMethod::kSharedFaces;
   auto v = std::make_unique<validators::FrameValidator>(
       cylinder_scene_with_triangles(triangles).rig, options);
   return *cache.emplace(key, std::move(v)).first->second;
@@ -70,7 +79,7 @@ std::optional<std::string> check_metrics(const validators::FrameMetrics& m, cons
   return std::nullopt;
 }
 
-void validate_frame(benchmark::State& state, bool hausdorff) {
+void validate_frame(benchmark::State& state, HausdorffRun hausdorff) {
   const std::int64_t triangles = state.range(0);
   const int bend = static_cast<int>(state.range(1));
   const Scene& scene = cylinder_scene_with_triangles(triangles);
@@ -117,10 +126,12 @@ void register_per_size_and_pose(const std::string& name, Function f, bool with_p
 
 void register_validator_benchmarks() {
   register_per_size_and_pose("validator_bind", validator_bind, false);
-  register_per_size_and_pose("validate_frame",
-                             [](benchmark::State& s) { validate_frame(s, true); });
+  register_per_size_and_pose(
+      "validate_frame", [](benchmark::State& s) { validate_frame(s, HausdorffRun::kSharedFaces); });
+  register_per_size_and_pose("validate_frame_cgal_hausdorff",
+                             [](benchmark::State& s) { validate_frame(s, HausdorffRun::kCgal); });
   register_per_size_and_pose("validate_frame_no_hausdorff",
-                             [](benchmark::State& s) { validate_frame(s, false); });
+                             [](benchmark::State& s) { validate_frame(s, HausdorffRun::kNone); });
   for (const CgalMetricBenchmark& m : cgal_metric_benchmarks())
     register_per_size_and_pose(m.name, [&m](benchmark::State& s) {
       const std::int64_t triangles = s.range(0);
