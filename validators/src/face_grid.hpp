@@ -1,9 +1,9 @@
 #pragma once
 // Private to validators: a uniform grid over the faces of a triangle mesh, for exact
-// nearest-face queries that start from a known bound. Building it is one pass over the faces
-// (a few milliseconds at 400k faces, where an AABB tree takes a tenth of a second), which is
-// what the shared-faces Hausdorff distance needs: two fresh surfaces per frame, and only a
-// few thousand queries, each with a close starting bound.
+// nearest-face queries that start from a known bound. Building it is one pass over the faces,
+// far cheaper than an AABB tree (docs/bench.md, "The measuring after the shared-faces
+// Hausdorff distance"), which is what the shared-faces Hausdorff distance needs: two fresh
+// surfaces per frame, and only a few thousand queries, each with a close starting bound.
 #include <ccm/core/geometry_types.hpp>
 #include <cstdint>
 #include <span>

@@ -3,8 +3,8 @@
 // touching counts), which is the candidate-pair step of the self-intersection test. It
 // finds the same pairs as CGAL's box_self_intersection_d with closed boxes, through a
 // uniform grid: on an even mesh each box meets a handful of cells and each cell a handful of
-// boxes, so the pass is linear, where the segment tree sorts (5x the time at 400k faces,
-// docs/validators.md). Boxes spanning many cells (a long cap triangle) are kept apart.
+// boxes, so the pass is linear, where the segment tree sorts (docs/bench.md has the
+// figures). Boxes spanning many cells (a long cap triangle) are kept apart.
 #include <ccm/core/geometry_types.hpp>
 #include <cstdint>
 #include <span>

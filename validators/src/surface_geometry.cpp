@@ -235,8 +235,8 @@ double SurfaceGeometry::symmetric_hausdorff(const SurfaceGeometry& other,
 }
 
 // Every face, no tree: a handful of joint centres per frame cost less than building a tree
-// over a fine mesh (an AABB tree and its k-d tree took 0.15 s at 400k faces, the loop 15 ms
-// per centre). Each distance is CGAL's point-to-triangle distance, minimised over the faces.
+// over a fine mesh (docs/bench.md has the figures). Each distance is CGAL's point-to-triangle
+// distance, minimised over the faces.
 std::vector<double> SurfaceGeometry::distances_to_surface(std::span<const Vec3> queries,
                                                           std::size_t face_limit) const {
   const SurfaceMesh& m = impl_->mesh;
