@@ -5,8 +5,9 @@
 // a distance some point attains, at most error_bound below the true one) and follows the
 // same idea (per-triangle bounds, refined where they leave the answer open), but the shared
 // faces give it close bounds almost everywhere before any search: the faces around a
-// vertex's own counterpart, and the counterpart face itself. docs/validators.md has the
-// figures; tests/validators pin it against CGAL and against dense sampling.
+// vertex's own counterpart, and the counterpart face itself. docs/validators.md defines it
+// and docs/bench.md has its figures; tests/validators/test_hausdorff_methods.cpp holds it
+// within the error bound of CGAL's.
 #include <ccm/core/geometry_types.hpp>
 #include <cstdint>
 #include <span>
