@@ -460,5 +460,33 @@ TEST(SelfIntersectionCount, CrossingTubesEqualCgalsOwnCount) {
   EXPECT_EQ(*m.self_intersections.value, static_cast<double>(expected.size()));
 }
 
+// Faces far larger than the mesh's own (two thin slabs, 12 triangles each, across the fine
+// default tube and across each other): the box-pair grid keeps such faces out of its cells
+// and tests them from the cells they cover, and against each other. Count and faces equal
+// CGAL's own; the slabs' faces meet the tube's and the other slab's.
+TEST(SelfIntersectionCount, LargeFacesAcrossAFineTubeEqualCgalsOwnCount) {
+  Mesh mesh = ccm::testing::default_cylinder().rig.bind_mesh;
+  add_box(mesh, Vec3(1.9, -2.0, -2.0), Vec3(2.1, 2.0, 2.0));
+  add_box(mesh, Vec3(-1.0, -0.05, -1.5), Vec3(5.0, 0.05, 1.5));
+  const Rig rig = ccm::testing::single_bone_rig(mesh, "slabs-across-a-tube");
+  ValidatorOptions options;
+  options.compute_hausdorff = false;
+  const FrameValidator validator(rig, options);
+  const FrameMetrics m = validator.measure(Pose::identity(1), mesh.positions);
+  const auto expected = cgal_pairs(mesh, mesh.positions);
+  const auto tube_faces = static_cast<std::uint32_t>(mesh.triangle_count() - 24);
+  std::size_t slab_with_slab = 0;
+  for (const auto& [f, g] : expected) slab_with_slab += f >= tube_faces && g >= tube_faces;
+  EXPECT_GT(slab_with_slab, 0u);
+  EXPECT_GT(expected.size(), slab_with_slab);
+  std::vector<std::uint32_t> faces;
+  for (const auto& [f, g] : expected) faces.insert(faces.end(), {f, g});
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  ASSERT_TRUE(m.self_intersections.defined()) << m.self_intersections.reason;
+  EXPECT_EQ(*m.self_intersections.value, static_cast<double>(expected.size()));
+  EXPECT_EQ(m.self_intersecting_faces, faces);
+}
+
 }  // namespace
 }  // namespace ccm::validators
