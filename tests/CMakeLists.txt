@@ -28,6 +28,9 @@ endforeach()
 # exact kernel, so that one test unit includes CGAL (ccm_validators links it privately).
 if(TARGET ccm-validators-tests)
   target_link_libraries(ccm-validators-tests PRIVATE CGAL::CGAL)
+  # test_spatial_grids.cpp checks the validators' private, CGAL-free grids (face_grid.hpp,
+  # overlapping_boxes.hpp) against brute force directly.
+  target_include_directories(ccm-validators-tests PRIVATE ${PROJECT_SOURCE_DIR}/validators/src)
 endif()
 
 # test_image_io.cpp checks the PNG bytes against OpenImageIO's own conversion (ccm_renderers
