@@ -273,10 +273,10 @@ void FrameValidator::State::measure_hausdorff(const detail::SurfaceGeometry& fra
   } else {
     // The two surfaces share their faces (caps included), so every point of one lies
     // within the largest vertex distance of the same barycentric point of the other:
-    // that distance bounds the Hausdorff distance from above. CGAL's estimate is only
-    // within its error bound, so it can exceed it (1e-3 limb radii at a bind pose that
-    // matches to 1e-14); the smaller of the two is the better estimate, and below the
-    // error bound CGAL has nothing to add.
+    // that distance bounds the Hausdorff distance from above. Either method's estimate is
+    // only within its error bound (CGAL's read 1e-3 limb radii at a bind pose that matches
+    // to 1e-14); the smaller of the two is the better estimate, and below the error bound
+    // neither has anything to add. kSharedFaces is the default (same_faces_hausdorff.hpp).
     const double unit = rig.limb_radius;
     const double error_bound = options.hausdorff_error_bound * unit;
     double hausdorff = max_vertex_distance.value_or(std::numeric_limits<double>::infinity());
