@@ -388,6 +388,24 @@ std::set<std::pair<std::uint32_t, std::uint32_t>> cgal_pairs(const Mesh& mesh,
   return out;
 }
 
+// The faces in any of `pairs`, ascending and unique (the validator's face list).
+std::vector<std::uint32_t> faces_in(
+    const std::set<std::pair<std::uint32_t, std::uint32_t>>& pairs) {
+  std::vector<std::uint32_t> faces;
+  for (const auto& [f, g] : pairs) faces.insert(faces.end(), {f, g});
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
+}
+
+// A one-bone rig around `mesh` measured as it is, without the Hausdorff distance.
+FrameMetrics measure_as_it_is(const Mesh& mesh, const std::string& name) {
+  const Rig rig = ccm::testing::single_bone_rig(mesh, name);
+  ValidatorOptions options;
+  options.compute_hausdorff = false;
+  return FrameValidator(rig, options).measure(Pose::identity(1), mesh.positions);
+}
+
 // Every frame of the sweep, by every method: the validator's count and faces equal CGAL's.
 // Returns the total of pairs, so a caller can insist the sweep intersects somewhere.
 std::size_t expect_sweep_equals_cgal(const Scene& scene, const std::string& animation,
@@ -404,10 +422,7 @@ std::size_t expect_sweep_equals_cgal(const Scene& scene, const std::string& anim
       const std::vector<Vec3> positions = ccm::testing::deformed(*method, scene.rig, frame.pose);
       const FrameMetrics m = validator.measure(frame.pose, positions);
       const auto expected = cgal_pairs(scene.rig.bind_mesh, positions);
-      std::vector<std::uint32_t> faces;
-      for (const auto& [f, g] : expected) faces.insert(faces.end(), {f, g});
-      std::sort(faces.begin(), faces.end());
-      faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+      const std::vector<std::uint32_t> faces = faces_in(expected);
       EXPECT_TRUE(m.self_intersections.defined()) << m.self_intersections.reason;
       if (!m.self_intersections.defined()) continue;
       EXPECT_EQ(*m.self_intersections.value, static_cast<double>(expected.size()))
@@ -449,11 +464,7 @@ TEST(SelfIntersectionCount, CrossingTubesEqualCgalsOwnCount) {
   // Two tubes through each other at right angles: pairs of faces that share no vertex.
   const Mesh& tube = coarse_cylinder().rig.bind_mesh;
   const Mesh crossing = ccm::testing::crossing_tubes(tube);
-  const Rig rig = ccm::testing::single_bone_rig(crossing, "crossing-tubes");
-  ValidatorOptions options;
-  options.compute_hausdorff = false;
-  const FrameValidator validator(rig, options);
-  const FrameMetrics m = validator.measure(Pose::identity(1), crossing.positions);
+  const FrameMetrics m = measure_as_it_is(crossing, "crossing-tubes");
   const auto expected = cgal_pairs(crossing, crossing.positions);
   EXPECT_GT(expected.size(), 0u);
   ASSERT_TRUE(m.self_intersections.defined());
@@ -468,24 +479,16 @@ TEST(SelfIntersectionCount, LargeFacesAcrossAFineTubeEqualCgalsOwnCount) {
   Mesh mesh = ccm::testing::default_cylinder().rig.bind_mesh;
   add_box(mesh, Vec3(1.9, -2.0, -2.0), Vec3(2.1, 2.0, 2.0));
   add_box(mesh, Vec3(-1.0, -0.05, -1.5), Vec3(5.0, 0.05, 1.5));
-  const Rig rig = ccm::testing::single_bone_rig(mesh, "slabs-across-a-tube");
-  ValidatorOptions options;
-  options.compute_hausdorff = false;
-  const FrameValidator validator(rig, options);
-  const FrameMetrics m = validator.measure(Pose::identity(1), mesh.positions);
+  const FrameMetrics m = measure_as_it_is(mesh, "slabs-across-a-tube");
   const auto expected = cgal_pairs(mesh, mesh.positions);
   const auto tube_faces = static_cast<std::uint32_t>(mesh.triangle_count() - 24);
   std::size_t slab_with_slab = 0;
   for (const auto& [f, g] : expected) slab_with_slab += f >= tube_faces && g >= tube_faces;
   EXPECT_GT(slab_with_slab, 0u);
   EXPECT_GT(expected.size(), slab_with_slab);
-  std::vector<std::uint32_t> faces;
-  for (const auto& [f, g] : expected) faces.insert(faces.end(), {f, g});
-  std::sort(faces.begin(), faces.end());
-  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
   ASSERT_TRUE(m.self_intersections.defined()) << m.self_intersections.reason;
   EXPECT_EQ(*m.self_intersections.value, static_cast<double>(expected.size()));
-  EXPECT_EQ(m.self_intersecting_faces, faces);
+  EXPECT_EQ(m.self_intersecting_faces, faces_in(expected));
 }
 
 }  // namespace
