@@ -76,7 +76,7 @@ double FaceGrid::distance_to_face(const Vec3& p, std::uint32_t face) const {
   return distance_to_triangle(p, points_[t[0]], points_[t[1]], points_[t[2]]);
 }
 
-void FaceGrid::visit(const Vec3& p, std::uint32_t face, NearestFace& best) const {
+void FaceGrid::consider(const Vec3& p, std::uint32_t face, NearestFace& best) const {
   const double d = distance_to_face(p, face);
   if (d < best.distance || (d == best.distance && face < best.face)) best = {d, face};
 }
@@ -87,7 +87,7 @@ NearestFace FaceGrid::nearest(const Vec3& p, NearestFace bound) const {
   NearestFace best = bound;
   for (std::size_t i = 0; i < large_faces_.size(); ++i)
     if (squared_distance_to_box(p, large_boxes_[i]) <= best.distance * best.distance)
-      visit(p, large_faces_[i], best);
+      consider(p, large_faces_[i], best);
   if (cell_faces_.empty()) return best;
   const std::array<int, 3> c = grid_.cell_of(p);
   const std::array<int, 3>& cells = grid_.cells();
@@ -102,7 +102,7 @@ NearestFace FaceGrid::nearest(const Vec3& p, NearestFace bound) const {
       return;
     const std::size_t cell = grid_.index({x, y, z});
     for (std::uint32_t i = cell_start_[cell]; i < cell_start_[cell + 1]; ++i)
-      visit(p, cell_faces_[i], best);
+      consider(p, cell_faces_[i], best);
   };
   for (int k = 0; k <= last_shell; ++k) {
     if (static_cast<double>(k - 1) * size > best.distance) break;

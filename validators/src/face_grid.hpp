@@ -29,13 +29,15 @@ class FaceGrid {
   NearestFace nearest(const Vec3& p, NearestFace bound) const;
 
   double distance_to_face(const Vec3& p, std::uint32_t face) const;
+  // `face` in place of `best` when nearer to p, or as near with a lower index: the rule of
+  // nearest(), for callers that try faces of their own.
+  void consider(const Vec3& p, std::uint32_t face, NearestFace& best) const;
 
  private:
   struct Box {
     Vec3 low, high;
   };
   double squared_distance_to_box(const Vec3& p, const Box& box) const;
-  void visit(const Vec3& p, std::uint32_t face, NearestFace& best) const;
 
   std::span<const Triangle> faces_;
   std::span<const Vec3> points_;

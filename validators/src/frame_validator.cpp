@@ -287,8 +287,7 @@ void FrameValidator::State::measure_hausdorff(const detail::SurfaceGeometry& fra
         hausdorff = std::min(hausdorff, frame.symmetric_hausdorff(ref, error_bound));
       } else {
         hausdorff = std::min(hausdorff, detail::same_faces_symmetric_hausdorff(
-                                            *shared_faces, positions, reference, error_bound)
-                                            .lower);
+                                            *shared_faces, positions, reference, error_bound));
       }
     }
     m.hausdorff_to_reference = Metric::of(hausdorff / unit);

@@ -43,8 +43,8 @@ constexpr double kUnknown = -1.0;
 // Corners seeded with exact distances before the sweep: the ones farthest from their
 // counterparts, where the largest distance usually is. It only orders work.
 constexpr std::size_t kSeedCorners = 16;
-// A piece this many halvings below its face is not split again; its bound is kept. At 2^-40
-// of a face it is far below any error bound in use: a guard against a non-finite input.
+// A piece this many halvings below its face is not split again. At 2^-40 of a face it is
+// far below any error bound in use: a guard against a non-finite input.
 constexpr int kMaxLevel = 40;
 // Steps of the walk to a vertex's nearest face (each only ever nearer); it only bounds.
 constexpr int kMaxWalk = 64;
@@ -68,13 +68,13 @@ struct LowerPriority {
 class OneSided {
  public:
   OneSided(const SharedFaces& shared, std::span<const Vec3> from, std::span<const Vec3> to,
-           double error_bound, HausdorffBounds& bounds)
+           double error_bound, double& lower)
       : shared_(shared),
         from_(from),
         to_(to),
         grid_(shared.faces(), to),
         error_bound_(error_bound),
-        bounds_(bounds),
+        lower_(lower),
         local_(from.size(), {kUnknown, 0}),
         exact_(from.size(), {kUnknown, 0}) {}
 
@@ -85,15 +85,10 @@ class OneSided {
   }
 
  private:
-  // True when a bound is within the error bound of the lower bound; the settled bounds'
-  // largest is what the upper bound reports.
-  bool settle(double upper) {
-    if (upper > bounds_.lower + error_bound_) return false;
-    settled_max_ = std::max(settled_max_, upper);
-    return true;
-  }
+  // A bound within the error bound of the lower bound leaves nothing to refine.
+  bool settled(double upper) const { return upper <= lower_ + error_bound_; }
 
-  void raise_lower(double d) { bounds_.lower = std::max(bounds_.lower, d); }
+  void raise_lower(double d) { lower_ = std::max(lower_, d); }
 
   // Upper bound of a vertex's distance and a face attaining it: the nearest face around its
   // counterpart or around a neighbour's face found so far, then a walk over `to` to ever
@@ -105,10 +100,7 @@ class OneSided {
     if (n.distance != kUnknown) return n;
     const Vec3& p = from_[v];
     NearestFace best{std::numeric_limits<double>::infinity(), 0};
-    auto consider = [&](std::uint32_t f) {
-      const double d = grid_.distance_to_face(p, f);
-      if (d < best.distance || (d == best.distance && f < best.face)) best = {d, f};
-    };
+    const auto consider = [&](std::uint32_t f) { grid_.consider(p, f, best); };
     for (const std::uint32_t f : shared_.faces_around(v)) {
       consider(f);
       for (const std::uint32_t u : shared_.faces()[f])
@@ -152,7 +144,7 @@ class OneSided {
 
   void push(Piece piece) {
     piece.order = next_order_++;
-    if (!settle(piece.upper)) queue_.push(piece);
+    if (!settled(piece.upper)) queue_.push(piece);
   }
 
   void seed() {
@@ -179,11 +171,11 @@ class OneSided {
         apart = std::max(apart, (corner[i] - to_[t[i]]).norm());
         longest_edge = std::max(longest_edge, (corner[i] - corner[(i + 1) % 3]).norm());
       }
-      if (settle(apart)) continue;
+      if (settled(apart)) continue;
       // Every point is within the longest edge of a corner.
       const NearestFace n0 = local_nearest(t[0]), n1 = local_nearest(t[1]),
                         n2 = local_nearest(t[2]);
-      if (settle(std::max({n0.distance, n1.distance, n2.distance}) + longest_edge)) continue;
+      if (settled(std::max({n0.distance, n1.distance, n2.distance}) + longest_edge)) continue;
       const std::array<std::uint32_t, 4> candidates{f, n0.face, n1.face, n2.face};
       const double upper = std::min(apart, bound(corner, candidates));
       push({upper, corner, {n0.face, n1.face, n2.face}, f, 0, false, 0});
@@ -194,7 +186,7 @@ class OneSided {
     while (!queue_.empty()) {
       const Piece piece = queue_.top();
       queue_.pop();
-      if (settle(piece.upper)) break;  // the largest bound left: everything is settled
+      if (settled(piece.upper)) break;  // the largest bound left: everything is settled
       if (!piece.exact) {
         const Triangle& t = shared_.faces()[piece.face];
         Piece exact = piece;
@@ -206,13 +198,8 @@ class OneSided {
         push(exact);
         continue;
       }
-      if (piece.level >= kMaxLevel) {
-        unresolved_ = std::max(unresolved_, piece.upper);
-        continue;
-      }
-      split(piece);
+      if (piece.level < kMaxLevel) split(piece);
     }
-    bounds_.upper = std::max({bounds_.upper, bounds_.lower, settled_max_, unresolved_});
   }
 
   void split(const Piece& piece) {
@@ -223,10 +210,7 @@ class OneSided {
     for (int i = 0; i < 3; ++i) {
       mid[i] = 0.5 * (piece.corner[i] + piece.corner[(i + 1) % 3]);
       NearestFace start{std::numeric_limits<double>::infinity(), 0};
-      for (const std::uint32_t f : parent) {
-        const double d = grid_.distance_to_face(mid[i], f);
-        if (d < start.distance || (d == start.distance && f < start.face)) start = {d, f};
-      }
+      for (const std::uint32_t f : parent) grid_.consider(mid[i], f, start);
       const NearestFace n = grid_.nearest(mid[i], start);
       raise_lower(n.distance);
       mid_near[i] = n.face;
@@ -246,7 +230,6 @@ class OneSided {
       const std::array<std::uint32_t, 7> candidates{
           parent[0], parent[1], parent[2], parent[3], child.near[0], child.near[1], child.near[2]};
       child.upper = std::min(piece.upper, bound(child.corner, candidates));
-      ++bounds_.refined_pieces;
       push(child);
     }
   }
@@ -255,22 +238,20 @@ class OneSided {
   std::span<const Vec3> from_, to_;
   FaceGrid grid_;
   double error_bound_;
-  HausdorffBounds& bounds_;
+  double& lower_;
   std::vector<NearestFace> local_, exact_;
   std::priority_queue<Piece, std::vector<Piece>, LowerPriority> queue_;
   std::uint64_t next_order_ = 0;
-  double settled_max_ = 0.0;
-  double unresolved_ = 0.0;  // pieces at kMaxLevel still open
 };
 
 }  // namespace
 
-HausdorffBounds same_faces_symmetric_hausdorff(const SharedFaces& shared, std::span<const Vec3> a,
-                                               std::span<const Vec3> b, double error_bound) {
-  HausdorffBounds bounds;
-  OneSided(shared, a, b, error_bound, bounds).run();
-  OneSided(shared, b, a, error_bound, bounds).run();
-  return bounds;
+double same_faces_symmetric_hausdorff(const SharedFaces& shared, std::span<const Vec3> a,
+                                      std::span<const Vec3> b, double error_bound) {
+  double lower = 0.0;
+  OneSided(shared, a, b, error_bound, lower).run();
+  OneSided(shared, b, a, error_bound, lower).run();
+  return lower;
 }
 
 }  // namespace ccm::validators::detail

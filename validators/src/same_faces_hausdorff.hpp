@@ -30,14 +30,9 @@ class SharedFaces {
   std::vector<std::uint32_t> around_;
 };
 
-struct HausdorffBounds {
-  double lower = 0.0;  // attained by a point of one surface: the value to report
-  double upper = 0.0;  // no point is farther than this; upper - lower <= the error bound
-  std::size_t refined_pieces = 0;  // sub-triangles the bounds needed (for the benchmarks)
-};
-
 // Both position sets have shared.vertex_count() entries; error_bound > 0, in their units.
-HausdorffBounds same_faces_symmetric_hausdorff(const SharedFaces& shared, std::span<const Vec3> a,
-                                               std::span<const Vec3> b, double error_bound);
+// Returns a distance some point attains, at most error_bound below the true one.
+double same_faces_symmetric_hausdorff(const SharedFaces& shared, std::span<const Vec3> a,
+                                      std::span<const Vec3> b, double error_bound);
 
 }  // namespace ccm::validators::detail
