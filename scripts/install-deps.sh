@@ -10,6 +10,7 @@ build_pkgs=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libopenmesh-dev libtbb-dev libassimp-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  tetgen  # the elastic reference's volume mesh (run as a child process)
   libembree-dev libopenimageio-dev openimageio-tools fonts-dejavu-core
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -35,13 +35,13 @@ validators::ElasticOptions elastic_options(const Scenario& scenario) {
   validators::ElasticOptions options;
   const ReferenceSettings& ref = scenario.reference;
   options.cell_size = ref.cell_size;
-  options.volume_weight = ref.volume_weight;
-  options.joint_core_fraction = ref.joint_core_fraction;
+  options.core_radius = ref.core_radius;
+  options.core_stop = ref.core_stop;
+  options.poisson_ratio = ref.poisson_ratio;
   options.contact_gap = ref.contact_gap;
   options.contact_reach = ref.contact_reach;
-  options.contact_weight = ref.contact_weight;
-  options.core_taper = ref.core_taper;
-  options.core_clearance = ref.core_clearance;
+  options.contact_stiffness = ref.contact_stiffness;
+  options.solve_reach = ref.solve_reach;
   options.max_step_deg = ref.max_step_deg;
   options.max_iterations = static_cast<unsigned>(ref.max_iterations);
   options.tolerance = ref.tolerance;
@@ -149,8 +149,8 @@ std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& 
     // converged has no reference.
     if (!e.converged) {
       const std::string what = fmt::format(
-          "the elastic solve did not converge ({} iterations, residual {:.3g} limb radii against "
-          "a tolerance of {:.3g})",
+          "the elastic solve did not converge ({} Newton iterations, decrement {:.3g} of mu x "
+          "volume against a tolerance of {:.3g})",
           e.iterations, e.residual, options.tolerance);
       if (!(e.residual <= kStalledFactor * options.tolerance)) {
         out.reason = "no reference: " + what;

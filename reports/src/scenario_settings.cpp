@@ -87,29 +87,30 @@ void read_reference(const toml::table& table, const std::string& source,
   };
   read_in_range(r, "cell_size", ref.cell_size, within(0.05, 2.0),
                 "must lie in [0.05, 2] limb radii (finer meshes cost cubically more)");
-  read_in_range(r, "volume_weight", ref.volume_weight, within(0.0, 1e6), "must lie in [0, 1e6]");
   read_in_range(
-      r, "joint_core_fraction", ref.joint_core_fraction,
-      [](double v) { return v >= 0.0 && v < 1.0; },
-      "must lie in [0, 1) (the joint's core must stay inside the limb)");
-  read_in_range(r, "core_clearance", ref.core_clearance, within(0.0, 4.0),
-                "must lie in [0, 4] limb radii");
+      r, "core_radius", ref.core_radius, [](double v) { return v > 0.0 && v <= 0.5; },
+      "must lie in (0, 0.5] of the local limb radius (a bone is at most half the limb)");
+  read_in_range(r, "core_stop", ref.core_stop, within(0.0, 4.0), "must lie in [0, 4] joint radii");
+  read_in_range(
+      r, "poisson_ratio", ref.poisson_ratio, [](double v) { return v >= 0.0 && v <= 0.495; },
+      "must lie in [0, 0.495] (0.5 is incompressible, which linear tets lock on)");
   read_in_range(r, "contact_gap", ref.contact_gap, within(0.0, 0.2),
                 "must lie in [0, 0.2] limb radii");
   read_in_range(
       r, "contact_reach", ref.contact_reach, [](double v) { return v > 0.0 && v <= 20.0; },
       "must lie in (0, 20] (times the joint's radius plus blend half-width)");
-  read_in_range(r, "contact_weight", ref.contact_weight, within(0.0, 1e4), "must lie in [0, 1e4]");
+  read_in_range(r, "contact_stiffness", ref.contact_stiffness, within(1.0, 1e6),
+                "must lie in [1, 1e6] (times the tissue's own stiffness)");
   read_in_range(
-      r, "core_taper", ref.core_taper, [](double v) { return v > 0.0 && v <= 4.0; },
-      "must lie in (0, 4]");
+      r, "solve_reach", ref.solve_reach, [](double v) { return v > 0.0 && v <= 100.0; },
+      "must lie in (0, 100] (times the joint's radius plus blend half-width)");
   read_in_range(r, "max_step_deg", ref.max_step_deg, within(0.5, 90.0),
                 "must lie in [0.5, 90] degrees");
   read_in_range(
-      r, "max_iterations", ref.max_iterations, [](int v) { return v >= 1 && v <= 100000; },
-      "must lie in [1, 100000]");
-  read_in_range(r, "tolerance", ref.tolerance, within(1e-9, 1e-2),
-                "must lie in [1e-9, 1e-2] limb radii");
+      r, "max_iterations", ref.max_iterations, [](int v) { return v >= 1 && v <= 1000; },
+      "must lie in [1, 1000]");
+  read_in_range(r, "tolerance", ref.tolerance, within(1e-14, 1e-4),
+                "must lie in [1e-14, 1e-4] (Newton's decrement over mu x the tissue's volume)");
   if (ref.kind == "meshes") {
     require(r, "meshes", !meshes.empty(), "kind = \"meshes\" needs one mesh file per frame");
     require(r, "kind", scenes.size() == 1 && scenes.front().animations.size() <= 1,

@@ -83,9 +83,9 @@ TEST(ReferenceStage, SecondRunReadsTheCacheBitForBitAndAChangedSettingMisses) {
   EXPECT_EQ(changed.reference_cache.hits, 0u);
   EXPECT_EQ(changed.reference_cache.misses, 1u);
 
-  // A solver setting reaches the solve: a soft volume term misses the cache and keeps less
+  // A solver setting reaches the solve: a compressible tissue misses the cache and keeps less
   // volume at 120 degrees than the default's.
-  write_text(scenario, tiny_scenario(0.5) + "volume_weight = 0.0\n");
+  write_text(scenario, tiny_scenario(0.5) + "poisson_ratio = 0.2\n");
   ASSERT_EQ(run(scenario, folder / "soft", cache).exit_code, 0);
   const Report soft = read_report_folder(folder / "soft");
   EXPECT_EQ(soft.reference_cache.misses, 1u);

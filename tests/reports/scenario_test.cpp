@@ -140,14 +140,14 @@ TEST(Scenario, ReferenceKeysAreChecked) {
                "must be \"elastic\", \"surface_arap\" or \"meshes\"");
   expect_error(std::string(kScene) + "[reference]\ncell_size = 0.01\n", 4, "reference.cell_size",
                "must lie in [0.05, 2]");
-  expect_error(std::string(kScene) + "[reference]\njoint_core_fraction = 1.0\n", 4,
-               "reference.joint_core_fraction", "must lie in [0, 1)");
-  expect_error(std::string(kScene) + "[reference]\nvolume_weight = -1.0\n", 4,
-               "reference.volume_weight", "must lie in [0, 1e6]");
+  expect_error(std::string(kScene) + "[reference]\ncore_radius = 0.6\n", 4,
+               "reference.core_radius", "must lie in (0, 0.5]");
+  expect_error(std::string(kScene) + "[reference]\npoisson_ratio = 0.5\n", 4,
+               "reference.poisson_ratio", "must lie in [0, 0.495]");
   expect_error(std::string(kScene) + "[reference]\nmax_step_deg = 0.1\n", 4,
                "reference.max_step_deg", "must lie in [0.5, 90]");
   expect_error(std::string(kScene) + "[reference]\nmax_iterations = 0\n", 4,
-               "reference.max_iterations", "must lie in [1, 100000]");
+               "reference.max_iterations", "must lie in [1, 1000]");
   expect_error(std::string(kScene) + "[reference]\nkind = \"meshes\"\n", 3, "reference.meshes",
                "needs one mesh file per frame");
   expect_error(std::string(kScene) + "[reference]\nmeshes = [\"a.obj\"]\n", 4, "reference.meshes",

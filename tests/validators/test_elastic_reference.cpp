@@ -9,6 +9,9 @@
 #include <cstdlib>
 #include <iostream>
 #include <limits>
+#include <map>
+#include <memory>
+#include <set>
 
 #include "validator_fixtures.hpp"
 
@@ -53,48 +56,112 @@ TEST(ElasticReference, TetrahedralisesTheCylinderWithCoresOnBothBones) {
   EXPECT_GT(reference.core_vertex_count(), 0u);
   EXPECT_LT(reference.core_vertex_count(), reference.tet_vertex_count());
   const std::vector<std::size_t> sizes = reference.core_sizes();
-  ASSERT_EQ(sizes.size(), 3u);  // two bones, one joint
+  ASSERT_EQ(sizes.size(), 2u);  // one per bone: no joint core
   std::cout << "[ ELASTIC  ] " << reference.tet_count() << " tets, cores " << sizes[0] << " "
-            << sizes[1] << " " << sizes[2] << "\n";
+            << sizes[1] << "\n";
   for (const std::size_t size : sizes) EXPECT_GT(size, 3u);
 }
 
-// Each bind-mesh vertex moves with the tet whose smallest barycentric coordinate is largest
-// (the containing tet, or the nearest one for a vertex outside the tetrahedralised volume),
-// and its coordinates there reproduce it. Checked by brute force over every tet with
-// coordinates from volume ratios, not the reference's own solve: it pins the embedding
-// search of elastic_model.cpp, the tets it skips unsolved included. On the tiny cylinder
-// about half of the vertices lie outside (the tets' boundary is inscribed in the surface).
-TEST(ElasticReference, EachVertexMovesWithTheTetWhoseSmallestCoordinateIsLargest) {
+// The anatomy: core vertices lie within 0.4 of the limb radius of their bone's axis (the x
+// axis) and at least 0.6 joint radii from the joint along it, on their bone's side; skin
+// vertices are never rigid; and the cores fill those bounds (the criterion is not vacuous).
+TEST(ElasticReference, CoresAreThinAndStopShortOfTheJoint) {
   const Rig& rig = tiny_cylinder().rig;
   const ElasticReference& reference = tiny_reference();
-  const std::vector<std::array<Vec3, 4>> tets = reference.rest_tets();
+  const std::vector<int> core = reference.core_of_tet_vertices();
+  const std::vector<Vec3> X = reference.tet_vertices();
+  ASSERT_EQ(core.size(), X.size());
+  const Joint& joint = rig.joints.front();
+  for (std::size_t v = 0; v < rig.bind_mesh.vertex_count(); ++v) EXPECT_EQ(core[v], -1) << v;
+  double widest = 0.0, nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < X.size(); ++i) {
+    if (core[i] < 0) continue;
+    const double along = (X[i] - joint.centre).dot(joint.limb_axis);
+    const double radial = (X[i] - joint.centre - along * joint.limb_axis).norm();
+    EXPECT_LT(radial, 0.4 * rig.limb_radius) << i;
+    EXPECT_GE(std::abs(along), 0.6 * joint.bind_radius) << i;
+    EXPECT_EQ(core[i], along < 0.0 ? joint.parent_bone : joint.child_bone) << i;
+    widest = std::max(widest, radial);
+    nearest = std::min(nearest, std::abs(along));
+  }
+  std::cout << "[ ELASTIC  ] cores: widest " << widest / rig.limb_radius << " limb radii, nearest "
+            << nearest / joint.bind_radius << " joint radii from the joint\n";
+  EXPECT_GT(widest, 0.2 * rig.limb_radius);
+  EXPECT_LT(nearest, 1.2 * joint.bind_radius);
+}
+
+// TetGen keeps the skin: every bind vertex is a tet vertex (its embedding is coordinate 1 at
+// a corner that is the vertex itself), and the tets' boundary faces are exactly the bind
+// mesh's triangles. Counted by brute force over the tets' faces.
+TEST(ElasticReference, TheSkinIsTheTissuesOwnBoundary) {
+  const Rig& rig = tiny_cylinder().rig;
+  const ElasticReference& reference = tiny_reference();
+  ASSERT_TRUE(reference.surface_is_tet_boundary());
   const std::vector<ElasticReference::Embedding> embedding = reference.surface_embedding();
   ASSERT_EQ(embedding.size(), rig.bind_mesh.vertex_count());
-  const auto volume = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-    return (b - a).cross(c - a).dot(d - a);
-  };
-  const auto smallest = [&](const std::array<Vec3, 4>& t, const Vec3& p) {
-    return std::min({volume(p, t[1], t[2], t[3]), volume(t[0], p, t[2], t[3]),
-                     volume(t[0], t[1], p, t[3]), volume(t[0], t[1], t[2], p)}) /
-           volume(t[0], t[1], t[2], t[3]);
-  };
-  std::size_t outside = 0;
   for (std::size_t v = 0; v < embedding.size(); ++v) {
-    const Vec3& p = rig.bind_mesh.positions[v];
-    const ElasticReference::Embedding& e = embedding[v];
-    Vec3 reproduced = Vec3::Zero();
-    for (int i = 0; i < 4; ++i) reproduced += e.coordinates[i] * e.tet[i];
-    EXPECT_LT((reproduced - p).norm(), 1e-12) << "vertex " << v;
-    EXPECT_NEAR(e.coordinates.sum(), 1.0, 1e-12) << "vertex " << v;
-    double best = -std::numeric_limits<double>::infinity();
-    for (const auto& t : tets) best = std::max(best, smallest(t, p));
-    EXPECT_NEAR(smallest(e.tet, p), best, 1e-9) << "vertex " << v;
-    EXPECT_NEAR(e.coordinates.minCoeff(), best, 1e-9) << "vertex " << v;
-    if (best < 0.0) ++outside;
+    int corner = -1;
+    for (int k = 0; k < 4; ++k)
+      if (embedding[v].coordinates[k] == 1.0) corner = k;
+    ASSERT_GE(corner, 0) << v;
+    EXPECT_EQ(embedding[v].tet[static_cast<std::size_t>(corner)], rig.bind_mesh.positions[v]) << v;
   }
-  EXPECT_GT(outside, 0u);  // the outside case is exercised
-  EXPECT_LT(outside, embedding.size());
+  // Boundary faces: faces of exactly one tet, as sorted corner positions.
+  using Face = std::array<std::array<double, 3>, 3>;
+  const auto key = [](Vec3 a, Vec3 b, Vec3 c) {
+    Face f{{{a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}, {c.x(), c.y(), c.z()}}};
+    std::sort(f.begin(), f.end());
+    return f;
+  };
+  std::map<Face, int> count;
+  for (const auto& t : reference.rest_tets())
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<Vec3, 3> f;
+      for (int k = 0, n = 0; k < 4; ++k)
+        if (k != skip) f[static_cast<std::size_t>(n++)] = t[static_cast<std::size_t>(k)];
+      ++count[key(f[0], f[1], f[2])];
+    }
+  std::set<Face> boundary;
+  for (const auto& [face, n] : count)
+    if (n == 1) boundary.insert(face);
+  std::set<Face> skin;
+  const auto& p = rig.bind_mesh.positions;
+  for (const Triangle& t : rig.bind_mesh.triangles) skin.insert(key(p[t[0]], p[t[1]], p[t[2]]));
+  EXPECT_EQ(boundary, skin);
+}
+
+// Without TetGen (not on the PATH) the reference still builds, on Mesh_3's tets with the
+// skin embedded, and says so in a warning.
+TEST(ElasticReference, WithoutTetgenFallsBackToMesh3WithAWarning) {
+  const Rig& rig = tiny_cylinder().rig;
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", "/nonexistent", 1);
+  std::unique_ptr<ElasticReference> reference;
+  try {
+    reference = std::make_unique<ElasticReference>(rig, test_options());
+  } catch (...) {
+    ::setenv("PATH", path.c_str(), 1);
+    throw;
+  }
+  ::setenv("PATH", path.c_str(), 1);
+  EXPECT_FALSE(reference->surface_is_tet_boundary());
+  EXPECT_EQ(reference->warnings().count("reference_mesh_fallback"), 1u);
+  const ElasticFrame frame = reference->solve(bend_sweep(rig, 30.0, 30.0)).back();
+  EXPECT_TRUE(frame.converged);
+  EXPECT_EQ(frame.inverted_tets, 0u);
+}
+
+// The hook runs while TetGen meshes: what it throws ends the construction (TetGen killed).
+TEST(ElasticReference, TheHookStopsTheMeshing) {
+  struct Stop {};
+  int calls = 0;
+  EXPECT_THROW(ElasticReference(tiny_cylinder().rig, test_options(),
+                                [&] {
+                                  ++calls;
+                                  throw Stop{};
+                                }),
+               Stop);
+  EXPECT_EQ(calls, 1);
 }
 
 TEST(ElasticReference, ReproducesARigidMotionOfTheWholeSkeletonExactly) {
@@ -136,23 +203,25 @@ TEST(ElasticReference, MaterialPulledOrPushedAlongTheLimbKeepsItsVolume) {
     std::cout << "[ ELASTIC  ] shift " << shift << ": reference volume " << reference_volume
               << ", LBS " << lbs_volume << "\n";
   }
-  // The volume term does it: without it (plain volumetric ARAP) the same pull changes the
-  // volume several times as much.
-  ElasticOptions no_volume_term = test_options();
-  no_volume_term.volume_weight = 0.0;
-  const ElasticReference arap(rig, no_volume_term);
+  // The near-incompressibility does it: a compressible tissue (Poisson ratio 0.2) under the
+  // same pull changes its volume several times as much.
+  ElasticOptions compressible = test_options();
+  compressible.poisson_ratio = 0.2;
+  const ElasticReference soft(rig, compressible);
   Pose pull = Pose::identity(rig.skeleton.bone_count());
   pull.local[1] = Eigen::Translation3d(0.3 * rig.limb_radius, 0.0, 0.0);
-  const double arap_volume =
-      *validator.measure(pull, arap.solve(std::vector<Pose>{pull}).front().positions)
+  const double soft_volume =
+      *validator.measure(pull, soft.solve(std::vector<Pose>{pull}).front().positions)
            .volume_ratio.value;
-  std::cout << "[ ELASTIC  ] shift 0.3 without the volume term: " << arap_volume << "\n";
-  EXPECT_GT(arap_volume - 1.0, 0.02);
+  const double stiff_volume =
+      *validator.measure(pull, tiny_reference().solve(std::vector<Pose>{pull}).front().positions)
+           .volume_ratio.value;
+  std::cout << "[ ELASTIC  ] shift 0.3 with Poisson ratio 0.2: " << soft_volume << "\n";
+  EXPECT_GT(soft_volume - 1.0, 3.0 * std::abs(stiff_volume - 1.0));
 }
 
 // An interrupted run must stop inside a sequence: the caller's hook runs before every load
-// step (a 30-degree frame is three 10-degree steps) and every 16 iterations of one, and what
-// it throws ends the solve.
+// step and every Newton iteration, and what it throws ends the solve.
 TEST(ElasticReference, TheHookRunsThroughTheSolveAndItsExceptionStopsIt) {
   const Rig& rig = tiny_cylinder().rig;
   const std::vector<Pose> poses = bend_sweep(rig, 60.0, 30.0);  // 0, 30, 60 degrees
@@ -161,9 +230,10 @@ TEST(ElasticReference, TheHookRunsThroughTheSolveAndItsExceptionStopsIt) {
   ASSERT_EQ(frames.size(), 3u);
   unsigned iterations = 0;
   for (const ElasticFrame& frame : frames) iterations += frame.iterations;
-  EXPECT_GE(calls, 1 + 3 + 3);                                      // every load step
-  EXPECT_LE(calls, 1 + 3 + 3 + static_cast<int>(iterations / 16));  // and every 16 iterations
-  // Thrown at the last call of that solve: the solve ends there, with what it threw.
+  EXPECT_GT(iterations, 0u);
+  // Every iteration (the converged last one included) and every load step (30 degrees is
+  // three 10-degree steps at least).
+  EXPECT_GE(calls, static_cast<int>(iterations) + 1 + 3 + 3);
   struct Stop {};
   const int last = calls;
   calls = 0;
@@ -175,9 +245,9 @@ TEST(ElasticReference, TheHookRunsThroughTheSolveAndItsExceptionStopsIt) {
   EXPECT_EQ(calls, last);
 }
 
-// The targets on a small cylinder: volume within 1 % of bind and no inverted tet
-// through 150 degrees, no self-intersection through 120 (at 150 the inner elbow's creased
-// surfaces touch), no collapse towards the joint centre.
+// The targets on a small cylinder: volume within 1 % of bind, no inverted tet and no
+// self-intersecting face pair through 150 degrees (the inner elbow creases on the contact
+// plane), no collapse towards the joint centre.
 TEST(ElasticReference, BendTo150DegreesKeepsVolumeWithinOnePercentWithoutFoldingOrInverting) {
   const Rig& rig = tiny_cylinder().rig;
   const FrameValidator validator(rig);
@@ -194,9 +264,7 @@ TEST(ElasticReference, BendTo150DegreesKeepsVolumeWithinOnePercentWithoutFolding
     EXPECT_LT(frames[f].residual, test_options().tolerance);
     EXPECT_EQ(frames[f].inverted_tets, 0u) << 10 * f << " degrees";
     EXPECT_NEAR(*m.volume_ratio.value, 1.0, 0.01) << 10 * f << " degrees";
-    if (10 * f <= 120) {
-      EXPECT_EQ(*m.self_intersections.value, 0.0) << 10 * f << " degrees";
-    }
+    EXPECT_EQ(*m.self_intersections.value, 0.0) << 10 * f << " degrees";
     // The joint ball keeps the elbow round: no collapse towards the joint centre.
     EXPECT_GT(*m.joint_min_distance_ratio.value, 0.8) << 10 * f << " degrees";
   }

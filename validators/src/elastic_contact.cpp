@@ -1,6 +1,7 @@
-// The elastic reference's contact constraints: at a bending joint, the material on either
-// side of the plane bisecting the two bones stays on its side. Built once per rig (the sets
-// and their weights in the global matrix); the planes and projections per load step.
+// The elastic reference's contact: at a bending joint, the material on either side of the
+// plane bisecting the two bones stays on its side, by a stiff one-sided quadratic penalty in
+// the energy Newton minimises (piecewise quadratic, so Newton's steps stay exact on it).
+// Built once per rig (the sets); the planes and the penalty per load step.
 #include <cmath>
 #include <utility>
 
@@ -13,7 +14,7 @@ using elastic::Plane;
 void ElasticReference::State::build_contact_sets() {
   const Mesh& bind = rig.bind_mesh;
   const std::vector<Vec3>& X = tets.vertices;
-  // Contact sets: per joint, free tet vertices and surface vertices near it, by bind side.
+  const double gap = options.contact_gap * scale;
   for (const Joint& j : rig.joints) {
     ContactJoint c;
     c.parent_bone = j.parent_bone;
@@ -22,41 +23,25 @@ void ElasticReference::State::build_contact_sets() {
     c.axis = j.limb_axis.normalized();
     const double reach = options.contact_reach * (j.bind_radius + j.region_half_width);
     const double on_plane = 1e-9 * scale;
-    for (const std::uint32_t v : free_vertices) {
+    for (std::uint32_t v = 0; v < X.size(); ++v) {
+      if (core_bone[v] != elastic::kFree) continue;
       const Vec3 d = X[v] - j.centre;
       const double side = d.dot(c.axis);
       if (d.norm() > reach || std::abs(side) < on_plane) continue;
       c.tet_vertices.push_back(v);
       c.tet_side.push_back(side > 0.0 ? 1.0 : -1.0);
+      // Never more than half its bind distance: the bind pose is inside the feasible set.
+      c.tet_gap.push_back(std::min(gap, 0.5 * std::abs(side)));
     }
-    for (std::uint32_t v = 0; v < bind.vertex_count(); ++v) {
-      const Vec3 d = bind.positions[v] - j.centre;
-      const double side = d.dot(c.axis);
-      if (d.norm() > reach || std::abs(side) < on_plane) continue;
-      c.surface_vertices.push_back(v);
-      c.surface_side.push_back(side > 0.0 ? 1.0 : -1.0);
-    }
-    contacts.push_back(std::move(c));
-  }
-}
-
-void ElasticReference::State::add_contact_weights(SparseMatrix& aff) {
-  const int nf = static_cast<int>(free_vertices.size());
-  // Contact as a projective-dynamics constraint: each constrained free vertex is pulled
-  // towards its projection onto the feasible side of every plane, with a weight of
-  // `contact_weight` times its own diagonal. The constraint set is fixed (a feasible vertex's
-  // target is where it is, which costs nothing at a fixed point), so the matrix stays
-  // constant; the vertices next to the wall then balance against where the wall holds it,
-  // not against where the unconstrained solve would have put it.
-  contact_weight = Eigen::VectorXd::Zero(nf);
-  if (options.contact_weight > 0.0) {
-    for (const ContactJoint& c : contacts)
-      for (const std::uint32_t v : c.tet_vertices) {
-        const auto r = static_cast<Eigen::Index>(free_index[v]);
-        contact_weight[r] = options.contact_weight * aff.coeff(r, r);
+    if (!surface_is_tet_boundary)
+      for (std::uint32_t v = 0; v < bind.vertex_count(); ++v) {
+        const Vec3 d = bind.positions[v] - j.centre;
+        const double side = d.dot(c.axis);
+        if (d.norm() > reach || std::abs(side) < on_plane) continue;
+        c.surface_vertices.push_back(v);
+        c.surface_side.push_back(side > 0.0 ? 1.0 : -1.0);
       }
-    for (Eigen::Index r = 0; r < nf; ++r)
-      if (contact_weight[r] > 0.0) aff.coeffRef(r, r) += contact_weight[r];
+    contacts.push_back(std::move(c));
   }
 }
 
@@ -78,15 +63,39 @@ std::vector<Plane> ElasticReference::State::planes(std::span<const Mat34> skinni
   return out;
 }
 
-void ElasticReference::State::project_tet_vertices(const std::vector<Plane>& planes, double gap,
-                                                   std::vector<Vec3>& x) const {
+double ElasticReference::State::contact_energy(const std::vector<Plane>& planes,
+                                               const std::vector<Vec3>& x) const {
+  double energy = 0.0;
   for (std::size_t j = 0; j < contacts.size(); ++j) {
     if (!planes[j].active) continue;
     const ContactJoint& c = contacts[j];
     for (std::size_t k = 0; k < c.tet_vertices.size(); ++k) {
-      Vec3& p = x[c.tet_vertices[k]];
-      const double d = c.tet_side[k] * (p - planes[j].point).dot(planes[j].normal);
-      if (d < gap) p += (gap - d) * c.tet_side[k] * planes[j].normal;
+      const std::uint32_t v = c.tet_vertices[k];
+      const double d = c.tet_side[k] * (x[v] - planes[j].point).dot(planes[j].normal);
+      const double depth = c.tet_gap[k] - d;
+      if (depth > 0.0)
+        energy += 0.5 * options.contact_stiffness * vertex_stiffness[v] * depth * depth;
+    }
+  }
+  return energy;
+}
+
+void ElasticReference::State::add_contact_derivatives(const std::vector<Plane>& planes,
+                                                      const std::vector<Vec3>& x,
+                                                      std::vector<Vec3>& gradient,
+                                                      std::vector<Eigen::Matrix3d>& hessian) const {
+  for (std::size_t j = 0; j < contacts.size(); ++j) {
+    if (!planes[j].active) continue;
+    const ContactJoint& c = contacts[j];
+    const Vec3& n = planes[j].normal;
+    for (std::size_t k = 0; k < c.tet_vertices.size(); ++k) {
+      const std::uint32_t v = c.tet_vertices[k];
+      const double d = c.tet_side[k] * (x[v] - planes[j].point).dot(n);
+      const double depth = c.tet_gap[k] - d;
+      if (!(depth > 0.0)) continue;
+      const double stiffness = options.contact_stiffness * vertex_stiffness[v];
+      gradient[v] -= stiffness * depth * c.tet_side[k] * n;
+      hessian[v] += stiffness * n * n.transpose();
     }
   }
 }

@@ -1,6 +1,7 @@
-// The elastic reference's set-up: the volume mesh and its rest shape, the embedding of the
-// surface in it, the bones' and joints' rigid cores, and the global step's prefactored
-// matrix. No CGAL here: Mesh_3 is in tetrahedralise.cpp, hole caps in surface_geometry.cpp.
+// The elastic reference's set-up: the volume mesh (TetGen's, keeping the surface; Mesh_3's
+// with the surface embedded where TetGen refuses it) and its rest shape, the bones' rigid
+// cores, and each tet vertex's stiffness for the contact penalty. No CGAL here: Mesh_3 is in
+// tetrahedralise.cpp, hole caps in surface_geometry.cpp.
 #include <fmt/format.h>
 
 #include <Eigen/LU>
@@ -12,12 +13,12 @@
 
 #include "elastic_state.hpp"
 #include "surface_geometry.hpp"
+#include "tetgen_mesher.hpp"
 
 namespace ccm::validators {
 namespace {
 
 using elastic::kFree;
-using elastic::SparseMatrix;
 using elastic::Tet;
 
 // A uniform grid of boxes for nearest-element queries (tets, surface vertices).
@@ -70,7 +71,8 @@ Eigen::Vector4d barycentric(const std::array<Vec3, 4>& t, const Vec3& p) {
 
 }  // namespace
 
-ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
+ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options,
+                                   const std::function<void()>& check_stop)
     : state_(std::make_unique<State>(rig, options)) {
   State& s = *state_;
   const Mesh& bind = rig.bind_mesh;
@@ -78,6 +80,9 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
   if (rig.weights.vertex_count() != bind.vertex_count())
     throw InputError(fmt::format("{}: {} weight rows for {} vertices", rig.name,
                                  rig.weights.vertex_count(), bind.vertex_count()));
+  if (!(options.poisson_ratio >= 0.0 && options.poisson_ratio < 0.5))
+    throw InputError(fmt::format("{}: elastic reference: Poisson ratio {} is outside [0, 0.5)",
+                                 rig.name, options.poisson_ratio));
   if (!(rig.limb_radius > 0.0))
     throw InputError(fmt::format("{}: limb radius must be positive", rig.name));
   s.scale = rig.limb_radius;
@@ -100,8 +105,23 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
                                  rig.name, caps.size()));
     }
   }
-  s.tets = detail::tetrahedralise(closed, options.cell_size * s.scale,
-                                  options.facet_distance * s.scale, rig.name);
+  // TetGen keeps the surface (its vertices are tet vertices: the skin is the tissue's own
+  // boundary); a surface it refuses (one that intersects itself, say) falls back to Mesh_3,
+  // which approximates it and embeds it.
+  try {
+    detail::TetgenOptions tetgen;
+    const double edge = options.cell_size * s.scale;
+    tetgen.max_volume = edge * edge * edge / (6.0 * std::sqrt(2.0));  // a regular tet's
+    s.tets = detail::tetrahedralise_keeping_surface(closed, tetgen, rig.name, check_stop);
+    s.surface_is_tet_boundary = true;
+  } catch (const ReferenceError& e) {
+    s.warnings.add(
+        "reference_mesh_fallback",
+        fmt::format("{}; the surface is embedded in CGAL Mesh_3 tets instead", e.what()));
+    if (check_stop) check_stop();
+    s.tets = detail::tetrahedralise(closed, options.cell_size * s.scale,
+                                    options.facet_distance * s.scale, rig.name);
+  }
   const std::size_t nt = s.tets.tets.size(), nv = s.tets.vertices.size();
   const std::vector<Vec3>& X = s.tets.vertices;
 
@@ -118,6 +138,7 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
       throw ReferenceError(
           fmt::format("{}: elastic reference: Mesh_3 produced a flat tet", rig.name));
     s.rest_inverse[t] = dm.inverse();
+    s.total_volume += s.rest_volume[t];
     Eigen::AlignedBox3d box;
     for (const std::uint32_t v : q) box.extend(X[v]);
     largest_extent = std::max(largest_extent, box.sizes().maxCoeff());
@@ -134,7 +155,7 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
   Eigen::AlignedBox3d bounds;
   for (const Vec3& p : X) bounds.extend(p);
   for (const Vec3& p : bind.positions) bounds.extend(p);
-  {
+  if (!s.surface_is_tet_boundary) {
     BoxGrid grid(bounds, largest_extent);
     std::vector<Eigen::AlignedBox3d> tet_box(nt);
     std::vector<double> tet_diagonal(nt);
@@ -248,58 +269,34 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
           fmt::format("{}: joint '{}' names a bone the skeleton lacks", rig.name, j.name));
   }
 
-  // Cores.
+  // Cores: within `core_radius` of the local radius (axis distance + depth) of a bone's
+  // axis, and at least `core_stop` x the joint's bind radius along the bone from each of its
+  // joints. Nothing rigid crosses a joint: the tissue there is free to bend and crease.
   s.core_bone.assign(nv, kFree);
+  std::size_t core_count = 0;
   for (std::size_t i = 0; i < nv; ++i) {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < nb; ++b) {
       const Vec3 segment = tail[b] - head[b];
       const double length = segment.norm();
-      const double t = length > 0.0
-                           ? std::clamp((X[i] - head[b]).dot(segment) / (length * length), 0.0, 1.0)
-                           : 0.0;
+      if (!(length > 0.0)) continue;
+      const double t = std::clamp((X[i] - head[b]).dot(segment) / (length * length), 0.0, 1.0);
       const double axis_distance = (X[i] - (head[b] + t * segment)).norm();
-      if (!(axis_distance < options.core_fraction * (axis_distance + depth[i]))) continue;
-      // Distance along the bone beyond the joint's own core, and one tet further: a tet
-      // whose corners are all rigid in two different cores would be sheared by force.
-      double from_joint = std::numeric_limits<double>::infinity();
-      const double clearance = std::max(options.cell_size, options.core_clearance) * s.scale;
-      for (const Joint& j : rig.joints) {
+      if (!(axis_distance < options.core_radius * (axis_distance + depth[i]))) continue;
+      bool clear_of_joints = true;
+      for (const Joint& j : rig.joints)
         if (j.child_bone == static_cast<int>(b) || j.parent_bone == static_cast<int>(b))
-          from_joint =
-              std::min(from_joint, std::abs((X[i] - j.centre).dot(segment) / length) -
-                                       options.joint_core_fraction * j.bind_radius - clearance);
-      }
-      if (!(axis_distance <= options.core_taper * from_joint)) continue;
+          clear_of_joints = clear_of_joints && std::abs((X[i] - j.centre).dot(segment) / length) >=
+                                                   options.core_stop * j.bind_radius;
+      if (!clear_of_joints) continue;
       if (axis_distance < best) {
         best = axis_distance;
         s.core_bone[i] = static_cast<std::uint32_t>(b);
       }
     }
+    if (s.core_bone[i] != kFree) ++core_count;
   }
-  // Joint cores: the tet vertices within `joint_core_fraction` of the joint's bind radius
-  // of its centre turn rigidly half way between the two bones (the joint's own rigid piece,
-  // as the ends of real bones): the joint stays a hinge about its centre and the outer side
-  // of a bend cannot thin into it. Half way, it sits symmetric about the bisector plane, so
-  // it never crosses the contact planes of its own joint.
-  for (std::size_t j = 0; j < rig.joints.size(); ++j) {
-    const double radius = options.joint_core_fraction * rig.joints[j].bind_radius;
-    for (std::size_t i = 0; i < nv; ++i)
-      if ((X[i] - rig.joints[j].centre).norm() < radius)
-        s.core_bone[i] = static_cast<std::uint32_t>(nb + j);
-  }
-  s.free_index.assign(nv, kFree);
-  std::vector<std::uint32_t> core_index(nv, kFree);
-  for (std::uint32_t i = 0; i < nv; ++i) {
-    if (s.core_bone[i] == kFree) {
-      s.free_index[i] = static_cast<std::uint32_t>(s.free_vertices.size());
-      s.free_vertices.push_back(i);
-    } else {
-      core_index[i] = static_cast<std::uint32_t>(s.core_vertices.size());
-      s.core_vertices.push_back(i);
-    }
-  }
-  if (s.core_vertices.empty())
+  if (core_count == 0)
     throw ReferenceError(fmt::format(
         "{}: elastic reference: no tet vertex lies in a bone's core (no bone runs inside the "
         "mesh)",
@@ -316,7 +313,8 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
     for (const Tet& q : s.tets.tets)
       for (int k = 1; k < 4; ++k) parent[find(q[k])] = find(q[0]);
     std::vector<bool> anchored(nv, false);
-    for (const std::uint32_t v : s.core_vertices) anchored[find(v)] = true;
+    for (std::uint32_t v = 0; v < nv; ++v)
+      if (s.core_bone[v] != kFree) anchored[find(v)] = true;
     for (std::uint32_t v = 0; v < nv; ++v)
       if (!anchored[find(v)])
         throw ReferenceError(fmt::format(
@@ -324,62 +322,19 @@ ElasticReference::ElasticReference(const Rig& rig, ElasticOptions options)
             rig.name));
   }
 
-  // The global step's matrix: sum_t w_t G_t^T G_t (a scalar Laplacian, shared by x, y, z).
-  s.tet_weight.resize(nt);
-  std::vector<Eigen::Triplet<double>> g;
-  g.reserve(nt * 12);
+  // Each tet vertex's stiffness in the bind pose: at F = I the Neo-Hookean Hessian is
+  // mu I + (mu + lambda) (transpose and trace terms), whose diagonal for a corner with shape
+  // gradient h is about (2 mu + lambda) |h|^2 V per tet.
+  s.vertex_stiffness.assign(nv, 0.0);
   for (std::size_t t = 0; t < nt; ++t) {
-    s.tet_weight[t] = s.rest_volume[t] * (1.0 + options.volume_weight);
     const Eigen::Matrix3d& B = s.rest_inverse[t];
-    // F = sum_k (x_k - x_0) B.row(k - 1): F^T row r = sum_j h_j[r] x_j^T.
-    const Vec3 h0 = -(B.row(0) + B.row(1) + B.row(2)).transpose();
-    const std::array<Vec3, 4> h{h0, B.row(0).transpose(), B.row(1).transpose(),
-                                B.row(2).transpose()};
-    for (int j = 0; j < 4; ++j)
-      for (int r = 0; r < 3; ++r)
-        g.emplace_back(static_cast<int>(3 * t + r), static_cast<int>(s.tets.tets[t][j]), h[j][r]);
+    const std::array<Vec3, 4> h{-(B.row(0) + B.row(1) + B.row(2)).transpose(), B.row(0).transpose(),
+                                B.row(1).transpose(), B.row(2).transpose()};
+    for (int k = 0; k < 4; ++k)
+      s.vertex_stiffness[s.tets.tets[t][k]] +=
+          (2.0 * s.material.mu + s.material.lambda) * h[k].squaredNorm() * s.rest_volume[t];
   }
-  s.gradient.resize(static_cast<int>(3 * nt), static_cast<int>(nv));
-  s.gradient.setFromTriplets(g.begin(), g.end());
-  Eigen::VectorXd w(3 * nt);
-  for (std::size_t t = 0; t < nt; ++t) w.segment<3>(3 * t).setConstant(s.tet_weight[t]);
-  const SparseMatrix gtw = SparseMatrix(s.gradient.transpose()) * w.asDiagonal();
-  const SparseMatrix a = gtw * s.gradient;
-  // Split into free and core blocks.
-  std::vector<Eigen::Triplet<double>> ff, fc;
-  for (int col = 0; col < a.outerSize(); ++col)
-    for (SparseMatrix::InnerIterator it(a, col); it; ++it) {
-      const std::uint32_t r = s.free_index[it.row()];
-      if (r == kFree) continue;
-      if (s.free_index[it.col()] != kFree)
-        ff.emplace_back(static_cast<int>(r), static_cast<int>(s.free_index[it.col()]), it.value());
-      else
-        fc.emplace_back(static_cast<int>(r), static_cast<int>(core_index[it.col()]), it.value());
-    }
-  const int nf = static_cast<int>(s.free_vertices.size());
-  SparseMatrix aff(nf, nf);
-  aff.setFromTriplets(ff.begin(), ff.end());
-  s.coupling.resize(nf, static_cast<int>(s.core_vertices.size()));
-  s.coupling.setFromTriplets(fc.begin(), fc.end());
-  {
-    std::vector<Eigen::Triplet<double>> rows;
-    const SparseMatrix gtw_rows = gtw;  // column-major: iterate columns (tet rows)
-    for (int col = 0; col < gtw_rows.outerSize(); ++col)
-      for (SparseMatrix::InnerIterator it(gtw_rows, col); it; ++it)
-        if (s.free_index[it.row()] != kFree)
-          rows.emplace_back(static_cast<int>(s.free_index[it.row()]), col, it.value());
-    s.gradient_t_free.resize(nf, static_cast<int>(3 * nt));
-    s.gradient_t_free.setFromTriplets(rows.begin(), rows.end());
-  }
-
   s.build_contact_sets();
-  s.add_contact_weights(aff);
-  if (nf > 0) {
-    s.solver.compute(aff);
-    if (s.solver.info() != Eigen::Success)
-      throw ReferenceError(
-          fmt::format("{}: elastic reference: the system cannot be factored", rig.name));
-  }
 }
 
 }  // namespace ccm::validators

@@ -1,13 +1,15 @@
-// ElasticReference's solve: load steps from the previous pose, each a projective-dynamics
-// loop (local step per tet, global prefactored solve, contact projection) accelerated by
-// Anderson; then the embedded surface. The set-up is in elastic_model.cpp, the contact
-// constraints in elastic_contact.cpp.
+// ElasticReference's solve: load steps from the previous pose, each minimising the tissue's
+// Neo-Hookean energy (plus the contact penalty) over the free tet vertices by Newton's
+// method with a projected Hessian and a backtracking line search; a step that does not
+// converge (or whose warm start would invert a tet) is halved. The set-up is in
+// elastic_model.cpp, the contact penalty in elastic_contact.cpp.
 #include <tbb/parallel_for.h>
 
-#include <Eigen/SVD>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <ccm/deform/lbs.hpp>
 #include <cmath>
+#include <numeric>
 
 #include "elastic_state.hpp"
 
@@ -17,25 +19,9 @@ namespace {
 using elastic::kFree;
 using elastic::Plane;
 using elastic::Tet;
-constexpr std::size_t kHistory = 5;  // Anderson acceleration: iterates remembered
-
-// The nearest matrix with det = 1 to diag(s) (Frobenius): Gauss-Newton on the constraint
-// s0 s1 s2 = 1, as the volume constraint of projective dynamics.
-Vec3 project_volume(const Vec3& s) {
-  Vec3 d = Vec3::Zero();
-  for (int it = 0; it < 20; ++it) {
-    const Vec3 x = s + d;
-    const double f = x[0] * x[1] * x[2] - 1.0;
-    const Vec3 g(x[1] * x[2], x[0] * x[2], x[0] * x[1]);
-    const double gg = g.squaredNorm();
-    if (gg < 1e-300) break;
-    const Vec3 next = (g.dot(d) - f) / gg * g;
-    const bool done = (next - d).squaredNorm() < 1e-28;
-    d = next;
-    if (done) break;
-  }
-  return s + d;
-}
+using SparseMatrix = Eigen::SparseMatrix<double>;
+using Matrix12 = Eigen::Matrix<double, 12, 12>;
+using Vector12 = Eigen::Matrix<double, 12, 1>;
 
 double rotation_angle_deg(const Affine& a, const Affine& b) {
   const Eigen::Matrix3d ra = a.rotation(), rb = b.rotation();
@@ -62,22 +48,6 @@ Pose interpolate(const Pose& from, const Pose& to, double t) {
 
 }  // namespace
 
-std::vector<Mat34> ElasticReference::State::core_placements(std::span<const Mat34> skinning) const {
-  std::vector<Mat34> out(skinning.begin(), skinning.end());
-  for (const Joint& j : rig.joints) {
-    const Mat34& p = skinning[j.parent_bone];
-    const Mat34& c = skinning[j.child_bone];
-    const Quat qp(Eigen::Matrix3d(p.leftCols<3>())), qc(Eigen::Matrix3d(c.leftCols<3>()));
-    const Eigen::Matrix3d half = qp.slerp(0.5, qc).toRotationMatrix();
-    const Vec3 centre = 0.5 * (p * j.centre.homogeneous() + c * j.centre.homogeneous());
-    Mat34 m;
-    m.leftCols<3>() = half;
-    m.col(3) = centre - half * j.centre;
-    out.push_back(m);
-  }
-  return out;
-}
-
 ElasticReference::~ElasticReference() = default;
 
 std::size_t ElasticReference::tet_count() const {
@@ -94,52 +64,328 @@ std::vector<std::array<Vec3, 4>> ElasticReference::rest_tets() const {
     out.push_back({m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]], m.vertices[t[3]]});
   return out;
 }
+std::vector<Vec3> ElasticReference::tet_vertices() const {
+  return state_->tets.vertices;
+}
 std::vector<ElasticReference::Embedding> ElasticReference::surface_embedding() const {
   const State& s = *state_;
+  const std::vector<Vec3>& X = s.tets.vertices;
   std::vector<Embedding> out;
+  if (s.surface_is_tet_boundary) {
+    // The first tet (in the mesh's order) of which the vertex is a corner, coordinate 1 there.
+    const std::size_t n = s.rig.bind_mesh.vertex_count();
+    out.resize(n);
+    std::vector<bool> found(n, false);
+    for (const Tet& q : s.tets.tets)
+      for (int k = 0; k < 4; ++k)
+        if (q[k] < n && !found[q[k]]) {
+          found[q[k]] = true;
+          out[q[k]] = {{X[q[0]], X[q[1]], X[q[2]], X[q[3]]}, Eigen::Vector4d::Unit(k)};
+        }
+    return out;
+  }
   out.reserve(s.embedding.size());
   for (std::size_t v = 0; v < s.embedding.size(); ++v) {
     const auto& t = s.embedding_tet[v];
-    out.push_back({{s.tets.vertices[t[0]], s.tets.vertices[t[1]], s.tets.vertices[t[2]],
-                    s.tets.vertices[t[3]]},
-                   s.embedding[v]});
+    out.push_back({{X[t[0]], X[t[1]], X[t[2]], X[t[3]]}, s.embedding[v]});
   }
   return out;
 }
+bool ElasticReference::surface_is_tet_boundary() const {
+  return state_->surface_is_tet_boundary;
+}
 std::size_t ElasticReference::core_vertex_count() const {
-  return state_->core_vertices.size();
+  return static_cast<std::size_t>(std::count_if(state_->core_bone.begin(), state_->core_bone.end(),
+                                                [](std::uint32_t b) { return b != kFree; }));
 }
 std::vector<std::size_t> ElasticReference::core_sizes() const {
-  std::vector<std::size_t> sizes(state_->rig.skeleton.bone_count() + state_->rig.joints.size(), 0);
+  std::vector<std::size_t> sizes(state_->rig.skeleton.bone_count(), 0);
   for (const std::uint32_t core : state_->core_bone)
     if (core != kFree) ++sizes[core];
   return sizes;
 }
+std::vector<int> ElasticReference::core_of_tet_vertices() const {
+  std::vector<int> out;
+  out.reserve(state_->core_bone.size());
+  for (const std::uint32_t core : state_->core_bone)
+    out.push_back(core == kFree ? -1 : static_cast<int>(core));
+  return out;
+}
 const WarningLog& ElasticReference::warnings() const {
   return state_->warnings;
 }
+
+namespace {
+
+// The unknowns of one solve and the fixed sparsity of their Hessian: the tissue tet
+// vertices near the joints the clip moves, three coordinates each.
+class NewtonSystem {
+ public:
+  NewtonSystem(const ElasticReference::State& s, std::vector<std::uint32_t> free_vertices)
+      : s_(s), free_vertices_(std::move(free_vertices)) {
+    const std::size_t nv = s.tets.vertices.size();
+    free_index_.assign(nv, kFree);
+    for (std::size_t k = 0; k < free_vertices_.size(); ++k)
+      free_index_[free_vertices_[k]] = static_cast<std::uint32_t>(k);
+    for (std::uint32_t t = 0; t < s.tets.tets.size(); ++t)
+      for (const std::uint32_t v : s.tets.tets[t])
+        if (free_index_[v] != kFree) {
+          active_tets_.push_back(t);
+          break;
+        }
+    // Lower triangle of the 3n x 3n Hessian: a 3x3 block per pair of free corners of a tet.
+    const int n = static_cast<int>(3 * free_vertices_.size());
+    std::vector<Eigen::Triplet<double>> entries;
+    for (std::size_t k = 0; k < free_vertices_.size(); ++k)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j <= i; ++j)
+          entries.emplace_back(static_cast<int>(3 * k) + i, static_cast<int>(3 * k) + j, 0.0);
+    for (const std::uint32_t t : active_tets_)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+          const std::uint32_t fa = free_index_[s.tets.tets[t][a]],
+                              fb = free_index_[s.tets.tets[t][b]];
+          if (fa == kFree || fb == kFree || fa <= fb) continue;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              entries.emplace_back(static_cast<int>(3 * fa) + i, static_cast<int>(3 * fb) + j, 0.0);
+        }
+    hessian_.resize(n, n);
+    hessian_.setFromTriplets(entries.begin(), entries.end());
+    hessian_.makeCompressed();
+    // Where each tet's 12 x 12 entries go (-1: a prescribed corner, or the upper triangle).
+    const auto slot = [&](int row, int col) {
+      const int* begin = hessian_.innerIndexPtr() + hessian_.outerIndexPtr()[col];
+      const int* end = hessian_.innerIndexPtr() + hessian_.outerIndexPtr()[col + 1];
+      return static_cast<int>(std::lower_bound(begin, end, row) - hessian_.innerIndexPtr());
+    };
+    scatter_.assign(active_tets_.size() * 144, -1);
+    for (std::size_t e = 0; e < active_tets_.size(); ++e)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+          const std::uint32_t fa = free_index_[s.tets.tets[active_tets_[e]][a]];
+          const std::uint32_t fb = free_index_[s.tets.tets[active_tets_[e]][b]];
+          if (fa == kFree || fb == kFree) continue;
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) {
+              const int row = static_cast<int>(3 * fa) + i, col = static_cast<int>(3 * fb) + j;
+              if (row >= col) scatter_[e * 144 + (3 * a + i) * 12 + 3 * b + j] = slot(row, col);
+            }
+        }
+    diagonal_.resize(free_vertices_.size());
+    for (std::size_t k = 0; k < free_vertices_.size(); ++k)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          diagonal_[k][3 * i + j] =
+              i >= j ? slot(static_cast<int>(3 * k) + i, static_cast<int>(3 * k) + j) : -1;
+    if (n > 0) solver_.analyzePattern(hessian_);
+    element_hessian_.resize(active_tets_.size());
+    element_gradient_.resize(active_tets_.size());
+    element_energy_.resize(active_tets_.size());
+  }
+
+  std::size_t unknowns() const { return free_vertices_.size(); }
+  const std::vector<std::uint32_t>& free_vertices() const { return free_vertices_; }
+  bool is_free(std::uint32_t v) const { return free_index_[v] != kFree; }
+
+  // The tissue's energy at x (+infinity if a tet is inverted), plus the contact penalty.
+  double energy(const std::vector<Vec3>& x, const std::vector<Plane>& planes) {
+    tbb::parallel_for(std::size_t{0}, active_tets_.size(), [&](std::size_t e) {
+      element_energy_[e] = s_.rest_volume[active_tets_[e]] * s_.material.energy(deformation(x, e));
+    });
+    return std::accumulate(element_energy_.begin(), element_energy_.end(), 0.0) +
+           s_.contact_energy(planes, x);
+  }
+
+  bool feasible(const std::vector<Vec3>& x) const {
+    for (std::size_t e = 0; e < active_tets_.size(); ++e)
+      if (!(deformation(x, e).determinant() > 0.0)) return false;
+    return true;
+  }
+
+  // One Newton direction at x: returns false if the Hessian cannot be factored. `step` gets
+  // the move per free vertex, `decrement` = -g . step (the energy a full step of the local
+  // quadratic model releases, doubled).
+  bool direction(const std::vector<Vec3>& x, const std::vector<Plane>& planes,
+                 std::vector<Vec3>& step, double& decrement) {
+    tbb::parallel_for(std::size_t{0}, active_tets_.size(), [&](std::size_t e) {
+      const Eigen::Matrix3d F = deformation(x, e);
+      const std::array<Vec3, 4> h = shape_gradients(e);
+      const double volume = s_.rest_volume[active_tets_[e]];
+      const Eigen::Matrix3d P = s_.material.stress(F);
+      // vec(F) = B x_e with B(i + 3j, 3a + i) = h_a[j] (column-major vec, corners stacked).
+      Eigen::Matrix<double, 9, 12> B = Eigen::Matrix<double, 9, 12>::Zero();
+      for (int a = 0; a < 4; ++a) {
+        element_gradient_[e].segment<3>(3 * a) = volume * P * h[a];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = h[a][j];
+      }
+      element_hessian_[e] = volume * B.transpose() * s_.material.projected_hessian(F) * B;
+    });
+    const std::size_t nv = x.size();
+    std::vector<Vec3> gradient(nv, Vec3::Zero());
+    std::vector<Eigen::Matrix3d> contact(nv, Eigen::Matrix3d::Zero());
+    double* values = hessian_.valuePtr();
+    std::fill(values, values + hessian_.nonZeros(), 0.0);
+    for (std::size_t e = 0; e < active_tets_.size(); ++e) {
+      const Tet& q = s_.tets.tets[active_tets_[e]];
+      for (int a = 0; a < 4; ++a) gradient[q[a]] += element_gradient_[e].segment<3>(3 * a);
+      const int* to = scatter_.data() + e * 144;
+      const double* from = element_hessian_[e].data();  // symmetric: order does not matter
+      for (int k = 0; k < 144; ++k)
+        if (to[k] >= 0) values[to[k]] += from[k];
+    }
+    s_.add_contact_derivatives(planes, x, gradient, contact);
+    Eigen::VectorXd g(3 * unknowns());
+    for (std::size_t k = 0; k < unknowns(); ++k) {
+      const std::uint32_t v = free_vertices_[k];
+      g.segment<3>(static_cast<Eigen::Index>(3 * k)) = gradient[v];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j <= i; ++j) values[diagonal_[k][3 * i + j]] += contact[v](i, j);
+    }
+    solver_.factorize(hessian_);
+    if (solver_.info() != Eigen::Success) {
+      // Singular (every eigenvalue of some region clamped): a small Levenberg shift.
+      double mean = 0.0;
+      for (std::size_t k = 0; k < unknowns(); ++k)
+        for (int i = 0; i < 3; ++i) mean += values[diagonal_[k][4 * i]];
+      mean /= static_cast<double>(3 * unknowns());
+      for (std::size_t k = 0; k < unknowns(); ++k)
+        for (int i = 0; i < 3; ++i) values[diagonal_[k][4 * i]] += 1e-8 * mean;
+      solver_.factorize(hessian_);
+      if (solver_.info() != Eigen::Success) return false;
+    }
+    const Eigen::VectorXd dx = solver_.solve(-g);
+    decrement = -g.dot(dx);
+    step.resize(unknowns());
+    for (std::size_t k = 0; k < unknowns(); ++k)
+      step[k] = dx.segment<3>(static_cast<Eigen::Index>(3 * k));
+    return std::isfinite(decrement);
+  }
+
+ private:
+  std::array<Vec3, 4> shape_gradients(std::size_t e) const {
+    const Eigen::Matrix3d& B = s_.rest_inverse[active_tets_[e]];
+    return {-(B.row(0) + B.row(1) + B.row(2)).transpose(), B.row(0).transpose(),
+            B.row(1).transpose(), B.row(2).transpose()};
+  }
+  Eigen::Matrix3d deformation(const std::vector<Vec3>& x, std::size_t e) const {
+    const Tet& q = s_.tets.tets[active_tets_[e]];
+    Eigen::Matrix3d ds;
+    ds << x[q[1]] - x[q[0]], x[q[2]] - x[q[0]], x[q[3]] - x[q[0]];
+    return ds * s_.rest_inverse[active_tets_[e]];
+  }
+
+  const ElasticReference::State& s_;
+  std::vector<std::uint32_t> free_vertices_, free_index_, active_tets_;
+  SparseMatrix hessian_;
+  std::vector<int> scatter_;
+  std::vector<std::array<int, 9>> diagonal_;
+  Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> solver_;
+  std::vector<Matrix12> element_hessian_;
+  std::vector<Vector12> element_gradient_;
+  std::vector<double> element_energy_;
+};
+
+// Whether the clip moves a joint: the child's placement relative to the parent's differs
+// from the bind pose's in some pose.
+std::vector<bool> moving_joints(const Rig& rig, std::span<const Pose> poses) {
+  std::vector<bool> moving(rig.joints.size(), false);
+  for (const Pose& pose : poses) {
+    const std::vector<Mat34> skinning = rig.skeleton.skinning_matrices(pose);
+    for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+      const Mat34& p = skinning[rig.joints[j].parent_bone];
+      const Mat34& c = skinning[rig.joints[j].child_bone];
+      const Eigen::Matrix3d relative = p.leftCols<3>().transpose() * c.leftCols<3>();
+      const Vec3 offset = p.leftCols<3>().transpose() * (c.col(3) - p.col(3));
+      if ((relative - Eigen::Matrix3d::Identity()).norm() > 1e-9 ||
+          offset.norm() > 1e-9 * rig.limb_radius)
+        moving[j] = true;
+    }
+  }
+  return moving;
+}
+
+}  // namespace
 
 std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses,
                                                   const std::function<void()>& check_stop) const {
   const State& s = *state_;
   const Rig& rig = s.rig;
   const std::size_t nv = s.tets.vertices.size(), nt = s.tets.tets.size();
-  const std::size_t nf = s.free_vertices.size(), nc = s.core_vertices.size();
   const std::vector<Vec3>& rest = s.tets.vertices;
-  const double gap = s.options.contact_gap * s.scale;
+  const double energy_scale = s.material.mu * s.total_volume;
+
+  // The unknowns: tissue near a joint the clip moves. Everything else is placed each step
+  // by its bone (cores) or its nearest skin vertex's blend (rigid where the weights are one).
+  const std::vector<bool> moving = moving_joints(rig, poses);
+  std::vector<std::uint32_t> free_vertices;
+  for (std::uint32_t i = 0; i < nv; ++i) {
+    if (s.core_bone[i] != kFree) continue;
+    for (std::size_t j = 0; j < rig.joints.size(); ++j) {
+      const Joint& joint = rig.joints[j];
+      if (moving[j] && (rest[i] - joint.centre).norm() <=
+                           s.options.solve_reach * (joint.bind_radius + joint.region_half_width)) {
+        free_vertices.push_back(i);
+        break;
+      }
+    }
+  }
+  NewtonSystem system(s, std::move(free_vertices));
 
   std::vector<Vec3> x = rest;  // current tet-vertex positions
   Pose previous = Pose::identity(rig.skeleton.bone_count());
   std::vector<Mat34> previous_skinning = rig.skeleton.skinning_matrices(previous);
-  Eigen::MatrixXd targets(3 * nt, 3);
-  Eigen::MatrixXd core_positions(nc, 3), free_positions(nf, 3);
-  Eigen::MatrixXd u(nf, 3), g(nf, 3), f_previous(nf, 3), g_previous(nf, 3);
-  Eigen::MatrixXd delta_f(3 * nf, kHistory), delta_g(3 * nf, kHistory);
   std::vector<ElasticFrame> frames;
   frames.reserve(poses.size());
 
   auto blended = [&](std::span<const Mat34> skinning, std::uint32_t v) {
     return LinearBlendSkinning::blended_matrix(rig.weights.of(s.nearest_surface[v]), skinning);
+  };
+  // Moves every tet vertex from `from` to `to`: cores rigidly with their bone, prescribed
+  // tissue to its blend, free tissue by the change of its blend (exact for a rigid motion).
+  auto warm_start = [&](std::span<const Mat34> from, std::span<const Mat34> to,
+                        std::vector<Vec3>& positions) {
+    tbb::parallel_for(std::size_t{0}, nv, [&](std::size_t i) {
+      const auto v = static_cast<std::uint32_t>(i);
+      if (s.core_bone[i] != kFree)
+        positions[i] = to[s.core_bone[i]] * rest[i].homogeneous();
+      else if (!system.is_free(v))
+        positions[i] = blended(to, v) * rest[i].homogeneous();
+      else
+        positions[i] += (blended(to, v) - blended(from, v)) * rest[i].homogeneous();
+    });
+  };
+  // Newton at the current placement; returns whether it converged.
+  std::vector<Vec3> step, trial;
+  auto minimise = [&](const std::vector<Plane>& planes, double tolerance, ElasticFrame& frame) {
+    if (system.unknowns() == 0) {
+      frame.residual = 0.0;
+      return true;
+    }
+    for (unsigned it = 0; it < s.options.max_iterations; ++it) {
+      if (check_stop) check_stop();
+      double decrement = 0.0;
+      if (!system.direction(x, planes, step, decrement)) return false;
+      ++frame.iterations;
+      frame.residual = 0.5 * std::max(decrement, 0.0) / energy_scale;
+      if (frame.residual < tolerance) return true;
+      // Backtracking (Armijo) on the total energy; an inverted tet's is infinite.
+      const double start = system.energy(x, planes);
+      bool accepted = false;
+      for (double alpha = 1.0; alpha > 1e-10; alpha *= 0.5) {
+        trial = x;
+        for (std::size_t k = 0; k < system.unknowns(); ++k)
+          trial[system.free_vertices()[k]] += alpha * step[k];
+        if (system.energy(trial, planes) <= start - 1e-4 * alpha * decrement) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted) return false;
+      std::swap(x, trial);
+    }
+    return false;
   };
 
   for (const Pose& pose : poses) {
@@ -147,149 +393,59 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses,
     double largest = 0.0;
     for (std::size_t b = 0; b < pose.local.size(); ++b)
       largest = std::max(largest, rotation_angle_deg(previous.local[b], pose.local[b]));
-    const unsigned steps =
-        s.options.max_step_deg > 0.0
-            ? std::max(1u,
-                       static_cast<unsigned>(std::ceil(largest / s.options.max_step_deg - 1e-9)))
-            : 1u;
-    for (unsigned step = 1; step <= steps; ++step) {
+    const double base = s.options.max_step_deg > 0.0
+                            ? std::min(1.0, s.options.max_step_deg / std::max(largest, 1e-300))
+                            : 1.0;
+    // Fractions of the way from `previous` to `pose`: each step starts where the last
+    // converged; a step that fails is retried at half the size from there.
+    double reached = 0.0, fraction = base;
+    bool converged = true;
+    std::vector<Vec3> saved;
+    while (reached < 1.0) {
       if (check_stop) check_stop();
-      const bool last = step == steps;
+      const double target = std::min(1.0, reached + fraction);
+      const bool last = target >= 1.0;
       const std::vector<Mat34> skinning =
           last ? rig.skeleton.skinning_matrices(pose)
-               : rig.skeleton.skinning_matrices(
-                     interpolate(previous, pose, static_cast<double>(step) / steps));
-      // Warm start: the previous solution moved by the change of each vertex's LBS placement
-      // (exact for a rigid motion); cores go where their bone puts them.
-      const std::vector<Mat34> placements = s.core_placements(skinning);
-      for (std::size_t i = 0; i < nv; ++i) {
-        if (s.core_bone[i] != kFree) {
-          x[i] = placements[s.core_bone[i]] * rest[i].homogeneous();
-        } else {
-          x[i] += (blended(skinning, static_cast<std::uint32_t>(i)) -
-                   blended(previous_skinning, static_cast<std::uint32_t>(i))) *
-                  rest[i].homogeneous();
-        }
-      }
-      for (std::size_t k = 0; k < nc; ++k)
-        core_positions.row(k) = x[s.core_vertices[k]].transpose();
-      const Eigen::MatrixXd core_rhs = s.coupling * core_positions;
+               : rig.skeleton.skinning_matrices(interpolate(previous, pose, target));
+      saved = x;
+      warm_start(previous_skinning, skinning, x);
       const std::vector<Plane> planes = s.planes(skinning);
-      s.project_tet_vertices(planes, gap, x);
-      const double tolerance = (last ? s.options.tolerance : s.options.step_tolerance) * s.scale;
-      bool converged = nf == 0;
-      frame.residual = 0.0;
-      std::size_t history = 0, next_column = 0;
-      bool have_previous = false;
-      double previous_norm = 0.0;
-      for (unsigned it = 0; it < s.options.max_iterations && !converged; ++it) {
-        // A load step can take hundreds of iterations (seconds under the sanitizers).
-        if (check_stop && it > 0 && it % 16 == 0) check_stop();
-        // Local step: per tet, the rotation and the volume-preserving projection of F.
-        tbb::parallel_for(std::size_t{0}, nt, [&](std::size_t t) {
-          const Tet& q = s.tets.tets[t];
-          Eigen::Matrix3d ds;
-          ds << x[q[1]] - x[q[0]], x[q[2]] - x[q[0]], x[q[3]] - x[q[0]];
-          const Eigen::Matrix3d f = ds * s.rest_inverse[t];
-          const Eigen::JacobiSVD<Eigen::Matrix3d> svd(f, Eigen::ComputeFullU | Eigen::ComputeFullV);
-          Eigen::Matrix3d u = svd.matrixU();
-          Vec3 sigma = svd.singularValues();
-          // Keep U V^T a rotation: an inverted tet's smallest singular value turns negative.
-          if ((u * svd.matrixV().transpose()).determinant() < 0.0) {
-            u.col(2) = -u.col(2);
-            sigma[2] = -sigma[2];
-          }
-          const Eigen::Matrix3d rotation = u * svd.matrixV().transpose();
-          const Eigen::Matrix3d volume =
-              u * project_volume(sigma).asDiagonal() * svd.matrixV().transpose();
-          const Eigen::Matrix3d target =
-              (rotation + s.options.volume_weight * volume) / (1.0 + s.options.volume_weight);
-          targets.block<3, 3>(static_cast<Eigen::Index>(3 * t), 0) = target.transpose();
-        });
-        // Global step.
-        Eigen::MatrixXd rhs = s.gradient_t_free * targets - core_rhs;
-        if (s.options.contact_weight > 0.0) {
-          const std::vector<Vec3> now = x;
-          s.project_tet_vertices(planes, gap, x);  // x: the contact-feasible targets
-          for (std::size_t k = 0; k < nf; ++k) {
-            const auto r = static_cast<Eigen::Index>(k);
-            if (s.contact_weight[r] > 0.0)
-              rhs.row(r) += s.contact_weight[r] * x[s.free_vertices[k]].transpose();
-          }
-          x = now;
-        }
-        free_positions = s.solver.solve(rhs);
-        for (std::size_t k = 0; k < nf; ++k) {
-          u.row(static_cast<Eigen::Index>(k)) = x[s.free_vertices[k]].transpose();
-          x[s.free_vertices[k]] = free_positions.row(static_cast<Eigen::Index>(k)).transpose();
-        }
-        // Contact: a vertex the solve pushed across a bisector goes back to the plane (+gap).
-        s.project_tet_vertices(planes, gap, x);
-        for (std::size_t k = 0; k < nf; ++k)
-          g.row(static_cast<Eigen::Index>(k)) = x[s.free_vertices[k]].transpose();
-        // The residual is the move of a whole plain iteration (solve and projection): at a
-        // fixed point the solve may keep pushing a contact vertex that the projection puts
-        // back, which is no move.
-        const Eigen::MatrixXd f = g - u;
-        const double moved = std::sqrt(f.squaredNorm() / static_cast<double>(nf));
-        ++frame.iterations;
-        frame.residual = moved / s.scale;
-        converged = moved < tolerance;
-        if (!std::isfinite(moved) || converged) break;  // x holds g: feasible
-        // Anderson acceleration (Walker and Ni 2011; for projective dynamics, Peng et al.
-        // 2018) of the fixed-point map u -> g(u), restarted when the residual grows.
-        const double norm = f.norm();
-        const bool restart = have_previous && norm > previous_norm;
-        if (restart) {
-          // The extrapolation made things worse: forget the history, take the plain step.
-          history = next_column = 0;
-          have_previous = false;
-        }
-        if (have_previous) {
-          const int column = static_cast<int>(next_column);
-          const Eigen::Map<const Eigen::VectorXd> fv(f.data(), f.size()), gv(g.data(), g.size());
-          const Eigen::Map<const Eigen::VectorXd> fp(f_previous.data(), f.size()),
-              gp(g_previous.data(), g.size());
-          delta_f.col(column) = fv - fp;
-          delta_g.col(column) = gv - gp;
-          next_column = (next_column + 1) % kHistory;
-          history = std::min(history + 1, kHistory);
-        }
-        f_previous = f;
-        g_previous = g;
-        have_previous = true;
-        previous_norm = norm;
-        if (history > 0 && !restart) {
-          // Columns in storage order (deterministic), the oldest possibly overwritten.
-          const Eigen::MatrixXd df = delta_f.leftCols(static_cast<Eigen::Index>(history));
-          const Eigen::MatrixXd dg = delta_g.leftCols(static_cast<Eigen::Index>(history));
-          Eigen::MatrixXd normal = df.transpose() * df;
-          normal.diagonal().array() += 1e-8 * normal.diagonal().maxCoeff() + 1e-300;
-          const Eigen::Map<const Eigen::VectorXd> fv(f.data(), f.size());
-          const Eigen::VectorXd gamma = normal.ldlt().solve(df.transpose() * fv);
-          Eigen::MatrixXd accelerated = g;
-          Eigen::Map<Eigen::VectorXd>(accelerated.data(), accelerated.size()) -= dg * gamma;
-          for (std::size_t k = 0; k < nf; ++k)
-            x[s.free_vertices[k]] = accelerated.row(static_cast<Eigen::Index>(k)).transpose();
-        }
+      const bool ok =
+          system.feasible(x) &&
+          minimise(planes, last ? s.options.tolerance : s.options.step_tolerance, frame);
+      if (ok) {
+        reached = target;
+        previous_skinning = skinning;
+        fraction = std::min(base, 2.0 * fraction);
+        continue;
       }
-      // End on the plain iterate (contact-feasible), not on an extrapolated one.
-      if (have_previous)
-        for (std::size_t k = 0; k < nf; ++k)
-          x[s.free_vertices[k]] = g.row(static_cast<Eigen::Index>(k)).transpose();
-      if (last) frame.converged = converged;
-      previous_skinning = skinning;
+      x = saved;
+      fraction *= 0.5;
+      if (fraction * std::max(largest, 1.0) < 1e-3) {  // below a thousandth of a degree
+        // Give up on this pose: keep the last converged shape, placed by this pose's bones.
+        warm_start(previous_skinning, rig.skeleton.skinning_matrices(pose), x);
+        previous_skinning = rig.skeleton.skinning_matrices(pose);
+        converged = false;
+        break;
+      }
     }
+    frame.converged = converged && frame.residual < s.options.tolerance;
     previous = pose;
 
-    // Embedded surface, then the same half-spaces for the surface vertices.
     frame.positions.resize(rig.bind_mesh.vertex_count());
-    for (std::size_t v = 0; v < frame.positions.size(); ++v) {
-      const Tet& q = s.embedding_tet[v];
-      const Eigen::Vector4d& b = s.embedding[v];
-      frame.positions[v] = b[0] * x[q[0]] + b[1] * x[q[1]] + b[2] * x[q[2]] + b[3] * x[q[3]];
+    if (s.surface_is_tet_boundary) {
+      std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(frame.positions.size()),
+                frame.positions.begin());
+    } else {
+      for (std::size_t v = 0; v < frame.positions.size(); ++v) {
+        const Tet& q = s.embedding_tet[v];
+        const Eigen::Vector4d& b = s.embedding[v];
+        frame.positions[v] = b[0] * x[q[0]] + b[1] * x[q[1]] + b[2] * x[q[2]] + b[3] * x[q[3]];
+      }
+      s.project_surface_vertices(s.planes(previous_skinning), s.options.contact_gap * s.scale,
+                                 frame.positions);
     }
-    s.project_surface_vertices(s.planes(previous_skinning), gap, frame.positions);
     for (std::size_t t = 0; t < nt; ++t) {
       const Tet& q = s.tets.tets[t];
       const double volume = (x[q[1]] - x[q[0]]).cross(x[q[2]] - x[q[0]]).dot(x[q[3]] - x[q[0]]);

@@ -73,9 +73,9 @@ std::string elastic_cache_key(const Rig& rig, const ElasticOptions& o,
   Hasher h;
   h.value(ElasticReference::kSolverVersion);
   for (const double v :
-       {o.cell_size, o.facet_distance, o.core_fraction, o.core_taper, o.joint_core_fraction,
-        o.core_clearance, o.volume_weight, o.contact_gap, o.contact_reach, o.contact_weight,
-        o.max_step_deg, o.tolerance, o.step_tolerance})
+       {o.cell_size, o.facet_distance, o.core_radius, o.core_stop, o.poisson_ratio,
+        o.contact_gap, o.contact_reach, o.contact_stiffness, o.solve_reach, o.max_step_deg,
+        o.tolerance, o.step_tolerance})
     h.value(v);
   h.value(o.max_iterations);
   const Mesh& mesh = rig.bind_mesh;

@@ -97,16 +97,16 @@ struct ReferenceSettings {
   double cell_size = 0.3;                     // kind = "elastic": tet size, limb radii
   // kind = "elastic": the solver's settings (ElasticOptions documents each), part of the
   // cache key. Defaults are ElasticOptions' own.
-  double volume_weight = 2000.0;
-  double joint_core_fraction = 0.9;
-  double core_clearance = 0.6;
+  double core_radius = 0.4;
+  double core_stop = 0.6;
+  double poisson_ratio = 0.45;
   double contact_gap = 0.01;
   double contact_reach = 3.0;
-  double contact_weight = 1.0;
-  double core_taper = 0.25;
+  double contact_stiffness = 1000.0;
+  double solve_reach = 4.0;
   double max_step_deg = 10.0;
-  int max_iterations = 1000;
-  double tolerance = 1e-5;
+  int max_iterations = 40;
+  double tolerance = 1e-10;
 };
 
 struct PsdSettings {
