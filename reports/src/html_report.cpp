@@ -178,9 +178,10 @@ std::string render_html_report(const Report& report, const ComparisonResult* com
           return number(it == frame.metrics.end() ? std::nullopt : it->second);
         };
         const std::string title = fmt::format(
-            "{} {} {} {} ({}): volume ratio {}, self-intersections {}, rms to reference {}",
+            "{} {} {} {} ({}): volume ratio {}, self-intersections {}, shape distance to "
+            "reference (rms) {}",
             run.scene, run.method, run.animation, frame_label(frame, clip), view,
-            metric("volume_ratio"), metric("self_intersections"), metric("rms_to_reference"));
+            metric("volume_ratio"), metric("self_intersections"), metric("surface_distance_rms"));
         html += fmt::format(
             "<a href=\"{0}\" title=\"{1}\" onclick=\"return showFrame(this)\"><img src=\"{0}\" "
             "alt=\"{1}\"></a>",

@@ -14,7 +14,7 @@ namespace {
 struct Summary {
   std::optional<double> worst_volume_ratio;  // farthest from 1
   std::size_t si_frames = 0;
-  std::optional<double> worst_rms;
+  std::optional<double> worst_shape_rms;
   double total_ms = 0.0;
   std::size_t frames = 0;
   std::optional<std::size_t> sample_vertices;
@@ -73,8 +73,8 @@ void summary_section(std::string& html, const Report& report) {
         if (!s.worst_volume_ratio || std::abs(*v - 1.0) > std::abs(*s.worst_volume_ratio - 1.0))
           s.worst_volume_ratio = v;
       if (auto v = get("self_intersections"); v && *v > 0.0) ++s.si_frames;
-      if (auto v = get("rms_to_reference"))
-        if (!s.worst_rms || *v > *s.worst_rms) s.worst_rms = v;
+      if (auto v = get("surface_distance_rms"))
+        if (!s.worst_shape_rms || *v > *s.worst_shape_rms) s.worst_shape_rms = v;
     }
   }
   // Per scene x method: unexpected results, expected failures, checks.
@@ -106,13 +106,14 @@ void summary_section(std::string& html, const Report& report) {
       const Verdict v = verdicts[{scene, method}];
       html += fmt::format(
           "<td><span class=\"{}\">{}</span><br>worst volume ratio {}<br>self-intersecting "
-          "frames {}<br>worst rms to reference {}<br>{:.3f} ms / frame<br>sample vertices "
+          "frames {}<br>worst shape distance to reference (rms) {}<br>{:.3f} ms / frame<br>sample "
+          "vertices "
           "{}{}</td>",
           v.unexpected ? "fail" : (v.expected ? "xfail" : "pass"),
           v.unexpected ? fmt::format("FAIL ({} of {} checks)", v.unexpected, v.total)
           : v.expected ? fmt::format("PASS ({} checks, {} expected failures)", v.total, v.expected)
                        : fmt::format("PASS ({} checks)", v.total),
-          number(s.worst_volume_ratio), s.si_frames, number(s.worst_rms),
+          number(s.worst_volume_ratio), s.si_frames, number(s.worst_shape_rms),
           s.frames ? s.total_ms / static_cast<double>(s.frames) : 0.0,
           s.sample_vertices ? std::to_string(*s.sample_vertices) : std::string("-"),
           s.failed_frames ? fmt::format("<br><span class=\"fail\">{} of {} frames FAILED</span>",

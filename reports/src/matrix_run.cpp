@@ -12,12 +12,14 @@
 #include <ccm/reports/interrupt.hpp>
 #include <ccm/reports/matrix_run.hpp>
 #include <ccm/reports/method_factory.hpp>
+#include <ccm/reports/metric_table.hpp>
 #include <ccm/validators/frame_validator.hpp>
 #include <ccm/validators/reference_cache.hpp>
 #include <cstring>
 #include <map>
 #include <memory>
 #include <span>
+#include <utility>
 
 #include "frame_record_from_metrics.hpp"
 #include "frame_stages.hpp"
@@ -36,8 +38,9 @@ using detail::StageTimer;
 // A scene bound for the run: its reference (whose solver is set up on the first cache miss),
 // its validator, and each method the run computes on it, bound once.
 struct BoundScene {
-  BoundScene(const Scene& scene, const Scenario& scenario, const validators::ReferenceCache& cache)
-      : scene(scene), provider(scene, scenario, cache) {}
+  BoundScene(const Scene& scene, const Scenario& scenario, const validators::ReferenceCache& cache,
+             detail::ReferenceActivityFunction activity)
+      : scene(scene), provider(scene, scenario, cache, std::move(activity)) {}
 
   const Scene& scene;
   detail::ReferenceProvider provider;
@@ -140,7 +143,14 @@ void MatrixRun::run_scene(const detail::PlannedScene& planned) {
   throw_if_interrupted();
   // Builds nothing yet; "meshes" are read here, so a bad file fails before any long
   // computation.
-  BoundScene bound(scene, state_.scenario, cache_);
+  // A running reference solve redraws the terminal's bar: it can take minutes between steps.
+  Progress& progress = state_.progress;
+  BoundScene bound(scene, state_.scenario, cache_, [&progress](const detail::ReferenceActivity& a) {
+    progress.activity(
+        fmt::format("{} reference: solving {} frames, {:.0f} s "
+                    "(budget {:g} s)",
+                    a.what, a.frames, a.elapsed_s, a.budget_s));
+  });
   bind_scene(bound, methods);
   for (const std::string& animation_name : planned.animations) run_animation(bound, animation_name);
   const detail::ReferenceProvider& provider = bound.provider;
@@ -330,8 +340,9 @@ void MatrixRun::measure(BoundScene& bound, const Animation& animation,
       detail::add_frame_metrics(run.metrics[f], record.frames[f]);
       const detail::ReferenceFrame& solved = references.solved[f];
       if (references.positions[f].empty() && !solved.reason.empty())
-        for (const char* name : {"rms_to_reference", "max_to_reference", "hausdorff_to_reference"})
-          record.frames[f].null_reasons[name] = solved.reason;
+        for (const FrameMetricInfo& info : frame_metric_table())
+          if (info.distance_to_reference)
+            record.frames[f].null_reasons[std::string(info.name)] = solved.reason;
       for (const auto& [kind, count] : run.metrics[f].warnings.counts())
         record.warnings[kind] += count;
     }

@@ -53,7 +53,11 @@ void write_report_plots(Report& report, const std::filesystem::path& folder) {
   for (const auto& [scene, animation] : groups) {
     for (const std::string& metric : plotted_metrics()) {
       PlotSpec plot;
-      plot.title = fmt::format("{} / {}: {}", scene, animation, metric);
+      std::string_view note;
+      for (const FrameMetricInfo& info : frame_metric_table())
+        if (info.name == metric) note = info.note;
+      plot.title = note.empty() ? fmt::format("{} / {}: {}", scene, animation, metric)
+                                : fmt::format("{} / {}: {} ({})", scene, animation, metric, note);
       // An imported clip is plotted against time: its frames all have angle 0.
       bool clip = false;
       for (const RunRecord& run : report.runs)

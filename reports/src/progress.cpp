@@ -31,14 +31,25 @@ void Progress::step(const std::string& label) {
   const std::lock_guard<std::mutex> lock(mutex_);
   ++done_;
   if (style_ == ProgressStyle::kQuiet) return;
-  const double fraction =
-      total_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(total_);
   if (style_ == ProgressStyle::kLines) {
+    const double fraction =
+        total_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(total_);
     out_ << fmt::format("[{}/{}] {:3.0f}% {} ({})\n", done_, total_, 100.0 * fraction, label,
                         eta_text());
     out_.flush();
     return;
   }
+  draw_bar(label);
+}
+
+void Progress::activity(const std::string& label) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (style_ == ProgressStyle::kBar) draw_bar(label);
+}
+
+void Progress::draw_bar(const std::string& label) {
+  const double fraction =
+      total_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(total_);
   constexpr int kWidth = 28;
   const int filled = static_cast<int>(fraction * kWidth);
   std::string bar(static_cast<std::size_t>(filled), '#');

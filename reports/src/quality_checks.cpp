@@ -184,14 +184,16 @@ std::vector<CheckRecord> evaluate_checks(const Report& report, const CheckSettin
                       worst.count_over, worst.frames, *limit.max, worst.value, worst.where)));
     }
     if (const LimitCheck& limit = settings.distance_to_reference; limit.max) {
-      const Worst worst = worst_over(runs, limit.range, "rms_to_reference",
+      // The shape distance: the vertex-to-vertex one also counts skin that slides along the
+      // limb, which says nothing about the shape a viewer sees.
+      const Worst worst = worst_over(runs, limit.range, "surface_distance_rms",
                                      [](const RunRecord&, const FrameRecord& f) {
-                                       return frame_metric(f, metric::kRmsToReference);
+                                       return frame_metric(f, metric::kSurfaceDistanceRms);
                                      });
       checks.push_back(limit_record(
           scene, method, "distance_to_reference", CheckKind::kRelative, limit, worst, worst.value,
-          fmt::format("worst rms_to_reference = {:.4f} limb radii at {} (limit {:g})", worst.value,
-                      worst.where, *limit.max)));
+          fmt::format("worst surface_distance_rms = {:.4f} limb radii at {} (limit {:g})",
+                      worst.value, worst.where, *limit.max)));
     }
     if (const LimitCheck& limit = settings.volume_loss_vs_lbs; limit.max && method != "lbs") {
       const auto lbs_group = groups.find({scene, "lbs"});

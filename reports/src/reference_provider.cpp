@@ -7,10 +7,10 @@
 
 #include <ccm/core/errors.hpp>
 #include <ccm/io/mesh_io.hpp>
-#include <ccm/reports/interrupt.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/elastic_reference.hpp>
 #include <chrono>
+#include <utility>
 
 namespace ccm::reports::detail {
 namespace {
@@ -51,8 +51,9 @@ validators::ElasticOptions elastic_options(const Scenario& scenario) {
 }  // namespace
 
 ReferenceProvider::ReferenceProvider(const Scene& scene, const Scenario& scenario,
-                                     const validators::ReferenceCache& cache)
-    : scene_(scene), scenario_(scenario), cache_(cache) {
+                                     const validators::ReferenceCache& cache,
+                                     ReferenceActivityFunction activity)
+    : scene_(scene), scenario_(scenario), cache_(cache), activity_(std::move(activity)) {
   if (scenario.reference.kind != "meshes") return;
   const std::size_t vertices = scene.rig.bind_mesh.vertex_count();
   for (const std::filesystem::path& path : scenario.reference.meshes) {
@@ -75,6 +76,12 @@ std::vector<ReferenceFrame> ReferenceProvider::unavailable(std::size_t count,
   return frames;
 }
 
+std::vector<ReferenceFrame> ReferenceProvider::over_budget(std::size_t count,
+                                                           const std::string& reason) {
+  warnings_.add("reference_budget", reason);
+  return unavailable(count, reason);
+}
+
 std::vector<ReferenceFrame> ReferenceProvider::frames(const Animation& animation) {
   const std::string& kind = scenario_.reference.kind;
   if (kind == "meshes") {
@@ -89,7 +96,8 @@ std::vector<ReferenceFrame> ReferenceProvider::frames(const Animation& animation
   }
   std::vector<Pose> poses;
   for (const Frame& f : animation.frames) poses.push_back(f.pose);
-  return kind == "surface_arap" ? surface_arap(poses) : elastic(poses);
+  const std::string what = fmt::format("{}/{}", scene_.name, animation.name);
+  return kind == "surface_arap" ? surface_arap(poses, what) : elastic(poses, what);
 }
 
 std::vector<Vec3> ReferenceProvider::shape(const Pose& pose) {
@@ -100,12 +108,16 @@ std::vector<Vec3> ReferenceProvider::shape(const Pose& pose) {
     return {};
   }
   const std::vector<Pose> poses{pose};
+  const std::string what = fmt::format("{} sample", scene_.name);
   std::vector<ReferenceFrame> frames =
-      scenario_.reference.kind == "surface_arap" ? surface_arap(poses) : elastic(poses);
+      scenario_.reference.kind == "surface_arap" ? surface_arap(poses, what) : elastic(poses, what);
   return std::move(frames.front().positions);
 }
 
-std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& poses) {
+std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& poses,
+                                                       const std::string& what) {
+  // Started before the solver is built: a build this call pays for is part of its cost.
+  ReferenceWatch watch(what, poses.size(), scenario_.reference.budget_s, activity_);
   const validators::ElasticOptions options = elastic_options(scenario_);
   const Rig& rig = scene_.rig;
   const std::size_t vertices = rig.bind_mesh.vertex_count();
@@ -131,7 +143,14 @@ std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& 
     }
     if (!elastic_) return unavailable(poses.size(), problem_);
     const Clock::time_point solve_start = Clock::now();
-    solved = elastic_->solve(poses, [] { throw_if_interrupted(); });
+    try {
+      // One callback for both ways a solve stops: a signal (Interrupted ends the run) and the
+      // budget (this clip has no reference; nothing is cached).
+      solved = elastic_->solve(poses, [&watch] { watch(); });
+    } catch (const ReferenceBudgetExceeded& exceeded) {
+      cost_.solve_s += seconds_since(solve_start);
+      return over_budget(poses.size(), exceeded.what());
+    }
     cost_.solve_s += seconds_since(solve_start);
     if (const std::string problem = cache_.store(key, *solved); !problem.empty())
       warnings_.add("reference_cache_unwritable",
@@ -165,7 +184,9 @@ std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& 
   return frames;
 }
 
-std::vector<ReferenceFrame> ReferenceProvider::surface_arap(const std::vector<Pose>& poses) {
+std::vector<ReferenceFrame> ReferenceProvider::surface_arap(const std::vector<Pose>& poses,
+                                                            const std::string& what) {
+  const ReferenceWatch watch(what, poses.size(), scenario_.reference.budget_s, activity_);
   const Rig& rig = scene_.rig;
   if (!built_) {
     built_ = true;
@@ -181,21 +202,29 @@ std::vector<ReferenceFrame> ReferenceProvider::surface_arap(const std::vector<Po
   if (!problem_.empty()) return unavailable(poses.size(), problem_);
   const Clock::time_point start = Clock::now();
   std::vector<ReferenceFrame> frames(poses.size());
-  tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {
-    throw_if_interrupted();
-    // A fresh solver per frame: a reused CGAL deformation object carries state from its
-    // previous solve (differences of 1e-13 at the 180 degree twist), which would make the
-    // shapes depend on how frames were spread over threads.
-    try {
-      const validators::ArapReference solver(rig);
-      validators::ReferenceShape shape = solver.solve(poses[f]);
-      frames[f].iterations = shape.iterations;
-      frames[f].residual = shape.final_energy_change;
-      frames[f].positions = std::move(shape.positions);
-    } catch (const InputError& error) {
-      frames[f].reason = fmt::format("no reference: {}", error.what());
-    }
-  });
+  // Frames are solved one per task, so the budget is checked between frames (a frame's solve
+  // is not interrupted); all of the clip's frames go when it is passed, as for the elastic
+  // reference, so that a clip has a reference or none.
+  try {
+    tbb::parallel_for(std::size_t{0}, poses.size(), [&](std::size_t f) {
+      watch.check();
+      // A fresh solver per frame: a reused CGAL deformation object carries state from its
+      // previous solve (differences of 1e-13 at the 180 degree twist), which would make the
+      // shapes depend on how frames were spread over threads.
+      try {
+        const validators::ArapReference solver(rig);
+        validators::ReferenceShape shape = solver.solve(poses[f]);
+        frames[f].iterations = shape.iterations;
+        frames[f].residual = shape.final_energy_change;
+        frames[f].positions = std::move(shape.positions);
+      } catch (const InputError& error) {
+        frames[f].reason = fmt::format("no reference: {}", error.what());
+      }
+    });
+  } catch (const ReferenceBudgetExceeded& exceeded) {
+    cost_.solve_s += seconds_since(start);
+    return over_budget(poses.size(), exceeded.what());
+  }
   for (const ReferenceFrame& f : frames)
     if (!f.reason.empty()) warnings_.add("reference_unavailable", f.reason);
   cost_.solve_s += seconds_since(start);

@@ -1,7 +1,10 @@
 #pragma once
 // Private to reports: the reference shapes of one scene, whichever kind the scenario names
 // ([reference] kind: elastic, surface_arap, meshes). Never throws for a reference that cannot
-// be built: its frames are then empty with the reason, and the run counts a warning.
+// be built: its frames are then empty with the reason, and the run counts a warning. Each
+// solve (a clip, or a sample pose) has the scenario's time budget ([reference] budget_s):
+// beyond it that solve's frames are empty with a reason beginning "reference_budget", nothing
+// of it is cached, and a warning `reference_budget` is counted (reference_watch.hpp).
 #include <ccm/core/scene.hpp>
 #include <ccm/core/warnings.hpp>
 #include <ccm/reports/scenario.hpp>
@@ -10,6 +13,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "reference_watch.hpp"
 
 namespace ccm::validators {
 class ElasticReference;
@@ -33,8 +38,10 @@ class ReferenceProvider {
  public:
   // Loads "meshes" at once (a bad or mismatched file throws InputError naming it); the other
   // kinds build their solver on first need.
+  // `activity` (may be empty) hears from every running solve a few times a second.
   ReferenceProvider(const Scene& scene, const Scenario& scenario,
-                    const validators::ReferenceCache& cache);
+                    const validators::ReferenceCache& cache,
+                    ReferenceActivityFunction activity = {});
   ~ReferenceProvider();
 
   // The reference of every frame of an animation (frames in order: elastic warm-starts).
@@ -48,13 +55,16 @@ class ReferenceProvider {
   const ReferenceCost& cost() const { return cost_; }
 
  private:
-  std::vector<ReferenceFrame> elastic(const std::vector<Pose>& poses);
-  std::vector<ReferenceFrame> surface_arap(const std::vector<Pose>& poses);
+  // `what` names the solve in its budget reason and progress ("cylinder/bend").
+  std::vector<ReferenceFrame> elastic(const std::vector<Pose>& poses, const std::string& what);
+  std::vector<ReferenceFrame> surface_arap(const std::vector<Pose>& poses, const std::string& what);
+  std::vector<ReferenceFrame> over_budget(std::size_t count, const std::string& reason);
   std::vector<ReferenceFrame> unavailable(std::size_t count, const std::string& reason);
 
   const Scene& scene_;
   const Scenario& scenario_;
   const validators::ReferenceCache& cache_;
+  ReferenceActivityFunction activity_;
   std::vector<std::vector<Vec3>> meshes_;  // kind = "meshes"
   std::unique_ptr<validators::ElasticReference> elastic_;
   std::string problem_;  // non-empty: the reference cannot be built (why)

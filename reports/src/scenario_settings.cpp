@@ -85,6 +85,11 @@ void read_reference(const toml::table& table, const std::string& source,
   const auto within = [](double low, double high) {
     return [=](double v) { return v >= low && v <= high; };
   };
+  // 0 or less is refused rather than read as "no budget": a budget typed as 0 must not
+  // silently mean a run without end. A run that wants none sets the largest value.
+  read_in_range(
+      r, "budget_s", ref.budget_s, [](double v) { return v > 0.0 && v <= 1e6; },
+      "must lie in (0, 1e6] seconds (1e6, eleven days, is as good as no budget)");
   read_in_range(r, "cell_size", ref.cell_size, within(0.05, 2.0),
                 "must lie in [0.05, 2] limb radii (finer meshes cost cubically more)");
   read_in_range(r, "volume_weight", ref.volume_weight, within(0.0, 1e6), "must lie in [0, 1e6]");

@@ -163,9 +163,9 @@ std::vector<ContactSheetRecord> render_sheet_views(const SheetViewsInput& input,
     std::function<std::vector<double>(const std::vector<Vec3>&, std::size_t frame)> scalar;
   };
   const std::vector<Heat> heats = {
-      {"heat_distance", "viridis", "distance to the reference (limb radii)", true,
+      {"heat_distance", "viridis", "distance to the reference's surface (limb radii)", true,
        [&](const std::vector<Vec3>& p, std::size_t f) {
-         return vertex_distances(p, (*input.references)[f], rig.limb_radius);
+         return vertex_surface_distances(rig.bind_mesh, p, (*input.references)[f], rig.limb_radius);
        }},
       {"heat_strain", "plasma", "edge strain |l/l0 - 1|", false,
        [&](const std::vector<Vec3>& p, std::size_t) {

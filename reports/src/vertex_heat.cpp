@@ -3,19 +3,24 @@
 #include <algorithm>
 #include <ccm/core/errors.hpp>
 #include <ccm/reports/vertex_heat.hpp>
+#include <ccm/validators/surface_distance.hpp>
 #include <cmath>
 
 namespace ccm::reports {
 
-std::vector<double> vertex_distances(std::span<const Vec3> positions,
-                                     std::span<const Vec3> reference, double unit) {
-  if (positions.size() != reference.size())
-    throw InputError(fmt::format("vertex_distances: {} positions against {} reference positions",
-                                 positions.size(), reference.size()));
-  if (!(unit > 0.0)) throw InputError("vertex_distances: the unit must be positive");
-  std::vector<double> out(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    out[i] = (positions[i] - reference[i]).norm() / unit;
+std::vector<double> vertex_surface_distances(const Mesh& bind, std::span<const Vec3> positions,
+                                             std::span<const Vec3> reference, double unit) {
+  if (positions.size() != bind.vertex_count() || reference.size() != bind.vertex_count())
+    throw InputError(fmt::format(
+        "vertex_surface_distances: {} positions and {} reference positions for a mesh of {} "
+        "vertices",
+        positions.size(), reference.size(), bind.vertex_count()));
+  if (!(unit > 0.0)) throw InputError("vertex_surface_distances: the unit must be positive");
+  // The faces around each vertex are prepared per call: one pass over the faces, small beside
+  // the query itself.
+  const validators::SurfaceDistances shape(bind.triangles, bind.vertex_count());
+  std::vector<double> out = shape.to_surface(positions, reference);
+  for (double& d : out) d /= unit;
   return out;
 }
 

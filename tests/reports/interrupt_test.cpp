@@ -150,6 +150,46 @@ TEST_P(Interrupt, KeepsThePreviousReportAndLeavesNoCompleteLookingOne) {
     EXPECT_TRUE(entry.is_regular_file() || entry.path() == out) << entry.path();
 }
 
+// A signal while the elastic reference is solving (not between frames of a method): the
+// solve's check_stop callback holds the interrupt check, so the run stops within a few load
+// steps. One method and a fine sweep make the solve most of the run; the log (plain progress
+// lines, not a terminal) shows no reference frame finished before the signal.
+TEST(InterruptReference, SignalDuringTheReferenceSolveStopsPromptly) {
+  const fs::path folder = fresh_folder();
+  testing::write_text(folder / "solve.toml",
+                      "name = \"solve\"\nmethods = [\"lbs\"]\n"
+                      "[[scene]]\nname = \"cylinder\"\nkind = \"cylinder\"\n"
+                      "animations = [\"bend\"]\n"
+                      "bend = { first_deg = 0.0, last_deg = 150.0, step_deg = 2.0 }\n"
+                      "[reference]\ncell_size = 0.5\n");
+  const Clock::time_point started = Clock::now();
+  const pid_t run = start({"--threads", "2", "run", "--scenario", (folder / "solve.toml").string(),
+                           "--out", (folder / "report").string(), "--no-cache", "--no-images"},
+                          folder / "run.log");
+  const fs::path staging = folder / ("report.partial-" + std::to_string(run));
+  while (!fs::exists(staging) && Clock::now() - started < std::chrono::seconds(60) &&
+         ::waitpid(run, nullptr, WNOHANG) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(staging)) << read_text(folder / "run.log");
+  // Tets and factorisation take a fraction of a second at this cell size; then it solves.
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  ASSERT_EQ(::kill(run, SIGTERM), 0);
+  const Clock::time_point signalled = Clock::now();
+  const int status = wait_for(run, std::chrono::seconds(120));
+  const std::string log = read_text(folder / "run.log");
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), kExitInterrupted + SIGTERM) << log;
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr auto kPromptStop = std::chrono::seconds(30);
+#else
+  constexpr auto kPromptStop = std::chrono::seconds(5);
+#endif
+  EXPECT_LT(Clock::now() - signalled, kPromptStop);
+  // Stopped inside the solve: no frame of its sequence was reported done.
+  EXPECT_EQ(log.find("frame 1/76 reference"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(staging));
+}
+
 INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGTERM, SIGINT),
                          [](const ::testing::TestParamInfo<int>& info) {
                            return std::string(info.param == SIGTERM ? "SIGTERM" : "SIGINT");

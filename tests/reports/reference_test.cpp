@@ -193,5 +193,68 @@ kind = "meshes"
   EXPECT_THAT(short_list.err, HasSubstr("lists 2 files"));
 }
 
+// A budget far below what the tets and the solve take ([reference] budget_s = 0.001): every
+// reference figure of the clip is null with the reason "reference_budget", a warning counts
+// it, nothing is cached, and the methods still run: their own metrics and pictures are there,
+// and CCM's sample, which has no reference shape either, falls back to DQS with a warning.
+TEST(ReferenceStage, ATinyBudgetLeavesTheClipWithoutReferenceAndTheMethodsRun) {
+  const fs::path folder = fresh_folder();
+  const fs::path scenario = folder / "budget.toml";
+  write_text(scenario, std::string(R"(name = "budget"
+methods = ["lbs", "ccm"]
+[[scene]]
+name = "cylinder"
+kind = "cylinder"
+rings = 16
+segments = 12
+animations = ["bend"]
+bend = { first_deg = 0.0, last_deg = 120.0, step_deg = 60.0 }
+[images]
+width = 96
+height = 96
+[reference]
+cell_size = 0.5
+budget_s = 0.001
+)"));
+  const fs::path cache = folder / "cache";
+  const fs::path out = folder / "out";
+  const auto result = ccm_suite({"--quiet", "run", "--scenario", scenario.string(), "--out",
+                                 out.string(), "--cache-dir", cache.string()});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Report report = read_report_folder(out);
+  ASSERT_EQ(report.runs.size(), 2u);
+  EXPECT_GE(report.warnings.at("cylinder/reference_budget"), 1u);
+  EXPECT_GE(report.runs[1].warnings.at("sample_from_dqs"), 1u);  // ccm
+  for (const RunRecord& r : report.runs)
+    for (const FrameRecord& frame : r.frames) {
+      EXPECT_FALSE(frame.failed()) << frame.error;
+      for (const char* name :
+           {"surface_distance_rms", "surface_distance_max", "rms_to_reference", "max_to_reference",
+            "hausdorff_to_reference", "reference_volume_ratio", "reference_iterations"}) {
+        EXPECT_FALSE(frame.metrics.at(name).has_value()) << r.key() << " " << name;
+        EXPECT_THAT(frame.null_reasons.at(name), ::testing::StartsWith("reference_budget"))
+            << r.key() << " " << name;
+      }
+      EXPECT_TRUE(frame.metrics.at("volume_ratio").has_value()) << r.key();
+      EXPECT_TRUE(frame.metrics.at("edge_strain_max").has_value()) << r.key();
+      ASSERT_EQ(frame.images.count("side"), 1u) << r.key();
+      EXPECT_TRUE(fs::exists(out / frame.images.at("side")));
+    }
+  // Nothing stored: a later run with a budget solves afresh.
+  EXPECT_TRUE(!fs::exists(cache) || fs::is_empty(cache));
+}
+
+TEST(ReferenceStage, ABudgetOfZeroOrLessIsAScenarioError) {
+  const fs::path folder = fresh_folder();
+  for (const char* budget : {"0", "-5.0", "2e6"}) {
+    const fs::path scenario = folder / "bad.toml";
+    write_text(scenario, std::string(kTinyScenario) + "[reference]\nbudget_s = " + budget + "\n");
+    const auto result = run(scenario, folder / "out", folder / "cache");
+    EXPECT_EQ(result.exit_code, kExitBadScenario) << budget << ": " << result.err;
+    EXPECT_THAT(result.err, HasSubstr("budget_s")) << budget;
+    EXPECT_THAT(result.err, HasSubstr("(0, 1e6] seconds")) << budget;
+  }
+}
+
 }  // namespace
 }  // namespace ccm::reports

@@ -56,10 +56,16 @@ TEST(ReportRun, SmokeReportValidatesAndHoldsEverySceneMethodAndFrame) {
         << run.key();
     for (const FrameRecord& frame : run.frames) {
       for (const char* metric :
-           {"volume_ratio", "self_intersections", "rms_to_reference", "max_to_reference",
-            "hausdorff_to_reference", "joint_min_distance_ratio", "max_dihedral_deg",
-            "edge_strain_max", "edge_strain_rms"})
+           {"volume_ratio", "self_intersections", "surface_distance_rms", "surface_distance_max",
+            "rms_to_reference", "max_to_reference", "hausdorff_to_reference",
+            "joint_min_distance_ratio", "max_dihedral_deg", "edge_strain_max", "edge_strain_rms"})
         EXPECT_TRUE(frame.metrics.count(metric)) << run.key() << " " << metric;
+      // Each vertex's counterpart lies on the other surface, so the shape distance never exceeds
+      // the vertex-to-vertex one.
+      const std::optional<double> shape = frame.metrics.at("surface_distance_max");
+      const std::optional<double> vertex = frame.metrics.at("max_to_reference");
+      ASSERT_EQ(shape.has_value(), vertex.has_value()) << run.key();
+      if (shape) EXPECT_LE(*shape, *vertex + 1e-12) << run.key();
       ASSERT_EQ(frame.images.count("side"), 1u) << run.key();
       EXPECT_TRUE(fs::exists(out / frame.images.at("side"))) << frame.images.at("side");
       EXPECT_GE(frame.frame_ms, 0.0);

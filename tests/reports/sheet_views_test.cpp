@@ -57,7 +57,19 @@ TEST(VertexHeat, DistancesAndStrainOfKnownMotions) {
   std::vector<Vec3> moved = bind.positions, scaled = bind.positions;
   for (Vec3& p : moved) p += Vec3(0.3, 0.4, 0.0);
   for (Vec3& p : scaled) p *= 1.1;
-  for (double d : vertex_distances(moved, bind.positions, 2.0)) EXPECT_NEAR(d, 0.25, 1e-12);
+  // A translation across the tube: the vertices nearest the move's direction are its full
+  // length (0.5 / 2) from the other surface, the ones it slides along much nearer.
+  const std::vector<double> across = vertex_surface_distances(bind, moved, bind.positions, 2.0);
+  EXPECT_LE(*std::max_element(across.begin(), across.end()), 0.25 + 1e-12);
+  EXPECT_LT(*std::min_element(across.begin(), across.end()), 0.2);
+  // Along the axis by less than a ring's spacing: the tube's side vertices stay on the other
+  // tube's surface (0), unlike their vertex-to-vertex distance (0.05 / 2).
+  std::vector<Vec3> slid = bind.positions;
+  for (Vec3& p : slid) p += Vec3(0.05, 0.0, 0.0);
+  const std::vector<double> along = vertex_surface_distances(bind, slid, bind.positions, 2.0);
+  std::size_t on_surface = 0;
+  for (double d : along) on_surface += d < 1e-12;
+  EXPECT_GE(on_surface, bind.vertex_count() / 2);
   for (double s : vertex_edge_strain(bind, moved)) EXPECT_NEAR(s, 0.0, 1e-12);  // rigid
   for (double s : vertex_edge_strain(bind, scaled)) EXPECT_NEAR(s, 0.1, 1e-12);
   // One vertex pulled out: its own edges strain, a vertex far away does not.
@@ -66,8 +78,8 @@ TEST(VertexHeat, DistancesAndStrainOfKnownMotions) {
   const std::vector<double> strain = vertex_edge_strain(bind, pulled);
   EXPECT_GT(strain[0], 0.01);
   EXPECT_EQ(strain.back(), 0.0);
-  EXPECT_THROW(vertex_distances(moved, std::vector<Vec3>(3), 1.0), InputError);
-  EXPECT_THROW(vertex_distances(moved, bind.positions, 0.0), InputError);
+  EXPECT_THROW(vertex_surface_distances(bind, moved, std::vector<Vec3>(3), 1.0), InputError);
+  EXPECT_THROW(vertex_surface_distances(bind, moved, bind.positions, 0.0), InputError);
   EXPECT_THROW(vertex_edge_strain(bind, std::vector<Vec3>(3)), InputError);
   EXPECT_DOUBLE_EQ(nice_scale_max(0.37), 0.4);
   EXPECT_DOUBLE_EQ(nice_scale_max(1.39), 2.0);
@@ -229,8 +241,9 @@ TEST_F(SweepReport, MetricPlotsShowTheReferenceDashedWhereItHasAValue) {
       ++count;
     return count;
   };
-  for (const char* metric : {"volume_ratio", "self_intersections", "joint_min_distance_ratio",
-                             "rms_to_reference", "max_to_reference", "hausdorff_to_reference"})
+  for (const char* metric :
+       {"volume_ratio", "self_intersections", "joint_min_distance_ratio", "surface_distance_rms",
+        "surface_distance_max", "rms_to_reference", "max_to_reference", "hausdorff_to_reference"})
     EXPECT_GT(reference_curves(metric), 0u) << metric;
   // The report holds no reference value of these: no curve is made up.
   for (const char* metric : {"frame_ms", "max_dihedral_deg", "edge_strain_max"})

@@ -187,14 +187,37 @@ TEST(LimitChecks, NullMetricsSkipWithTheirReason) {
   Report report;
   report.runs = {sweep("cylinder", "ccm", "bend", {{0.0, {}}, {90.0, {}}})};
   for (FrameRecord& frame : report.runs[0].frames) {
-    frame.metrics["rms_to_reference"] = std::nullopt;
-    frame.null_reasons["rms_to_reference"] = "reference: soft-weighted rig";
+    frame.metrics["surface_distance_rms"] = std::nullopt;
+    frame.null_reasons["surface_distance_rms"] = "reference: soft-weighted rig";
   }
   CheckSettings settings;
   const CheckRecord distance =
       find_check(evaluate_checks(report, settings), "ccm", "distance_to_reference");
   EXPECT_EQ(distance.outcome, CheckOutcome::kSkipped);
   EXPECT_NE(distance.message.find("soft-weighted rig"), std::string::npos);
+}
+
+// The distance check judges the shape distance: skin that slides along the limb (a large
+// vertex-to-vertex distance on the same shape) passes, a shape that leaves the reference's
+// fails, whatever its vertex-to-vertex figure.
+TEST(LimitChecks, DistanceToReferenceJudgesTheShapeDistance) {
+  CheckSettings settings;  // distance_to_reference: max 0.10
+  Report sliding;
+  sliding.runs = {sweep("cylinder", "ccm", "bend",
+                        {{0.0, {{"surface_distance_rms", 0.0}, {"rms_to_reference", 0.0}}},
+                         {90.0, {{"surface_distance_rms", 0.05}, {"rms_to_reference", 0.5}}}})};
+  const CheckRecord pass =
+      find_check(evaluate_checks(sliding, settings), "ccm", "distance_to_reference");
+  EXPECT_EQ(pass.outcome, CheckOutcome::kPass) << pass.message;
+  EXPECT_NE(pass.message.find("worst surface_distance_rms = 0.0500 limb radii at bend @ 90"),
+            std::string::npos)
+      << pass.message;
+  Report off_shape;
+  off_shape.runs = {sweep("cylinder", "ccm", "bend",
+                          {{90.0, {{"surface_distance_rms", 0.2}, {"rms_to_reference", 0.05}}}})};
+  EXPECT_EQ(
+      find_check(evaluate_checks(off_shape, settings), "ccm", "distance_to_reference").outcome,
+      CheckOutcome::kFail);
 }
 
 ClaimSpec volume_claim() {

@@ -46,6 +46,8 @@ TEST(ThreadCountIndependence, OneThreadAndManyGiveIdenticalResults) {
   EXPECT_EQ(a.volume.value, b.volume.value);
   EXPECT_EQ(a.hausdorff_to_reference.value, b.hausdorff_to_reference.value);
   EXPECT_EQ(a.rms_to_reference.value, b.rms_to_reference.value);
+  EXPECT_EQ(a.surface_distance_rms.value, b.surface_distance_rms.value);
+  EXPECT_EQ(a.surface_distance_max.value, b.surface_distance_max.value);
   EXPECT_EQ(a.joint_min_distance_ratio.value, b.joint_min_distance_ratio.value);
   EXPECT_EQ(a.max_dihedral_deg.value, b.max_dihedral_deg.value);
   EXPECT_EQ(a.edge_strain_rms.value, b.edge_strain_rms.value);

@@ -88,6 +88,7 @@ FrameValidator::FrameValidator(const Rig& rig, ValidatorOptions options)
   if (!(rig.limb_radius > 0.0))
     throw InputError(fmt::format("{}: limb_radius must be positive", rig.name));
   state_->prepare_surface();
+  state_->surface_distances.emplace(rig.bind_mesh.triangles, rig.bind_mesh.vertex_count());
   if (state_->surface)
     state_->shared_faces.emplace(state_->surface->face_triangles(), rig.bind_mesh.vertex_count());
   state_->prepare_volume();
@@ -188,14 +189,27 @@ void FrameValidator::State::measure_edge_strain(std::span<const Vec3> positions,
   m.edge_strain_rms = Metric::of(std::sqrt(sum_sq / static_cast<double>(strain_edges.size())));
 }
 
-// Per-vertex distances to the reference (same topology, vertex to vertex).
+// Distances to the reference: vertex to vertex (same topology), and the shape distance over
+// the mesh's own faces. Neither needs a manifold surface, so both survive a mesh whose other
+// surface metrics are null. Caps are left out of the shape distance: they are not skin, and a
+// vertex next to a hole is measured against the reference's real surface.
 std::optional<double> FrameValidator::State::measure_reference_distances(
     std::span<const Vec3> positions, std::span<const Vec3> reference,
     const detail::FrameProblems& problems, FrameMetrics& m) const {
   if (!problems.reference.empty() || !problems.finite_positions) {
     const std::string why = problems.reference.empty() ? problems.frame : problems.reference;
-    m.rms_to_reference = m.max_to_reference = Metric::undefined(why);
+    m.rms_to_reference = m.max_to_reference = m.surface_distance_rms = m.surface_distance_max =
+        Metric::undefined(why);
     return std::nullopt;
+  }
+  if (rig.bind_mesh.triangles.empty()) {
+    m.surface_distance_rms = m.surface_distance_max = Metric::undefined("mesh has no faces");
+  } else {
+    const SurfaceDistance shape = surface_distances->symmetric(positions, reference);
+    m.surface_distance_max = Metric::of(shape.max / rig.limb_radius);
+    m.surface_distance_rms = std::isfinite(shape.rms)
+                                 ? Metric::of(shape.rms / rig.limb_radius)
+                                 : Metric::undefined("no face has a positive area");
   }
   const std::size_t n = positions.size();
   double max_d = 0.0, sum_sq = 0.0;

@@ -3,6 +3,7 @@
 // (frame_validator_bind.cpp) and what each measure() step reads (frame_validator.cpp).
 #include <ccm/core/mesh_edges.hpp>
 #include <ccm/validators/frame_validator.hpp>
+#include <ccm/validators/surface_distance.hpp>
 #include <optional>
 #include <span>
 #include <string>
@@ -41,6 +42,8 @@ struct FrameValidator::State {
   std::vector<Triangle> caps;
   std::optional<detail::SurfaceGeometry> surface;   // bind triangles then caps
   std::optional<detail::SharedFaces> shared_faces;  // surface's faces, for the Hausdorff distance
+  // The mesh's own faces (no caps), for the shape distance: needs no manifold surface.
+  std::optional<SurfaceDistances> surface_distances;
   std::size_t original_faces = 0;
   bool volume_capped = false;
   double orientation_sign = 1.0;  // -1 when the bind mesh is inward oriented
@@ -63,7 +66,8 @@ struct FrameValidator::State {
                                       std::span<const Vec3> reference, FrameMetrics& m) const;
   void measure_edge_strain(std::span<const Vec3> positions, const detail::FrameProblems& problems,
                            FrameMetrics& m) const;
-  // Returns the largest vertex distance when both shapes could be compared.
+  // The vertex-to-vertex and the shape distances. Returns the largest vertex distance when
+  // both shapes could be compared.
   std::optional<double> measure_reference_distances(std::span<const Vec3> positions,
                                                     std::span<const Vec3> reference,
                                                     const detail::FrameProblems& problems,

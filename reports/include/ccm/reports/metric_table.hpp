@@ -22,6 +22,8 @@ struct FrameMetricInfo {
   // A distance to the reference: the reference's own value is 0 wherever the method's is
   // defined.
   bool distance_to_reference;
+  // Said beside the name where the name alone misleads (plot titles and axes); "" for none.
+  std::string_view note = {};
 };
 
 // Per joint, as "<joint>_<suffix>": the elbow's and the wrist's values apart, judged with
@@ -40,6 +42,8 @@ std::span<const JointMetricInfo> joint_metric_table();
 namespace metric {
 inline constexpr std::string_view kVolumeRatio = "volume_ratio";
 inline constexpr std::string_view kSelfIntersections = "self_intersections";
+inline constexpr std::string_view kSurfaceDistanceRms = "surface_distance_rms";
+inline constexpr std::string_view kSurfaceDistanceMax = "surface_distance_max";
 inline constexpr std::string_view kRmsToReference = "rms_to_reference";
 inline constexpr std::string_view kJointMinDistanceRatio = "joint_min_distance_ratio";
 inline constexpr std::string_view kMaxDihedralDeg = "max_dihedral_deg";

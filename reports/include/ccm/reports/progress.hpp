@@ -20,12 +20,17 @@ class Progress {
   // Thread-safe: parallel stages report as their frames finish.
   void step(const std::string& label);
   void message(const std::string& line);  // a line that stays (clears the bar first)
+  // On a terminal only: redraws the bar with `label` in place of the last step's, without
+  // counting a step (a long stage that is alive: the reference solve). Lines and quiet print
+  // nothing, so CI logs stay as they are.
+  void activity(const std::string& label);
   void finish();
 
   static ProgressStyle style_for(bool quiet, bool is_terminal);
 
  private:
   std::string eta_text() const;
+  void draw_bar(const std::string& label);  // with mutex_ held
 
   std::ostream& out_;
   ProgressStyle style_;

@@ -14,8 +14,9 @@ namespace ccm::reports {
 //    "finite" (no NaN/inf vertex);
 //  absolute: "volume" (worst |volume_ratio - 1|), "self_intersection_frames" (frames with any
 //    self-intersecting pair);
-//  relative: "distance_to_reference" (worst rms_to_reference), "volume_loss_vs_lbs" (worst
-//    volume loss as a fraction of LBS's worst over the same frames; not for LBS itself),
+//  relative: "distance_to_reference" (worst surface_distance_rms, the shape distance),
+//    "volume_loss_vs_lbs" (worst volume loss as a fraction of LBS's worst over the same frames;
+//    not for LBS itself),
 //    "self_intersections_vs_reference" (worst pairs beyond reference_self_intersections).
 // A limit check runs only when its `max` is set. One whose metric is null in every frame of
 // its range is skipped, with the reason. Then the scenario's expected failures turn a

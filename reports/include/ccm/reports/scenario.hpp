@@ -94,7 +94,11 @@ struct SampleSettings {
 struct ReferenceSettings {
   std::string kind = "elastic";
   std::vector<std::filesystem::path> meshes;  // kind = "meshes", relative to the scenario file
-  double cell_size = 0.3;                     // kind = "elastic": tet size, limb radii
+  // Seconds one reference solve (a scene's clip, or one sample pose) may take, solver build
+  // included, before its frames are left without reference (reason "reference_budget"; the
+  // methods still run). Elastic and surface ARAP; not part of the cache key.
+  double budget_s = 120.0;
+  double cell_size = 0.3;  // kind = "elastic": tet size, limb radii
   // kind = "elastic": the solver's settings (ElasticOptions documents each), part of the
   // cache key. Defaults are ElasticOptions' own.
   double volume_weight = 2000.0;
@@ -150,7 +154,7 @@ struct CheckSettings {
   // Absolute: frames with any self-intersecting face pair (off unless set: rigid tubes bent
   // by theta overlap within r tan(theta / 2) of the joint, so every method has some).
   LimitCheck self_intersection_frames;
-  // Relative to the reference: worst rms_to_reference, in limb radii.
+  // Relative to the reference: worst surface_distance_rms (the shape distance), limb radii.
   LimitCheck distance_to_reference{0.10, {}};
   // Relative to LBS: a method's worst |volume_ratio - 1| over its worst frames as a fraction
   // of LBS's at the same frames (methods other than LBS).

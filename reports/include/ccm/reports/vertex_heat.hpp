@@ -8,11 +8,13 @@
 
 namespace ccm::reports {
 
-// |positions[i] - reference[i]| / unit for every vertex (the same topology; `unit` is the rig's
-// limb radius, the unit of the report's distance metrics). Throws InputError when the counts
-// differ or unit is not positive.
-std::vector<double> vertex_distances(std::span<const Vec3> positions,
-                                     std::span<const Vec3> reference, double unit);
+// Each vertex's distance to the reference's surface (the bind mesh's faces over `reference`)
+// over `unit` (the rig's limb radius, the unit of the report's distance metrics): the per-vertex
+// form of the frame's surface_distance_* in the frame-to-reference direction, so skin that only
+// slides along the reference's surface is not painted. Throws InputError when a count differs
+// from the mesh's or unit is not positive.
+std::vector<double> vertex_surface_distances(const Mesh& bind, std::span<const Vec3> positions,
+                                             std::span<const Vec3> reference, double unit);
 
 // The largest |l / l_bind - 1| over the edges at each vertex (0 for a vertex on no edge), the
 // per-vertex form of the report's edge_strain_max. Edges of zero bind length are skipped.

@@ -21,11 +21,18 @@ struct JointMetrics {
 };
 
 struct FrameMetrics {
-  Metric volume;                    // enclosed volume (always positive for a sound mesh)
-  Metric volume_ratio;              // volume / volume of the bind mesh measured the same way
-  Metric self_intersections;        // intersecting face pairs (CGAL's definition)
-  Metric rms_to_reference;          // per-vertex distance to the reference shape, RMS
-  Metric max_to_reference;          // per-vertex distance to the reference shape, max
+  Metric volume;              // enclosed volume (always positive for a sound mesh)
+  Metric volume_ratio;        // volume / volume of the bind mesh measured the same way
+  Metric self_intersections;  // intersecting face pairs (CGAL's definition)
+  // Shape distance (surface_distance.hpp): each vertex of the frame to the reference's surface
+  // and each vertex of the reference to the frame's, area weighted, both directions together.
+  // The primary distance: it measures shape alone.
+  Metric surface_distance_rms;
+  Metric surface_distance_max;
+  // Vertex to vertex: vertex i of the frame to vertex i of the reference. It measures
+  // correspondence as well as shape (skin sliding along the limb counts too).
+  Metric rms_to_reference;
+  Metric max_to_reference;
   Metric hausdorff_to_reference;    // symmetric surface Hausdorff distance
   Metric joint_min_distance_ratio;  // the smallest over all joints
   Metric max_dihedral_deg;          // the largest over all joints
