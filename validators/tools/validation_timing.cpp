@@ -16,6 +16,7 @@
 #include <ccm/scenes/cylinder_scene.hpp>
 #include <ccm/validators/arap_reference.hpp>
 #include <ccm/validators/frame_validator.hpp>
+#include <ccm/validators/surface_distance.hpp>
 #include <chrono>
 #include <cstdlib>
 #include <functional>
@@ -65,8 +66,10 @@ void run(const Scene& scene, int repeats) {
   std::vector<std::vector<Vec3>> reference(angles.size());
   const LinearBlendSkinning lbs(rig);
   std::vector<Vec3> frame(rig.bind_mesh.vertex_count());
-  fmt::print("{:>5} {:>9} {:>10} {:>6} {:>10} {:>12} {:>14}\n", "angle", "lbs_ms", "arap_ms",
-             "iters", "arap_dE", "validate_ms", "no_hausd_ms");
+  const validators::SurfaceDistances shape_distance(rig.bind_mesh.triangles,
+                                                    rig.bind_mesh.vertex_count());
+  fmt::print("{:>5} {:>9} {:>10} {:>6} {:>10} {:>12} {:>14} {:>12}\n", "angle", "lbs_ms", "arap_ms",
+             "iters", "arap_dE", "validate_ms", "no_hausd_ms", "shape_ms");
   for (std::size_t a = 0; a < angles.size(); ++a) {
     const Pose pose = pose_at(bend, angles[a]);
     const auto t0 = Clock::now();
@@ -78,8 +81,12 @@ void run(const Scene& scene, int repeats) {
         median_ms(repeats, [&] { validator.measure(pose, frame, reference[a]); });
     const double quick_ms =
         median_ms(repeats, [&] { quick_validator.measure(pose, frame, reference[a]); });
-    fmt::print("{:>5.0f} {:>9.3f} {:>10.1f} {:>6} {:>10.2e} {:>12.2f} {:>14.2f}\n", angles[a],
-               lbs_ms, arap_ms, shape.iterations, shape.final_energy_change, validate_ms, quick_ms);
+    // The shape distance alone (part of both validations above).
+    const double shape_ms =
+        median_ms(repeats, [&] { shape_distance.symmetric(frame, reference[a]); });
+    fmt::print("{:>5.0f} {:>9.3f} {:>10.1f} {:>6} {:>10.2e} {:>12.2f} {:>14.2f} {:>12.2f}\n",
+               angles[a], lbs_ms, arap_ms, shape.iterations, shape.final_energy_change, validate_ms,
+               quick_ms, shape_ms);
   }
 
   // The methods as the reports build them: PSD samples and CCM's elbow sample are the ARAP
