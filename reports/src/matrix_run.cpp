@@ -146,10 +146,9 @@ void MatrixRun::run_scene(const detail::PlannedScene& planned) {
   // A running reference solve redraws the terminal's bar: it can take minutes between steps.
   Progress& progress = state_.progress;
   BoundScene bound(scene, state_.scenario, cache_, [&progress](const detail::ReferenceActivity& a) {
-    progress.activity(
-        fmt::format("{} reference: solving {} frames, {:.0f} s "
-                    "(budget {:g} s)",
-                    a.what, a.frames, a.elapsed_s, a.budget_s));
+    progress.activity(fmt::format("{} reference: solving {} frame{}, {:.0f} s (budget {:g} s)",
+                                  a.what, a.frames, a.frames == 1 ? "" : "s", a.elapsed_s,
+                                  a.budget_s));
   });
   bind_scene(bound, methods);
   for (const std::string& animation_name : planned.animations) run_animation(bound, animation_name);
