@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
+#include <ccm/deform/cor.hpp>
+#include <ccm/deform/ddm.hpp>
 #include <ccm/deform/dqs.hpp>
 #include <ccm/deform/lbs.hpp>
 #include <map>
@@ -33,11 +35,11 @@ std::optional<std::string> check_against(const std::string& what, std::span<cons
   return compare_positions(what, output, expected, kSameResultTolerance);
 }
 
-// For methods with no independent plain implementation here (PSD, CCM): the result must be
+// For methods with no independent plain implementation here (PSD, CCM, CoR, DDM): the result must be
 // the same whatever the thread count (the single-threaded run is the plain one), the bind
 // pose must be reproduced, and a bent pose must stay within a limb radius of plain LBS (the
 // corrections are local; a kernel that skips vertices or writes garbage lands far away).
-[[maybe_unused]] std::optional<std::string> check_by_properties(const Scene& scene,
+std::optional<std::string> check_by_properties(const Scene& scene,
                                                                 const Deformer& deformer,
                                                                 const Pose& pose,
                                                                 std::span<const Vec3> output) {
@@ -91,6 +93,18 @@ std::vector<DeformerMethod> make_methods() {
       {"dqs", [](const Scene& s) { return std::make_unique<DualQuaternionSkinning>(s.rig); },
        [](const Scene& s, const Deformer&, const Pose& pose, std::span<const Vec3> out) {
          return check_against("dqs vs plain DQS", out, plain_dual_quaternion_skinning(s.rig, pose));
+       }});
+  // CoR and DDM at the defaults of the report's [cor] and [ddm] (the kernel's), checked by
+  // their properties: no plain second implementation here (tests/kernel pins their math).
+  methods.push_back(
+      {"cor", [](const Scene& s) { return std::make_unique<CenterOfRotationSkinning>(s.rig); },
+       [](const Scene& s, const Deformer& d, const Pose& pose, std::span<const Vec3> out) {
+         return check_by_properties(s, d, pose, out);
+       }});
+  methods.push_back(
+      {"ddm", [](const Scene& s) { return std::make_unique<DirectDeltaMush>(s.rig); },
+       [](const Scene& s, const Deformer& d, const Pose& pose, std::span<const Vec3> out) {
+         return check_by_properties(s, d, pose, out);
        }});
 #ifdef CCM_BENCH_HAVE_PSD
   methods.push_back({"psd",

@@ -1,6 +1,8 @@
 #include <fmt/format.h>
 
 #include <ccm/deform/ccm.hpp>
+#include <ccm/deform/cor.hpp>
+#include <ccm/deform/ddm.hpp>
 #include <ccm/deform/dqs.hpp>
 #include <ccm/deform/lbs.hpp>
 #include <ccm/deform/psd.hpp>
@@ -105,6 +107,12 @@ MethodInstance make_method(const std::string& method, const Scene& scene, const 
       break;
     case MethodKind::kDqs:
       instance.deformer = std::make_unique<DualQuaternionSkinning>(scene.rig);
+      break;
+    case MethodKind::kCor:
+      instance.deformer = std::make_unique<CenterOfRotationSkinning>(scene.rig, scenario.cor);
+      break;
+    case MethodKind::kDdm:
+      instance.deformer = std::make_unique<DirectDeltaMush>(scene.rig, scenario.ddm);
       break;
     case MethodKind::kPsd: {
       auto psd = std::make_unique<PoseSpaceDeformation>(

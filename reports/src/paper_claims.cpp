@@ -104,6 +104,10 @@ class ClaimEvaluation {
         return less_collapse();
       case ClaimKind::kCusp:
         return cusp();
+      case ClaimKind::kVolumeLike:
+        return volume_like();
+      case ClaimKind::kSmootherJoint:
+        return smoother_joint();
     }
     return skip("unknown claim kind");
   }
@@ -236,6 +240,73 @@ class ClaimEvaluation {
           std::max(0.0, *extra.value), extra.where, claim_.max_extra_pairs));
     }
     return verdict(holds, std::nullopt, fmt::format("{}", fmt::join(parts, "; ")));
+  }
+
+  // The largest value of `score(own frame, against's frame)` over the claim's frames.
+  template <typename Score>
+  Extreme largest_against(const std::string& method, Score&& score) const {
+    return largest(runs_, method, claim_.range,
+                   [&](const RunRecord& run, const FrameRecord& frame) -> std::optional<double> {
+                     const FrameRecord* other = paired_frame(runs_, claim_.against, run, frame);
+                     if (!other) return std::nullopt;
+                     return score(frame, *other);
+                   });
+  }
+
+  CheckRecord volume_like() {
+    std::vector<std::string> parts;
+    bool holds = true;
+    double margin = std::numeric_limits<double>::infinity();
+    for (const std::string& method : claim_.methods) {
+      const Extreme gap =
+          largest_against(method, [](const FrameRecord& own, const FrameRecord& theirs) {
+            const auto a = frame_metric(own, "volume_ratio");
+            const auto b = frame_metric(theirs, "volume_ratio");
+            return a && b ? std::optional<double>(std::abs(*a - *b)) : std::nullopt;
+          });
+      const Extreme extra =
+          largest_against(method, [](const FrameRecord& own, const FrameRecord& theirs) {
+            const auto a = frame_metric(own, "self_intersections");
+            const auto b = frame_metric(theirs, "self_intersections");
+            return a && b ? std::optional<double>(*a - *b) : std::nullopt;
+          });
+      if (!gap.value) return skip(fmt::format("{}: {}", method, gap.null_reason));
+      if (!extra.value) return skip(fmt::format("{}: {}", method, extra.null_reason));
+      const bool within = *gap.value <= claim_.max_loss;
+      const bool fewer = *extra.value <= 0.0;
+      holds = holds && within && fewer;
+      margin = std::min(margin, claim_.max_loss - *gap.value);
+      parts.push_back(fmt::format(
+          "{}: volume ratio at most {:.3f} % from {}'s (at {}; allowed {:g} %){}, at most {:g} "
+          "self-intersecting pairs more than {} (at {}){}",
+          method, 100.0 * *gap.value, claim_.against, gap.where, 100.0 * claim_.max_loss,
+          within ? "" : ", beyond the limit", *extra.value, claim_.against, extra.where,
+          fewer ? "" : ", more"));
+    }
+    return verdict(holds, margin, fmt::format("{}", fmt::join(parts, "; ")));
+  }
+
+  CheckRecord smoother_joint() {
+    std::vector<std::string> parts;
+    bool holds = true;
+    double margin = std::numeric_limits<double>::infinity();
+    for (const std::string& method : claim_.methods) {
+      // The smallest lead in fold angle over `against` (lower max_dihedral_deg is smoother).
+      const Extreme deficit =
+          largest_against(method, [](const FrameRecord& own, const FrameRecord& theirs) {
+            const auto a = frame_metric(own, "max_dihedral_deg");
+            const auto b = frame_metric(theirs, "max_dihedral_deg");
+            return a && b ? std::optional<double>(*a - *b) : std::nullopt;
+          });
+      if (!deficit.value) return skip(fmt::format("{}: {}", method, deficit.null_reason));
+      const double lead = -*deficit.value;
+      holds = holds && lead > 0.0;
+      margin = std::min(margin, lead);
+      parts.push_back(fmt::format("{} folds the joint less than {} by at least {:.2f} deg (at {}, "
+                                  "over {} frames)",
+                                  method, claim_.against, lead, deficit.where, deficit.frames));
+    }
+    return verdict(holds, margin, fmt::format("max_dihedral_deg: {}", fmt::join(parts, "; ")));
   }
 
   const ClaimSpec& claim_;

@@ -73,6 +73,10 @@ void read_settings(TableReader& reader, Scenario& scenario) {
     detail::read_reference(*reference, source, scenario.scenes, scenario.reference);
   if (const toml::table* psd = reader.get_table("psd"))
     detail::read_psd(*psd, source, scenario.psd);
+  if (const toml::table* cor = reader.get_table("cor"))
+    detail::read_cor(*cor, source, scenario.cor);
+  if (const toml::table* ddm = reader.get_table("ddm"))
+    detail::read_ddm(*ddm, source, scenario.ddm);
   if (const toml::table* images = reader.get_table("images"))
     detail::read_images(*images, source, scenario.images);
 }

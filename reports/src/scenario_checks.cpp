@@ -97,7 +97,7 @@ ClaimSpec read_claim(const toml::table& table, std::size_t index, const std::str
   const std::optional<ClaimKind> parsed = claim_kind_from_string(kind);
   require(reader, "kind", parsed.has_value(),
           fmt::format("'{}' is not a claim kind (volume_kept, fewer_sample_vertices, "
-                      "less_collapse, cusp)",
+                      "less_collapse, cusp, volume_like, smoother_joint)",
                       kind));
   claim.kind = *parsed;
   if (!reader.get_strings("methods", claim.methods)) reader.fail_here("missing key 'methods'");
@@ -127,6 +127,16 @@ ClaimSpec read_claim(const toml::table& table, std::size_t index, const std::str
               claim.min_dihedral_deg >= 0.0 && claim.min_dihedral_deg <= 180.0,
               "must lie in [0, 180]");
       require(reader, "max_extra_pairs", claim.max_extra_pairs >= 0, "must be >= 0");
+      break;
+    case ClaimKind::kVolumeLike:
+      reader.get_double("max_loss", claim.max_loss);
+      require(reader, "max_loss", claim.max_loss >= 0.0, "must be >= 0");
+      require(reader, "against", !claim.against.empty(),
+              "a volume_like claim needs the method it is compared with");
+      break;
+    case ClaimKind::kSmootherJoint:
+      require(reader, "against", !claim.against.empty(),
+              "a smoother_joint claim needs the method it is compared with");
       break;
   }
   if (claim.kind == ClaimKind::kFewerSampleVertices)
@@ -168,13 +178,18 @@ const char* to_string(ClaimKind kind) {
       return "less_collapse";
     case ClaimKind::kCusp:
       return "cusp";
+    case ClaimKind::kVolumeLike:
+      return "volume_like";
+    case ClaimKind::kSmootherJoint:
+      return "smoother_joint";
   }
   return "?";
 }
 
 std::optional<ClaimKind> claim_kind_from_string(std::string_view name) {
   for (ClaimKind kind : {ClaimKind::kVolumeKept, ClaimKind::kFewerSampleVertices,
-                         ClaimKind::kLessCollapse, ClaimKind::kCusp})
+                         ClaimKind::kLessCollapse, ClaimKind::kCusp, ClaimKind::kVolumeLike,
+                         ClaimKind::kSmootherJoint})
     if (name == to_string(kind)) return kind;
   return std::nullopt;
 }

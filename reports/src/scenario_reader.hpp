@@ -257,6 +257,8 @@ void read_samples(const toml::table& table, const std::string& source, SampleSet
 void read_reference(const toml::table& table, const std::string& source,
                     const std::vector<SceneSpec>& scenes, ReferenceSettings& reference);
 void read_psd(const toml::table& table, const std::string& source, PsdSettings& psd);
+void read_cor(const toml::table& table, const std::string& source, CorParams& cor);
+void read_ddm(const toml::table& table, const std::string& source, DdmParams& ddm);
 void read_images(const toml::table& table, const std::string& source, ImageSettings& images);
 
 // The TOML text parsed, or a ScenarioError at the syntax error; the file's text.

@@ -1,5 +1,5 @@
-// The settings tables of a scenario: [limits], [ccm], [samples], [reference], [psd] and
-// [images]. Names are parsed into the kernel's enums here, once; every value is checked at
+// The settings tables of a scenario: [limits], [ccm], [samples], [reference], [psd], [cor],
+// [ddm] and [images]. Names are parsed into the kernel's enums here, once; every value is checked at
 // its own line, in the order the tables have always been checked (so a file with several
 // mistakes reports the same one first).
 #include <fmt/format.h>
@@ -136,6 +136,40 @@ void read_psd(const toml::table& table, const std::string& source, PsdSettings& 
     require(r, "sample_bends_deg", distinct.insert(angle).second,
             fmt::format("{} is listed twice", angle));
   }
+  r.reject_unknown_keys();
+}
+
+void read_cor(const toml::table& table, const std::string& source, CorParams& cor) {
+  TableReader r(table, "cor", source);
+  read_in_range(
+      r, "sigma", cor.sigma, [](double v) { return v > 0.0 && v <= 10.0; },
+      "must lie in (0, 10] (the similarity kernel's width; the paper's is 0.1)");
+  read_in_range(
+      r, "subdivision_threshold", cor.subdivision_threshold,
+      [](double v) { return v >= 0.0 && v <= 1.0; },
+      "must lie in [0, 1] (0: no subdivision of the integral's triangles)");
+  r.reject_unknown_keys();
+}
+
+void read_ddm(const toml::table& table, const std::string& source, DdmParams& ddm) {
+  TableReader r(table, "ddm", source);
+  read_in_range(
+      r, "p", ddm.iterations, [](int v) { return v >= 1 && v <= 1000; },
+      "must lie in [1, 1000] (smoothing steps)");
+  read_in_range(
+      r, "lambda", ddm.lambda, [](double v) { return v >= 0.0 && v <= 1e3; },
+      "must lie in [0, 1000] (0: no smoothing, LBS)");
+  read_in_range(
+      r, "kappa", ddm.kappa, [](double v) { return v >= 0.0 && v <= 1e3; },
+      "must lie in [0, lambda]");
+  require(r, "kappa", ddm.kappa <= ddm.lambda,
+          fmt::format("must not exceed lambda ({})", ddm.lambda));
+  read_in_range(
+      r, "alpha", ddm.alpha, [](double v) { return v >= 0.0 && v < 1.0; },
+      "must lie in [0, 1) (1 leaves no rotation to fit)");
+  read_in_range(
+      r, "omega_threshold", ddm.omega_threshold, [](double v) { return v >= 0.0 && v <= 0.1; },
+      "must lie in [0, 0.1] (bones whose Omega weight is below it are merged)");
   r.reject_unknown_keys();
 }
 

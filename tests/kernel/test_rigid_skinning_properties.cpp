@@ -1,7 +1,8 @@
-// Properties LBS and DQS share (issue 2): the bind pose is reproduced, a rigid motion of the
+// Properties LBS, DQS and CoR share (issues 2, 28): the bind pose is reproduced, a rigid motion of the
 // root moves the mesh rigidly, and a vertex with a single weight of 1 follows its bone.
 #include <gtest/gtest.h>
 
+#include <ccm/deform/cor.hpp>
 #include <ccm/deform/dqs.hpp>
 #include <ccm/deform/lbs.hpp>
 #include <ccm/scenes/cylinder_scene.hpp>
@@ -29,7 +30,8 @@ class RigidSkinning : public ::testing::Test {
   }
 };
 
-using Methods = ::testing::Types<LinearBlendSkinning, DualQuaternionSkinning>;
+using Methods =
+    ::testing::Types<LinearBlendSkinning, DualQuaternionSkinning, CenterOfRotationSkinning>;
 TYPED_TEST_SUITE(RigidSkinning, Methods);
 
 TYPED_TEST(RigidSkinning, ReproducesTheBindMeshInTheBindPose) {

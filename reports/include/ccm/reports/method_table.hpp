@@ -12,7 +12,7 @@
 
 namespace ccm::reports {
 
-enum class MethodKind { kLbs, kDqs, kPsd, kCcm };
+enum class MethodKind { kLbs, kDqs, kPsd, kCcm, kCor, kDdm };
 
 // What a CCM variant changes in the scenario's [ccm] settings; a default-constructed value
 // changes nothing (the plain "ccm").

@@ -5,6 +5,8 @@
 #include <ccm/core/errors.hpp>
 #include <ccm/deform/cardinal_spline.hpp>
 #include <ccm/deform/ccm.hpp>
+#include <ccm/deform/cor_centers.hpp>
+#include <ccm/deform/ddm.hpp>
 #include <ccm/rigging/limb_layout_options.hpp>
 #include <cmath>
 #include <filesystem>
@@ -179,6 +181,12 @@ enum class ClaimKind {
   // Each of `methods` forms a crease: max_dihedral_deg >= min_dihedral_deg at every frame,
   // with no more self-intersecting pairs than the reference's own plus max_extra_pairs.
   kCusp,
+  // Each of `methods` keeps its volume_ratio within max_loss of `against`'s and has no more
+  // self-intersecting pairs than `against` at every frame (CoR under twist, against DQS).
+  kVolumeLike,
+  // Each of `methods` folds the joint less than `against`: a smaller max_dihedral_deg at
+  // every frame (DDM against LBS).
+  kSmootherJoint,
 };
 const char* to_string(ClaimKind kind);
 std::optional<ClaimKind> claim_kind_from_string(std::string_view name);
@@ -191,7 +199,7 @@ struct ClaimSpec {
   std::string against;              // the method compared with; empty: none
   std::vector<std::string> scenes;  // empty: every scene
   FrameRange range;
-  double max_loss = 0.01;          // volume_kept
+  double max_loss = 0.01;          // volume_kept; volume_like: largest volume_ratio difference
   int max_vertices = 4;            // fewer_sample_vertices
   double min_dihedral_deg = 60.0;  // cusp
   int max_extra_pairs = 0;         // cusp
@@ -228,6 +236,8 @@ struct Scenario {
   std::vector<SceneSpec> scenes;
   CcmSettings ccm;
   PsdSettings psd;
+  CorParams cor;  // [cor]: Optimized Centers of Rotation (cor_centers.hpp)
+  DdmParams ddm;  // [ddm]: Direct Delta Mush (ddm.hpp)
   SampleSettings samples;
   ReferenceSettings reference;
   ImageSettings images;
