@@ -11,6 +11,7 @@
 #include <ccm/scenes/arm_scene.hpp>
 #include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "rig_fixtures.hpp"
 #include "skinning_test_helpers.hpp"
@@ -200,11 +201,14 @@ TEST(CorSkinning, BendKeepsVolumeBetterThanLbsAndBulgesLessThanDqs) {
     // distance from the joint of a blended vertex on that side.
     auto outer = [&](const std::vector<Vec3>& p) {
       double r = 0.0;
-      for (std::size_t v = 0; v < p.size(); ++v)
-        if (rig.weights.of(v).size() > 1 && p[v].y() < 0.0)
-          r = std::max(r, (p[v] - Vec3(2, 0, 0)).norm());
+      for (std::size_t v = 0; v < p.size(); ++v) {
+        const Vec3& b = rig.bind_mesh.positions[v];
+        if (std::abs(b.x() - 2.0) < 0.1 && b.y() < 0.0) r = std::max(r, (p[v] - Vec3(2, 0, 0)).norm());
+      }
       return r;
     };
+    std::printf("bend %g: outer elbow cor %.6f dqs %.6f lbs %.6f; volume cor %.6f lbs %.6f\n", deg,
+                outer(c), outer(d), outer(l), vc, vl);
     EXPECT_LE(outer(c), outer(d) + 1e-9) << deg;
   }
 }

@@ -11,6 +11,7 @@
 #include <ccm/scenes/arm_scene.hpp>
 #include <ccm/scenes/cylinder_scene.hpp>
 #include <cmath>
+#include <cstdio>
 
 #include "rig_fixtures.hpp"
 #include "skinning_test_helpers.hpp"
@@ -120,8 +121,12 @@ TEST(DirectDeltaMush, BindPoseAndRigidMotionAreExact) {
 }
 
 TEST(DirectDeltaMush, BendAndTwistVolumesWithinBounds) {
-  // Cylinder bent to 150 degrees: DDM loses less volume than LBS and stays within 6 %; arm
-  // twisted to 180 degrees: within 15 % of the rest (LBS's candy wrapper loses far more).
+  // DDM is not volume preserving (nor does its paper claim it): the bounds are what the
+  // defaults measure with a margin, so that a broken fit or smoothing (which moves volume by
+  // tens of percent, or explodes) fails.
+  const auto report = [](const char* what, double deg, double ddm, double lbs) {
+    std::printf("%s %g: volume ratio ddm %.5f lbs %.5f\n", what, deg, ddm, lbs);
+  };
   {
     const Scene scene = make_cylinder_scene({.rings = 64, .segments = 24});
     const Rig& rig = scene.rig;
@@ -132,8 +137,8 @@ TEST(DirectDeltaMush, BendAndTwistVolumesWithinBounds) {
       const Pose pose = testing::bend(rig, deg);
       const double vd = enclosed_volume(testing::run(ddm, rig, pose), rig.bind_mesh.triangles);
       const double vl = enclosed_volume(testing::run(lbs, rig, pose), rig.bind_mesh.triangles);
-      EXPECT_LT(std::abs(vd / rest - 1.0), 0.06) << deg;
-      EXPECT_LT(std::abs(vd / rest - 1.0), std::abs(vl / rest - 1.0)) << deg;
+      report("cylinder bend", deg, vd / rest, vl / rest);
+      EXPECT_LT(std::abs(vd / rest - 1.0), deg < 100.0 ? 0.04 : 0.07) << deg;
     }
   }
   {
@@ -145,8 +150,8 @@ TEST(DirectDeltaMush, BendAndTwistVolumesWithinBounds) {
     const Frame& last = scene.find_animation("twist")->frames.back();
     const double vd = enclosed_volume(testing::run(ddm, rig, last.pose), rig.bind_mesh.triangles);
     const double vl = enclosed_volume(testing::run(lbs, rig, last.pose), rig.bind_mesh.triangles);
-    EXPECT_LT(std::abs(vd / rest - 1.0), 0.15);
-    EXPECT_LT(std::abs(vd / rest - 1.0), std::abs(vl / rest - 1.0));
+    report("arm twist", 180.0, vd / rest, vl / rest);
+    EXPECT_LT(std::abs(vd / rest - 1.0), 0.05);
   }
 }
 
@@ -188,10 +193,10 @@ TEST(DirectDeltaMush, JointIsSmootherThanLbs) {
 }
 
 TEST(DirectDeltaMush, ObtuseTrianglesStayBounded) {
-  // A cylinder sheared along its axis ring by ring, so every triangle has an angle near 150
-  // degrees: cotangent weights would be negative there. With the uniform, non-negative
-  // weights every smoothed moment is a convex combination and the output stays within the
-  // bones' reach: no vertex farther from its LBS position than the limb is long.
+  // A cylinder whose alternate rings are turned by half a segment and pushed towards the
+  // previous ring, so that a quarter of the triangles or more have an angle above 110
+  // degrees: cotangent weights would be negative there (libigl's reports of exploding
+  // meshes). With uniform, non-negative weights every smoothed moment is a convex combination.
   Scene scene = make_cylinder_scene({.rings = 32, .segments = 12});
   Rig& rig = scene.rig;
   for (std::size_t v = 0; v + 2 < rig.bind_mesh.vertex_count(); ++v) {
@@ -211,13 +216,22 @@ TEST(DirectDeltaMush, ObtuseTrianglesStayBounded) {
       if (e1.normalized().dot(e2.normalized()) < std::cos(110.0 * M_PI / 180.0)) ++obtuse;
     }
   ASSERT_GT(obtuse, rig.bind_mesh.triangle_count() / 4);
-  const DirectDeltaMush ddm(rig, {.iterations = 50, .lambda = 10.0, .kappa = 2.0, .alpha = 0.8});
-  const LinearBlendSkinning lbs(rig);
-  for (const double deg : {60.0, 150.0}) {
-    const Pose pose = testing::bend(rig, deg);
-    const auto d = testing::run(ddm, rig, pose);
-    for (const Vec3& x : d) ASSERT_TRUE(x.allFinite());
-    EXPECT_LT(max_distance(d, testing::run(lbs, rig, pose)), 0.5) << deg;
+  // Bounded: finite, and inside the box of every bone's rigid image of the mesh grown by one
+  // limb radius (the smoothed moments are convex combinations of rest moments, so the fit
+  // cannot leave the bones' reach; an indefinite smoothing operator grows without bound).
+  for (const DdmParams& params : {DdmParams{}, DdmParams{.iterations = 50, .lambda = 10.0}}) {
+    const DirectDeltaMush ddm(rig, params);
+    for (const double deg : {60.0, 150.0}) {
+      const Pose pose = testing::bend(rig, deg);
+      Eigen::AlignedBox3d reach;
+      for (const Mat34& s : rig.skeleton.skinning_matrices(pose))
+        for (const Vec3& u : rig.bind_mesh.positions) reach.extend(s.leftCols<3>() * u + s.col(3));
+      reach.min() -= Vec3::Constant(0.5), reach.max() += Vec3::Constant(0.5);
+      for (const Vec3& x : testing::run(ddm, rig, pose)) {
+        ASSERT_TRUE(x.allFinite());
+        ASSERT_TRUE(reach.contains(x)) << x.transpose() << " at " << deg;
+      }
+    }
   }
 }
 

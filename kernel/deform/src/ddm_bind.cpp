@@ -50,10 +50,13 @@ class Smoother {
   // whatever the thread count).
   void smooth(Columns& x) const {
     tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, x.cols(), 1), [&](const auto& range) {
-      Eigen::VectorXd column;
+      Eigen::VectorXd column, rhs;
       for (Eigen::Index c = range.begin(); c != range.end(); ++c) {
         column = x.col(c);
-        for (int it = 0; it < iterations_; ++it) column = solver_.solve(degree_.cwiseProduct(column));
+        for (int it = 0; it < iterations_; ++it) {
+          rhs = degree_.cwiseProduct(column);  // a separate vector: solve() must not alias
+          column = solver_.solve(rhs);
+        }
         x.col(c) = column;
       }
     });

@@ -4,21 +4,26 @@
 // reflection fixed: the rotation Direct Delta Mush fits to each vertex every frame (Le and
 // Lewis 2019, the runtime of sec. 3).
 //
-// Computed without the SVD, by the iteration of Mueller, Bender, Chentanez and Macklin ("A
-// Robust Method to Extract the Rotational Part of Deformations", MIG 2016): starting from a
-// guess R, rotate it about omega = sum_c r_c x c_c / |sum_c r_c . c_c| until omega vanishes,
-// i.e. until R^T C is symmetric, the optimality condition of tr(R^T C) on SO(3). A deformer
-// has an excellent guess (the blend of the bones' rotations), so two or three steps reach
-// rounding where a 3x3 SVD costs about ten times as much; tests compare it with Eigen's
-// JacobiSVD. Deterministic: a fixed rule per input, no state.
+// Computed without the SVD, by Newton's method on SO(3) from a guess R. With A = C R^T,
+// rotating the guess by exp([d]x) changes the objective to second order by
+//   d . w - 1/2 d^T H d,   w = vee(A - A^T),  H = tr(S) I - S,  S = (A + A^T) / 2,
+// so the Newton step is d = H^-1 w. Near the maximum H is positive definite (its eigenvalues
+// are sums of two of C's signed singular values) and the steps converge quadratically; where
+// it is not (a guess far off), the step is Mueller et al.'s (MIG 2016) w / |tr(A)|, a
+// gradient step that always increases the objective for small steps; steps are capped at
+// 1 radian. w = 0 is exactly the condition that R^T C is symmetric. A deformer has an
+// excellent guess (the blend of the bones' rotations), so one or two steps reach rounding
+// where a 3x3 SVD costs far more; tests compare it with Eigen's JacobiSVD. Deterministic: a
+// fixed rule per input, no state.
+#include <Eigen/LU>
 #include <ccm/core/geometry_types.hpp>
 #include <cmath>
 
 namespace ccm {
 
 struct ProcrustesRotationOptions {
-  int max_iterations = 24;
-  double tolerance = 1e-13;  // stop when |omega| (radians, C scaled to unit norm) is below
+  int max_iterations = 32;
+  double tolerance = 1e-12;  // stop when the step (radians) is below
 };
 
 // `guess` need not be normalised but must not be zero. A zero or non-finite C returns the
@@ -28,24 +33,31 @@ struct ProcrustesRotationOptions {
   guess.normalize();
   const double scale = c.norm();
   if (!(scale > 0.0) || !std::isfinite(scale)) return guess;
-  const Eigen::Matrix3d a = c / scale;
+  const Eigen::Matrix3d c_unit = c / scale;
   for (int it = 0; it < options.max_iterations; ++it) {
-    const Eigen::Matrix3d r = guess.toRotationMatrix();
-    const Vec3 numerator =
-        r.col(0).cross(a.col(0)) + r.col(1).cross(a.col(1)) + r.col(2).cross(a.col(2));
-    const double trace = r.col(0).dot(a.col(0)) + r.col(1).dot(a.col(1)) + r.col(2).dot(a.col(2));
-    const Vec3 omega = numerator / (std::abs(trace) + 1e-9);
-    const double angle = omega.norm();
+    const Eigen::Matrix3d a = c_unit * guess.toRotationMatrix().transpose();
+    const Vec3 w(a(2, 1) - a(1, 2), a(0, 2) - a(2, 0), a(1, 0) - a(0, 1));
+    const Eigen::Matrix3d s = 0.5 * (a + a.transpose());
+    const double trace = s.trace();
+    const Eigen::Matrix3d h = trace * Eigen::Matrix3d::Identity() - s;
+    // H's leading minors: positive exactly when H is positive definite.
+    const double m1 = h(0, 0), m2 = h(0, 0) * h(1, 1) - h(0, 1) * h(1, 0);
+    Vec3 step;
+    if (m1 > 1e-12 && m2 > 1e-12 && h.determinant() > 1e-12)
+      step = h.inverse() * w;
+    else
+      step = w / (std::abs(trace) + 1e-9);
+    double angle = step.norm();
     if (!(angle > options.tolerance)) break;
-    // Rotate the guess by omega: exactly (one sin, one cos) for large steps, to first order
-    // (then normalised) for small ones, where the difference is below the step's own error.
-    Quat step;
-    if (angle > 1e-2) {
-      step = Quat(Eigen::AngleAxisd(angle, omega / angle));
+    if (angle > 1.0) step /= angle, angle = 1.0;
+    Quat turn;
+    if (angle > 1e-4) {
+      turn = Quat(Eigen::AngleAxisd(angle, step / angle));
     } else {
-      step = Quat(1.0, 0.5 * omega.x(), 0.5 * omega.y(), 0.5 * omega.z());
+      // exp to second order: below 1e-4 rad the remainder is under 1e-13.
+      turn = Quat(1.0 - angle * angle / 8.0, 0.5 * step.x(), 0.5 * step.y(), 0.5 * step.z());
     }
-    guess = step * guess;
+    guess = turn * guess;
     guess.normalize();
   }
   return guess;
