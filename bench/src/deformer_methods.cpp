@@ -35,14 +35,12 @@ std::optional<std::string> check_against(const std::string& what, std::span<cons
   return compare_positions(what, output, expected, kSameResultTolerance);
 }
 
-// For methods with no independent plain implementation here (PSD, CCM, CoR, DDM): the result must be
-// the same whatever the thread count (the single-threaded run is the plain one), the bind
-// pose must be reproduced, and a bent pose must stay within a limb radius of plain LBS (the
-// corrections are local; a kernel that skips vertices or writes garbage lands far away).
-std::optional<std::string> check_by_properties(const Scene& scene,
-                                                                const Deformer& deformer,
-                                                                const Pose& pose,
-                                                                std::span<const Vec3> output) {
+// For methods with no independent plain implementation here (PSD, CCM, CoR, DDM): the result must
+// be the same whatever the thread count (the single-threaded run is the plain one), the bind pose
+// must be reproduced, and a bent pose must stay within a limb radius of plain LBS (the corrections
+// are local; a kernel that skips vertices or writes garbage lands far away).
+std::optional<std::string> check_by_properties(const Scene& scene, const Deformer& deformer,
+                                               const Pose& pose, std::span<const Vec3> output) {
   const Rig& rig = scene.rig;
   const std::string name(deformer.name());
   std::vector<Vec3> single_threaded(output.size());

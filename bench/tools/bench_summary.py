@@ -30,9 +30,9 @@ STREAM = re.compile(r"^stream_(?P<kind>copy|triad)/tbb_threads:(?P<threads>\d+)/
 FIT = re.compile(r"^(?P<method>[a-z_]+)/tbb_threads:(?P<threads>\d+)/real_time_(?P<what>BigO|RMS)$")
 RENDER_TARGET = "render_frame_with_refit/tbb_threads:2/vertices:10000/pixels:512/real_time"
 
-# The targets of issue 7 (measured as ratios in one run, on 2 cores).
+# The targets of issues 7 and 28 (measured as ratios in one run, on 2 cores).
 TARGET_LBS_TRIAD_FRACTION = 0.70
-TARGET_TIME_RATIO = {"ccm": 1.5, "psd": 2.0, "dqs": 2.0}
+TARGET_TIME_RATIO = {"ccm": 1.5, "psd": 2.0, "dqs": 2.0, "cor": 2.0, "ddm": 3.0}
 TARGET_FIT_RMS = 0.10
 TARGET_THREAD_SPEEDUP = 1.7
 TARGET_RENDER_MS = 20.0

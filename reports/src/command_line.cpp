@@ -43,7 +43,8 @@ int run_command_line(const std::vector<std::string>& args, std::ostream& out, st
                   "Scenario file (TOML); default: the built-in one (see --print-default)")
       ->check(CLI::ExistingFile);
   run->add_option("--rig", run_args.rig_file,
-                  "Shortcut: all four methods on this skinned mesh file's rig, its first clip")
+                  "Shortcut: every base method (lbs, dqs, psd, ccm, cor, ddm) on this skinned mesh "
+                  "file's rig, its first clip")
       ->check(CLI::ExistingFile);
   run->add_option("--out,-o", run_args.out, "Report folder to write")->capture_default_str();
   run->add_option("--methods", run_args.methods, "Only these methods (comma separated)")

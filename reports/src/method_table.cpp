@@ -53,10 +53,12 @@ constexpr std::array kMethods{
     MethodInfo{"ccm_centripetal", MethodKind::kCcm, "centripetal knot intervals (alpha 0.5)",
                alpha_of(0.5)},
     MethodInfo{"ccm_uniform", MethodKind::kCcm, "uniform knot intervals (alpha 0)", alpha_of(0.0)},
-    MethodInfo{"cor", MethodKind::kCor,
-               "optimized centers of rotation (Le and Hodgins 2016) as [cor] sets it", {}},
-    MethodInfo{"ddm", MethodKind::kDdm, "direct delta mush (Le and Lewis 2019) as [ddm] sets it",
+    MethodInfo{"cor",
+               MethodKind::kCor,
+               "optimized centers of rotation (Le and Hodgins 2016) as [cor] sets it",
                {}},
+    MethodInfo{
+        "ddm", MethodKind::kDdm, "direct delta mush (Le and Lewis 2019) as [ddm] sets it", {}},
 };
 
 }  // namespace

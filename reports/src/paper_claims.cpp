@@ -302,9 +302,10 @@ class ClaimEvaluation {
       const double lead = -*deficit.value;
       holds = holds && lead > 0.0;
       margin = std::min(margin, lead);
-      parts.push_back(fmt::format("{} folds the joint less than {} by at least {:.2f} deg (at {}, "
-                                  "over {} frames)",
-                                  method, claim_.against, lead, deficit.where, deficit.frames));
+      parts.push_back(
+          fmt::format("{} folds the joint less than {} by at least {:.2f} deg (at {}, "
+                      "over {} frames)",
+                      method, claim_.against, lead, deficit.where, deficit.frames));
     }
     return verdict(holds, margin, fmt::format("max_dihedral_deg: {}", fmt::join(parts, "; ")));
   }

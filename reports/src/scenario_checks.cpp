@@ -187,9 +187,9 @@ const char* to_string(ClaimKind kind) {
 }
 
 std::optional<ClaimKind> claim_kind_from_string(std::string_view name) {
-  for (ClaimKind kind : {ClaimKind::kVolumeKept, ClaimKind::kFewerSampleVertices,
-                         ClaimKind::kLessCollapse, ClaimKind::kCusp, ClaimKind::kVolumeLike,
-                         ClaimKind::kSmootherJoint})
+  for (ClaimKind kind :
+       {ClaimKind::kVolumeKept, ClaimKind::kFewerSampleVertices, ClaimKind::kLessCollapse,
+        ClaimKind::kCusp, ClaimKind::kVolumeLike, ClaimKind::kSmootherJoint})
     if (name == to_string(kind)) return kind;
   return std::nullopt;
 }

@@ -1,6 +1,6 @@
 // The settings tables of a scenario: [limits], [ccm], [samples], [reference], [psd], [cor],
-// [ddm] and [images]. Names are parsed into the kernel's enums here, once; every value is checked at
-// its own line, in the order the tables have always been checked (so a file with several
+// [ddm] and [images]. Names are parsed into the kernel's enums here, once; every value is checked
+// at its own line, in the order the tables have always been checked (so a file with several
 // mistakes reports the same one first).
 #include <fmt/format.h>
 

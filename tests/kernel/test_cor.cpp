@@ -29,8 +29,8 @@ Rig strip_rig() {
   rig.name = "strip";
   rig.bind_mesh.positions = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 1, 0)};
   rig.bind_mesh.triangles = {{0, 1, 2}};
-  rig.skeleton = Skeleton({Bone{"a", -1, Affine::Identity()},
-                           Bone{"b", 0, Affine(Eigen::Translation3d(1, 0, 0))}});
+  rig.skeleton = Skeleton(
+      {Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine(Eigen::Translation3d(1, 0, 0))}});
   const std::vector<std::vector<Influence>> w{{{0, 1.0}}, {{1, 1.0}}, {{0, 0.5}, {1, 0.5}}};
   rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "strip");
   return rig;
@@ -137,7 +137,8 @@ TEST(CorSkinning, RigidBoneIsLbsExactly) {
   const CenterOfRotationSkinning cor(rig);
   const LinearBlendSkinning lbs(rig);
   Pose pose = testing::bend(rig, 70.0);
-  pose.local[0] = Affine(Eigen::Translation3d(0.2, 0.5, -1) * Eigen::AngleAxisd(0.4, Vec3::UnitY()));
+  pose.local[0] =
+      Affine(Eigen::Translation3d(0.2, 0.5, -1) * Eigen::AngleAxisd(0.4, Vec3::UnitY()));
   EXPECT_LT(max_distance(testing::run(cor, rig, pose), testing::run(lbs, rig, pose)), 1e-12);
 }
 
@@ -148,8 +149,8 @@ TEST(CorSkinning, SameRigidMotionOfEveryBoneIsExact) {
   const Rig& rig = scene.rig;
   const CenterOfRotationSkinning cor(rig);
   Pose pose = Pose::identity(2);
-  const Affine motion = Eigen::Translation3d(0.3, -1.0, 2.0) *
-                        Eigen::AngleAxisd(2.5, Vec3(1, -1, 0.5).normalized());
+  const Affine motion =
+      Eigen::Translation3d(0.3, -1.0, 2.0) * Eigen::AngleAxisd(2.5, Vec3(1, -1, 0.5).normalized());
   pose.local[0] = motion;
   const auto out = testing::run(cor, rig, pose);
   for (std::size_t v = 0; v < out.size(); ++v)
@@ -203,7 +204,8 @@ TEST(CorSkinning, BendKeepsVolumeBetterThanLbsAndBulgesLessThanDqs) {
       double r = 0.0;
       for (std::size_t v = 0; v < p.size(); ++v) {
         const Vec3& b = rig.bind_mesh.positions[v];
-        if (std::abs(b.x() - 2.0) < 0.1 && b.y() < 0.0) r = std::max(r, (p[v] - Vec3(2, 0, 0)).norm());
+        if (std::abs(b.x() - 2.0) < 0.1 && b.y() < 0.0)
+          r = std::max(r, (p[v] - Vec3(2, 0, 0)).norm());
       }
       return r;
     };

@@ -28,8 +28,8 @@ Rig strip_rig() {
   rig.name = "strip";
   rig.bind_mesh.positions = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 1, 0)};
   rig.bind_mesh.triangles = {{0, 1, 2}};
-  rig.skeleton = Skeleton({Bone{"a", -1, Affine::Identity()},
-                           Bone{"b", 0, Affine(Eigen::Translation3d(1, 0, 0))}});
+  rig.skeleton = Skeleton(
+      {Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine(Eigen::Translation3d(1, 0, 0))}});
   const std::vector<std::vector<Influence>> w{{{0, 1.0}}, {{1, 1.0}}, {{0, 0.5}, {1, 0.5}}};
   rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "strip");
   return rig;
@@ -37,8 +37,8 @@ Rig strip_rig() {
 
 Eigen::Matrix4d full(const DirectDeltaMush::OmegaEntry& e) {
   Eigen::Matrix4d m;
-  m << e.moment[0], e.moment[1], e.moment[2], e.p[0], e.moment[1], e.moment[3], e.moment[4],
-      e.p[1], e.moment[2], e.moment[4], e.moment[5], e.p[2], e.p[0], e.p[1], e.p[2], e.weight;
+  m << e.moment[0], e.moment[1], e.moment[2], e.p[0], e.moment[1], e.moment[3], e.moment[4], e.p[1],
+      e.moment[2], e.moment[4], e.moment[5], e.p[2], e.p[0], e.p[1], e.p[2], e.weight;
   return m;
 }
 Eigen::Matrix4d outer(const Vec3& u) {
@@ -55,8 +55,8 @@ TEST(DirectDeltaMush, StripOmegaByHand) {
   //   Omega_0b = 1/4 U_1 + 0.125 U_2                                      (weight 0.375)
   //   Omega_2a = 0.25 U_0 + 0.25 U_2,  Omega_2b = 0.25 U_1 + 0.25 U_2      (0.5 each)
   const Rig rig = strip_rig();
-  const DirectDeltaMush ddm(rig, {.iterations = 1, .lambda = 2.0, .kappa = 0.0, .alpha = 0.0,
-                                  .omega_threshold = 0.0});
+  const DirectDeltaMush ddm(
+      rig, {.iterations = 1, .lambda = 2.0, .kappa = 0.0, .alpha = 0.0, .omega_threshold = 0.0});
   const auto& u = rig.bind_mesh.positions;
   ASSERT_EQ(ddm.omega(0).size(), 2u);
   ASSERT_EQ(ddm.omega(2).size(), 2u);
@@ -112,8 +112,8 @@ TEST(DirectDeltaMush, BindPoseAndRigidMotionAreExact) {
   EXPECT_LT(max_distance(testing::run(ddm, rig, Pose::identity(2)), rig.bind_mesh.positions),
             1e-12);
   Pose pose = Pose::identity(2);
-  const Affine motion = Eigen::Translation3d(0.3, -1.0, 2.0) *
-                        Eigen::AngleAxisd(2.5, Vec3(1, -1, 0.5).normalized());
+  const Affine motion =
+      Eigen::Translation3d(0.3, -1.0, 2.0) * Eigen::AngleAxisd(2.5, Vec3(1, -1, 0.5).normalized());
   pose.local[0] = motion;
   const auto out = testing::run(ddm, rig, pose);
   for (std::size_t v = 0; v < out.size(); ++v)
@@ -174,9 +174,9 @@ double joint_crease(const Rig& rig, std::span<const Vec3> p) {
       };
       if (!joint(t[a])) continue;
       const double rest = std::acos(std::clamp(
-          normal(rig.bind_mesh.positions, t[a]).dot(normal(rig.bind_mesh.positions, t[b])), -1.0, 1.0));
-      const double now =
-          std::acos(std::clamp(normal(p, t[a]).dot(normal(p, t[b])), -1.0, 1.0));
+          normal(rig.bind_mesh.positions, t[a]).dot(normal(rig.bind_mesh.positions, t[b])), -1.0,
+          1.0));
+      const double now = std::acos(std::clamp(normal(p, t[a]).dot(normal(p, t[b])), -1.0, 1.0));
       worst = std::max(worst, std::abs(now - rest));
     }
   return worst;

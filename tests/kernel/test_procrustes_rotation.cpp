@@ -33,7 +33,8 @@ TEST(ProcrustesRotation, MatchesTheSvdFromARoughGuess) {
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(c);
     const auto s = svd.singularValues();
     if (s[1] - s[2] < 1e-3 * s[0] && i % 5 == 0) continue;  // the fix is ill-posed there
-    const Quat off(Eigen::AngleAxisd(1.0 * unit(rng), Vec3(unit(rng), unit(rng), unit(rng)).normalized()));
+    const Quat off(
+        Eigen::AngleAxisd(1.0 * unit(rng), Vec3(unit(rng), unit(rng), unit(rng)).normalized()));
     const Quat r = procrustes_rotation(c, off * q);
     ASSERT_LT((r.toRotationMatrix() - svd_rotation(c)).norm(), 1e-9) << i;
     ++checked;

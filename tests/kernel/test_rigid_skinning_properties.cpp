@@ -1,5 +1,5 @@
-// Properties LBS, DQS and CoR share (issues 2, 28): the bind pose is reproduced, a rigid motion of the
-// root moves the mesh rigidly, and a vertex with a single weight of 1 follows its bone.
+// Properties LBS, DQS and CoR share (issues 2, 28): the bind pose is reproduced, a rigid motion of
+// the root moves the mesh rigidly, and a vertex with a single weight of 1 follows its bone.
 #include <gtest/gtest.h>
 
 #include <ccm/deform/cor.hpp>

@@ -17,8 +17,7 @@ CenterOfRotationSkinning::CenterOfRotationSkinning(const Rig& rig, const CorPara
                               centers_.rows_without_similar));
 }
 
-void CenterOfRotationSkinning::deform_frame(const FrameInputs& frame,
-                                            std::span<Vec3> out) const {
+void CenterOfRotationSkinning::deform_frame(const FrameInputs& frame, std::span<Vec3> out) const {
   const Mat34* skinning = frame.skinning.data();
   // Each bone's unit rotation quaternion (w, x, y, z), of the rotation of S_j.
   std::vector<Eigen::Vector4d> rotations(frame.skinning.size());

@@ -55,9 +55,9 @@ struct Element {
 
 void add_elements(const Vec3& a, const Vec3& b, const Vec3& c, const Row& wa, const Row& wb,
                   const Row& wc, double threshold, int depth, std::vector<Element>& out) {
-  const bool split = threshold > 0.0 && depth < CorParams::kMaxSubdivisionDepth &&
-                     std::max({row_distance(wa, wb), row_distance(wb, wc),
-                               row_distance(wc, wa)}) > threshold;
+  const bool split =
+      threshold > 0.0 && depth < CorParams::kMaxSubdivisionDepth &&
+      std::max({row_distance(wa, wb), row_distance(wb, wc), row_distance(wc, wa)}) > threshold;
   if (!split) {
     const double third = 1.0 / 3.0;
     out.push_back({(a + b + c) * third, 0.5 * (b - a).cross(c - a).norm(),

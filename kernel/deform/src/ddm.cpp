@@ -18,43 +18,43 @@ void DirectDeltaMush::deform_frame(const FrameInputs& frame, std::span<Vec3> out
     rotations[j] = Quat(r[0], r[1], r[2], r[3]);
   }
   const Vec3* bind = rig_.bind_mesh.positions.data();
-  tbb::parallel_for(
-      tbb::blocked_range<std::size_t>(0, out.size(), kVertexGrain), [&](const auto& range) {
-        for (std::size_t v = range.begin(); v != range.end(); ++v) {
-          const std::span<const OmegaEntry> entries = omega(v);
-          if (entries.empty()) {
-            const Mat34& m = skinning[rigid_bone_[v]];
-            out[v] = m.leftCols<3>() * bind[v] + m.col(3);
-            continue;
-          }
-          Eigen::Matrix3d q_block = Eigen::Matrix3d::Zero();
-          Vec3 q = Vec3::Zero(), p = Vec3::Zero();
-          const Quat& first = rotations[entries[0].bone];
-          Eigen::Vector4d guess = Eigen::Vector4d::Zero();
-          for (const OmegaEntry& e : entries) {
-            const Mat34& m = skinning[e.bone];
-            const Eigen::Matrix3d a = m.leftCols<3>();
-            const Vec3 t = m.col(3);
-            const Vec3 ep(e.p[0], e.p[1], e.p[2]);
-            Eigen::Matrix3d moment;
-            moment << e.moment[0], e.moment[1], e.moment[2], e.moment[1], e.moment[3],
-                e.moment[4], e.moment[2], e.moment[4], e.moment[5];
-            // M_j Omega_ij = [A P + t p^T, A p + t w].
-            q_block.noalias() += a * moment;
-            q_block.noalias() += t * ep.transpose();
-            q.noalias() += a * ep;
-            q += e.weight * t;
-            p += ep;
-            const Quat& r = rotations[e.bone];
-            const double sign = r.coeffs().dot(first.coeffs()) < 0.0 ? -1.0 : 1.0;
-            guess += sign * e.weight * r.coeffs();
-          }
-          const Eigen::Matrix3d c = q_block - q * p.transpose();
-          const Quat r = procrustes_rotation(c, Quat(guess));
-          // v' = R u + (q - R p) = R (u - p) + q.
-          out[v] = r * (bind[v] - p) + q;
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), kVertexGrain),
+                    [&](const auto& range) {
+                      for (std::size_t v = range.begin(); v != range.end(); ++v) {
+                        const std::span<const OmegaEntry> entries = omega(v);
+                        if (entries.empty()) {
+                          const Mat34& m = skinning[rigid_bone_[v]];
+                          out[v] = m.leftCols<3>() * bind[v] + m.col(3);
+                          continue;
+                        }
+                        Eigen::Matrix3d q_block = Eigen::Matrix3d::Zero();
+                        Vec3 q = Vec3::Zero(), p = Vec3::Zero();
+                        const Quat& first = rotations[entries[0].bone];
+                        Eigen::Vector4d guess = Eigen::Vector4d::Zero();
+                        for (const OmegaEntry& e : entries) {
+                          const Mat34& m = skinning[e.bone];
+                          const Eigen::Matrix3d a = m.leftCols<3>();
+                          const Vec3 t = m.col(3);
+                          const Vec3 ep(e.p[0], e.p[1], e.p[2]);
+                          Eigen::Matrix3d moment;
+                          moment << e.moment[0], e.moment[1], e.moment[2], e.moment[1], e.moment[3],
+                              e.moment[4], e.moment[2], e.moment[4], e.moment[5];
+                          // M_j Omega_ij = [A P + t p^T, A p + t w].
+                          q_block.noalias() += a * moment;
+                          q_block.noalias() += t * ep.transpose();
+                          q.noalias() += a * ep;
+                          q += e.weight * t;
+                          p += ep;
+                          const Quat& r = rotations[e.bone];
+                          const double sign = r.coeffs().dot(first.coeffs()) < 0.0 ? -1.0 : 1.0;
+                          guess += sign * e.weight * r.coeffs();
+                        }
+                        const Eigen::Matrix3d c = q_block - q * p.transpose();
+                        const Quat r = procrustes_rotation(c, Quat(guess));
+                        // v' = R u + (q - R p) = R (u - p) + q.
+                        out[v] = r * (bind[v] - p) + q;
+                      }
+                    });
 }
 
 double DirectDeltaMush::bytes_per_vertex() const {

@@ -102,18 +102,18 @@ DirectDeltaMush::OmegaEntry& operator+=(DirectDeltaMush::OmegaEntry& a,
 
 void validate_ddm_params(const DdmParams& params) {
   if (params.iterations < 1 || params.iterations > 1000)
-    throw InputError(fmt::format("ddm: iterations (p) must be in [1, 1000], got {}",
-                                 params.iterations));
+    throw InputError(
+        fmt::format("ddm: iterations (p) must be in [1, 1000], got {}", params.iterations));
   if (!(params.lambda >= 0.0) || !std::isfinite(params.lambda))
     throw InputError(fmt::format("ddm: lambda must be >= 0, got {}", params.lambda));
   if (!(params.kappa >= 0.0) || !(params.kappa <= params.lambda))
-    throw InputError(fmt::format("ddm: kappa must be in [0, lambda = {}], got {}", params.lambda,
-                                 params.kappa));
+    throw InputError(
+        fmt::format("ddm: kappa must be in [0, lambda = {}], got {}", params.lambda, params.kappa));
   if (!(params.alpha >= 0.0) || !(params.alpha < 1.0))
     throw InputError(fmt::format("ddm: alpha must be in [0, 1), got {}", params.alpha));
   if (!(params.omega_threshold >= 0.0) || !(params.omega_threshold <= 0.1))
-    throw InputError(fmt::format("ddm: omega_threshold must be in [0, 0.1], got {}",
-                                 params.omega_threshold));
+    throw InputError(
+        fmt::format("ddm: omega_threshold must be in [0, 0.1], got {}", params.omega_threshold));
 }
 
 DirectDeltaMush::DirectDeltaMush(const Rig& rig, const DdmParams& params) : Deformer(rig) {
@@ -123,18 +123,18 @@ DirectDeltaMush::DirectDeltaMush(const Rig& rig, const DdmParams& params) : Defo
   const std::size_t n = mesh.vertex_count();
   const auto rows = static_cast<Eigen::Index>(n);
   const std::optional<Smoother> moments =
-      params.lambda > 0.0 ? std::optional<Smoother>(std::in_place, mesh, params.lambda,
-                                                    params.iterations)
-                          : std::nullopt;
+      params.lambda > 0.0
+          ? std::optional<Smoother>(std::in_place, mesh, params.lambda, params.iterations)
+          : std::nullopt;
   const bool variant = params.alpha > 0.0;
   std::optional<Smoother> kappa_smoother;
-  if (variant && params.kappa > 0.0)
-    kappa_smoother.emplace(mesh, params.kappa, params.iterations);
+  if (variant && params.kappa > 0.0) kappa_smoother.emplace(mesh, params.kappa, params.iterations);
 
   // The smoothed positions p_i = sum_k B_ik u_k (the translation variant's centre).
   Columns smoothed(rows, 3);
   if (variant) {
-    for (std::size_t v = 0; v < n; ++v) smoothed.row(static_cast<Eigen::Index>(v)) = mesh.positions[v];
+    for (std::size_t v = 0; v < n; ++v)
+      smoothed.row(static_cast<Eigen::Index>(v)) = mesh.positions[v];
     if (moments) moments->smooth(smoothed);
   }
 
@@ -161,7 +161,8 @@ DirectDeltaMush::DirectDeltaMush(const Rig& rig, const DdmParams& params) : Defo
       e.bone = bone;
       const double a = 1.0 - params.alpha, b = variant ? params.alpha * w_prime(r, 0) : 0.0;
       e.weight = a * x(r, 0) + b;
-      const Eigen::RowVector3d p = variant ? Eigen::RowVector3d(smoothed.row(r)) : Eigen::RowVector3d::Zero();
+      const Eigen::RowVector3d p =
+          variant ? Eigen::RowVector3d(smoothed.row(r)) : Eigen::RowVector3d::Zero();
       for (int k = 0; k < 3; ++k) e.p[k] = a * x(r, 1 + k) + b * p[k];
       e.moment[0] = a * x(r, 4) + b * p[0] * p[0];
       e.moment[1] = a * x(r, 5) + b * p[0] * p[1];
@@ -186,7 +187,8 @@ DirectDeltaMush::DirectDeltaMush(const Rig& rig, const DdmParams& params) : Defo
   rigid_bone_.assign(n, 0);
   for (std::size_t v = 0; v < n; ++v) {
     std::vector<OmegaEntry>& list = per_vertex[v];
-    if (list.empty()) list.push_back({0.0, {0, 0, 0}, {0, 0, 0, 0, 0, 0}, weights.dominant(v).bone});
+    if (list.empty())
+      list.push_back({0.0, {0, 0, 0}, {0, 0, 0, 0, 0, 0}, weights.dominant(v).bone});
     std::size_t largest = 0;
     for (std::size_t k = 1; k < list.size(); ++k)
       if (list[k].weight > list[largest].weight) largest = k;

@@ -48,7 +48,7 @@ struct CorCenters {
   // influence or with no similar triangle.
   std::vector<Vec3> centers;
   std::size_t multi_influence_vertices = 0;
-  std::size_t distinct_rows = 0;        // distinct influence rows among them
+  std::size_t distinct_rows = 0;         // distinct influence rows among them
   std::size_t integration_elements = 0;  // triangles after the optional subdivision
   std::size_t terms_evaluated = 0;       // (row, bone pair, element) terms with exp evaluated
   std::size_t terms_below_cutoff = 0;    // scanned, exponent beyond kCorExponentCutoff

@@ -36,10 +36,10 @@
 namespace ccm {
 
 struct DdmParams {
-  int iterations = 20;     // p, the smoothing steps (>= 1)
-  double lambda = 3.0;     // the smoothing step of the moments (>= 0; 0: no smoothing = LBS)
-  double kappa = 1.0;      // the smoothing step of the translation variant's weights, <= lambda
-  double alpha = 0.8;      // the translation variant's blend, in [0, 1)
+  int iterations = 20;  // p, the smoothing steps (>= 1)
+  double lambda = 3.0;  // the smoothing step of the moments (>= 0; 0: no smoothing = LBS)
+  double kappa = 1.0;   // the smoothing step of the translation variant's weights, <= lambda
+  double alpha = 0.8;   // the translation variant's blend, in [0, 1)
   double omega_threshold = 1e-4;  // a bone is kept where Omega_ij's weight is at least this
 };
 

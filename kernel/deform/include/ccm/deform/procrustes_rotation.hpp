@@ -28,8 +28,8 @@ struct ProcrustesRotationOptions {
 
 // `guess` need not be normalised but must not be zero. A zero or non-finite C returns the
 // normalised guess (every rotation is then as near).
-[[gnu::always_inline]] inline Quat procrustes_rotation(const Eigen::Matrix3d& c, Quat guess,
-                                                       const ProcrustesRotationOptions& options = {}) {
+[[gnu::always_inline]] inline Quat procrustes_rotation(
+    const Eigen::Matrix3d& c, Quat guess, const ProcrustesRotationOptions& options = {}) {
   guess.normalize();
   const double scale = c.norm();
   if (!(scale > 0.0) || !std::isfinite(scale)) return guess;
