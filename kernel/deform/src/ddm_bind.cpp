@@ -3,8 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
+#include <algorithm>
 #include <ccm/core/errors.hpp>
 #include <ccm/core/mesh_edges.hpp>
 #include <ccm/deform/ddm.hpp>
@@ -14,59 +13,123 @@
 namespace ccm {
 namespace {
 
-using SparseMatrix = Eigen::SparseMatrix<double>;
 using Columns = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic>;
 
-// x -> (I + step D^-1 L)^-p x for columns of a dense matrix: p solves of the symmetric
-// system (D + step L) y = D x with one LDLT factor. L = D - A, A the uniform adjacency (each
-// edge weight 1), D the degrees (1 for an isolated vertex, which then stays as it is).
+// x -> (I + step D^-1 L)^-p x for the columns of a dense matrix: p solves of the symmetric
+// positive definite system K y = D x, K = D + step L, L = D - A, A the uniform adjacency (each
+// edge weight 1), D the degrees (an isolated vertex gets D = K = 1 and stays as it is).
+//
+// Each solve is a Chebyshev iteration preconditioned by D, started from x. The spectrum of
+// D^-1 K = (1 + step) I - step D^-1 A lies in [1, 1 + 2 step] (D^-1 A's eigenvalues lie in
+// [-1, 1]) for every mesh, so the iteration needs no inner products and its error falls by
+// rho = (sqrt(k) - 1) / (sqrt(k) + 1), k = 1 + 2 step, per step: the count for a relative
+// error below 1e-9 (five orders below omega_threshold's default) is fixed in advance. A
+// sparse LDLT factor of a limb fills in along the tube (about rings x segments^2 entries;
+// 73 s at 100k vertices on the shared machine, hopeless at 1M); this
+// costs p x iterations x (edges + vertices) per column and runs row-parallel, each row's
+// arithmetic fixed, so the bits do not depend on the thread count.
 class Smoother {
  public:
-  Smoother(const Mesh& mesh, double step, int iterations) : iterations_(iterations) {
+  Smoother(const Mesh& mesh, double step, int steps) : step_(step), steps_(steps) {
     const std::size_t n = mesh.vertex_count();
-    degree_.setZero(static_cast<Eigen::Index>(n));
-    std::vector<Eigen::Triplet<double>> triplets;
-    for (const MeshEdge& e : mesh_edges(mesh.triangles)) {
-      if (e.a == e.b) continue;
-      degree_[e.a] += 1.0, degree_[e.b] += 1.0;
-      triplets.emplace_back(e.a, e.b, -step);
-      triplets.emplace_back(e.b, e.a, -step);
+    std::vector<std::uint32_t> count(n + 1, 0);
+    const std::vector<MeshEdge> edges = mesh_edges(mesh.triangles);
+    for (const MeshEdge& e : edges)
+      if (e.a != e.b) ++count[e.a + 1], ++count[e.b + 1];
+    for (std::size_t v = 0; v < n; ++v) count[v + 1] += count[v];
+    offsets_ = count;
+    neighbours_.resize(offsets_.back());
+    std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+    for (const MeshEdge& e : edges)
+      if (e.a != e.b) neighbours_[fill[e.a]++] = e.b, neighbours_[fill[e.b]++] = e.a;
+    degree_.resize(n);
+    diagonal_.resize(n);
+    for (std::size_t v = 0; v < n; ++v) {
+      const double d = static_cast<double>(offsets_[v + 1] - offsets_[v]);
+      degree_[v] = d > 0.0 ? d : 1.0;
+      diagonal_[v] = d > 0.0 ? (1.0 + step) * d : 1.0;
     }
-    for (Eigen::Index v = 0; v < degree_.size(); ++v) {
-      // The diagonal of D + step (D - A) is (1 + step) d_v; an isolated vertex (d_v = 0) gets
-      // d_v = 1 and diagonal 1, so it stays where it is.
-      const bool isolated = degree_[v] == 0.0;
-      if (isolated) degree_[v] = 1.0;
-      triplets.emplace_back(v, v, isolated ? 1.0 : (1.0 + step) * degree_[v]);
-    }
-    system_.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    system_.setFromTriplets(triplets.begin(), triplets.end());
-    solver_.compute(system_);
-    if (solver_.info() != Eigen::Success)
-      throw LogicError("ddm: the smoothing system (D + lambda L) did not factor");
+    const double kappa = 1.0 + 2.0 * step;
+    const double rho = (std::sqrt(kappa) - 1.0) / (std::sqrt(kappa) + 1.0);
+    iterations_ = rho > 0.0 ? static_cast<int>(std::ceil(std::log(0.5e-9) / std::log(rho))) : 1;
+    iterations_ = std::clamp(iterations_, 1, 400);
   }
 
-  // Smooths every column in parallel (each column's p solves run alone: the same bits
-  // whatever the thread count).
+  // Smooths every column of `x`, copied row-major so that one pass over the adjacency serves
+  // all of them.
   void smooth(Columns& x) const {
-    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, x.cols(), 1), [&](const auto& range) {
-      Eigen::VectorXd column, rhs;
-      for (Eigen::Index c = range.begin(); c != range.end(); ++c) {
-        column = x.col(c);
-        for (int it = 0; it < iterations_; ++it) {
-          rhs = degree_.cwiseProduct(column);  // a separate vector: solve() must not alias
-          column = solver_.solve(rhs);
+    const std::size_t n = degree_.size(), m = static_cast<std::size_t>(x.cols());
+    std::vector<double> y(n * m), b(n * m), r(n * m), p(n * m), kp(n * m);
+    for (std::size_t v = 0; v < n; ++v)
+      for (std::size_t c = 0; c < m; ++c)
+        y[v * m + c] = x(static_cast<Eigen::Index>(v), static_cast<Eigen::Index>(c));
+    const double d = 1.0 + step_, half_width = step_;  // the spectrum's centre and half-width
+    for (int s = 0; s < steps_; ++s) {
+      // b = D x_prev, y = x_prev, r = b - K y.
+      for_rows([&](std::size_t v) {
+        for (std::size_t c = 0; c < m; ++c) b[v * m + c] = degree_[v] * y[v * m + c];
+      });
+      apply(y, kp, m);
+      for_rows([&](std::size_t v) {
+        for (std::size_t c = 0; c < m; ++c) r[v * m + c] = b[v * m + c] - kp[v * m + c];
+      });
+      double alpha = 0.0, beta = 0.0;
+      for (int it = 0; it < iterations_; ++it) {
+        // Chebyshev's recurrence (Saad, Iterative Methods, alg. 12.1 in the form of Gutknecht
+        // and Roellin): alpha_0 = 1 / d, then beta = (c alpha / 2)^2 (half that at step 1).
+        if (it == 0) {
+          alpha = 1.0 / d;
+        } else {
+          beta = it == 1 ? 0.5 * (half_width * alpha) * (half_width * alpha)
+                         : (0.5 * half_width * alpha) * (0.5 * half_width * alpha);
+          alpha = 1.0 / (d - beta / alpha);
         }
-        x.col(c) = column;
+        const bool first = it == 0;
+        const double a = alpha, bt = beta;
+        for_rows([&](std::size_t v) {
+          const double inv = 1.0 / degree_[v];
+          for (std::size_t c = 0; c < m; ++c) {
+            const std::size_t i = v * m + c;
+            p[i] = first ? r[i] * inv : r[i] * inv + bt * p[i];
+            y[i] += a * p[i];
+          }
+        });
+        apply(p, kp, m);
+        for_rows([&](std::size_t v) {
+          for (std::size_t c = 0; c < m; ++c) r[v * m + c] -= a * kp[v * m + c];
+        });
+      }
+    }
+    for (std::size_t v = 0; v < n; ++v)
+      for (std::size_t c = 0; c < m; ++c)
+        x(static_cast<Eigen::Index>(v), static_cast<Eigen::Index>(c)) = y[v * m + c];
+  }
+
+ private:
+  template <class Row>
+  void for_rows(const Row& row) const {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, degree_.size(), 4096),
+                      [&](const auto& range) {
+                        for (std::size_t v = range.begin(); v != range.end(); ++v) row(v);
+                      });
+  }
+  // out = K in: (1 + step) d_v in_v - step sum over neighbours.
+  void apply(const std::vector<double>& in, std::vector<double>& out, std::size_t m) const {
+    for_rows([&](std::size_t v) {
+      for (std::size_t c = 0; c < m; ++c) {
+        double sum = 0.0;
+        for (std::uint32_t k = offsets_[v]; k != offsets_[v + 1]; ++k)
+          sum += in[neighbours_[k] * m + c];
+        out[v * m + c] = diagonal_[v] * in[v * m + c] - step_ * sum;
       }
     });
   }
 
- private:
-  int iterations_;
-  Eigen::VectorXd degree_;
-  SparseMatrix system_;
-  Eigen::SimplicialLDLT<SparseMatrix> solver_;
+  double step_;
+  int steps_;
+  int iterations_ = 1;
+  std::vector<std::uint32_t> offsets_, neighbours_;
+  std::vector<double> degree_, diagonal_;
 };
 
 // The ten distinct entries of [u; 1][u; 1]^T: the weight entry, the translation column, the

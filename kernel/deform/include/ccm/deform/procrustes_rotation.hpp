@@ -22,8 +22,9 @@
 namespace ccm {
 
 struct ProcrustesRotationOptions {
-  int max_iterations = 32;
-  double tolerance = 1e-12;  // stop when the step (radians) is below
+  int max_iterations = 16;
+  // Stop after a step below this (radians): Newton's next error is about its square.
+  double tolerance = 1e-5;
 };
 
 // `guess` need not be normalised but must not be zero. A zero or non-finite C returns the
@@ -51,10 +52,11 @@ struct ProcrustesRotationOptions {
     if (!(angle > options.tolerance)) break;
     if (angle > 1.0) step /= angle, angle = 1.0;
     Quat turn;
-    if (angle > 1e-4) {
+    if (angle > 0.1) {
       turn = Quat(Eigen::AngleAxisd(angle, step / angle));
     } else {
-      // exp to second order: below 1e-4 rad the remainder is under 1e-13.
+      // exp to second order (normalised below): it turns by the step to within angle^3 / 48,
+      // which the next step corrects; the fixed point (w = 0) is the same.
       turn = Quat(1.0 - angle * angle / 8.0, 0.5 * step.x(), 0.5 * step.y(), 0.5 * step.z());
     }
     guess = turn * guess;
