@@ -57,13 +57,16 @@ TEST(DirectDeltaMush, StripOmegaByHand) {
   const Rig rig = strip_rig();
   const DirectDeltaMush ddm(
       rig, {.iterations = 1, .lambda = 2.0, .kappa = 0.0, .alpha = 0.0, .omega_threshold = 0.0});
+  // The smoothing is an iteration stopped at a relative error of 1e-9 (ddm_bind.cpp).
+  constexpr double kSmoothing = 1e-8;
   const auto& u = rig.bind_mesh.positions;
   ASSERT_EQ(ddm.omega(0).size(), 2u);
   ASSERT_EQ(ddm.omega(2).size(), 2u);
-  EXPECT_LT((full(ddm.omega(0)[0]) - (0.5 * outer(u[0]) + 0.125 * outer(u[2]))).norm(), 1e-14);
-  EXPECT_LT((full(ddm.omega(0)[1]) - (0.25 * outer(u[1]) + 0.125 * outer(u[2]))).norm(), 1e-14);
-  EXPECT_LT((full(ddm.omega(2)[0]) - (0.25 * outer(u[0]) + 0.25 * outer(u[2]))).norm(), 1e-14);
-  EXPECT_LT((full(ddm.omega(2)[1]) - (0.25 * outer(u[1]) + 0.25 * outer(u[2]))).norm(), 1e-14);
+  EXPECT_LT((full(ddm.omega(0)[0]) - (0.5 * outer(u[0]) + 0.125 * outer(u[2]))).norm(), kSmoothing);
+  EXPECT_LT((full(ddm.omega(0)[1]) - (0.25 * outer(u[1]) + 0.125 * outer(u[2]))).norm(),
+            kSmoothing);
+  EXPECT_LT((full(ddm.omega(2)[0]) - (0.25 * outer(u[0]) + 0.25 * outer(u[2]))).norm(), kSmoothing);
+  EXPECT_LT((full(ddm.omega(2)[1]) - (0.25 * outer(u[1]) + 0.25 * outer(u[2]))).norm(), kSmoothing);
 
   // The frame from those matrices, with an SVD instead of the deformer's iteration: bone b
   // turned 60 degrees about +y through the joint (out of the strip's plane, so Q - q p^T has

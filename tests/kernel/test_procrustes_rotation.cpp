@@ -36,7 +36,13 @@ TEST(ProcrustesRotation, MatchesTheSvdFromARoughGuess) {
     const Quat off(
         Eigen::AngleAxisd(1.0 * unit(rng), Vec3(unit(rng), unit(rng), unit(rng)).normalized()));
     const Quat r = procrustes_rotation(c, off * q);
-    ASSERT_LT((r.toRotationMatrix() - svd_rotation(c)).norm(), 1e-9) << i;
+    // With a reflection to fix, the optimum's curvature about one axis is sigma_2 - sigma_3
+    // (small), Newton's system is not positive definite on the way and the gradient steps
+    // converge linearly: the iteration stops after a 1e-6 step, up to 1e-5 from the optimum.
+    // Otherwise Newton converges quadratically: within 1e-9 (a 1e-6 step squared, times the
+    // constant of the guesses up to 1 radian off).
+    const double tolerance = i % 5 == 0 ? 1e-5 : 1e-9;
+    ASSERT_LT((r.toRotationMatrix() - svd_rotation(c)).norm(), tolerance) << i;
     ++checked;
   }
   EXPECT_GT(checked, 15000);

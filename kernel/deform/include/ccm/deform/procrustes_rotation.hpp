@@ -22,9 +22,9 @@
 namespace ccm {
 
 struct ProcrustesRotationOptions {
-  int max_iterations = 16;
-  // Stop after a step below this (radians): Newton's next error is about its square.
-  double tolerance = 1e-5;
+  int max_iterations = 32;
+  // Stop after applying a step below this (radians): Newton's error is then about its square.
+  double tolerance = 1e-6;
 };
 
 // `guess` need not be normalised but must not be zero. A zero or non-finite C returns the
@@ -43,13 +43,14 @@ struct ProcrustesRotationOptions {
     const Eigen::Matrix3d h = trace * Eigen::Matrix3d::Identity() - s;
     // H's leading minors: positive exactly when H is positive definite.
     const double m1 = h(0, 0), m2 = h(0, 0) * h(1, 1) - h(0, 1) * h(1, 0);
-    Vec3 step;
-    if (m1 > 1e-12 && m2 > 1e-12 && h.determinant() > 1e-12)
-      step = h.inverse() * w;
-    else
-      step = w / (std::abs(trace) + 1e-9);
+    // Newton where H is positive definite (near the maximum); elsewhere (near a saddle of
+    // tr(R^T C), or far off) a gradient step of at least 0.1 rad, so that a saddle is left,
+    // and no stop there.
+    const bool newton = m1 > 1e-12 && m2 > 1e-12 && h.determinant() > 1e-12;
+    Vec3 step = newton ? Vec3(h.inverse() * w) : Vec3(w / (std::abs(trace) + 1e-9));
     double angle = step.norm();
-    if (!(angle > options.tolerance)) break;
+    if (!(angle > 0.0)) break;
+    if (!newton && angle < 0.1) step *= 0.1 / angle, angle = 0.1;
     if (angle > 1.0) step /= angle, angle = 1.0;
     Quat turn;
     if (angle > 0.1) {
@@ -61,6 +62,8 @@ struct ProcrustesRotationOptions {
     }
     guess = turn * guess;
     guess.normalize();
+    // Applied, then tested: what remains after a Newton step is about its square.
+    if (newton && !(angle > options.tolerance)) break;
   }
   return guess;
 }
