@@ -24,10 +24,11 @@ TEST(Scenario, BuiltInDefaultIsTheShippedFile) {
 
 TEST(Scenario, DefaultCoversBothScenesAllMethodsAndTheSweeps) {
   const Scenario scenario = default_scenario();
-  // The paper's three and DQS, then CCM's ablations (issue 15) and the Fig. 3 bulge run.
-  EXPECT_EQ(scenario.methods,
-            (std::vector<std::string>{"lbs", "dqs", "psd", "ccm", "ccm_no_sample",
-                                      "ccm_no_free_joint", "ccm_world", "ccm_bulge"}));
+  // The paper's three and DQS, then CCM's ablations (issue 15), the Fig. 3 bulge run, and
+  // CoR and DDM (issue 28).
+  EXPECT_EQ(scenario.methods, (std::vector<std::string>{"lbs", "dqs", "psd", "ccm", "ccm_no_sample",
+                                                        "ccm_no_free_joint", "ccm_world",
+                                                        "ccm_bulge", "cor", "ddm"}));
   ASSERT_EQ(scenario.scenes.size(), 2u);
   EXPECT_EQ(scenario.scenes[0].kind, SceneKind::kCylinder);
   EXPECT_EQ(scenario.scenes[1].kind, SceneKind::kArm);
@@ -181,6 +182,43 @@ TEST(Scenario, CommandLineReportsScenarioErrorsWithTheirExitCode) {
   EXPECT_NE(result.err.find("bad.toml:3:"), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("scene[0].rings"), std::string::npos) << result.err;
   EXPECT_FALSE(std::filesystem::exists(folder / "out"));
+}
+
+}  // namespace
+}  // namespace ccm::reports
+
+namespace ccm::reports {
+namespace {
+
+TEST(Scenario, CorAndDdmSettingsAreReadAndRangeChecked) {
+  const Scenario scenario = parse_scenario(
+      "methods = [\"cor\", \"ddm\"]\n[cor]\nsigma = 0.2\nsubdivision_threshold = 0.1\n"
+      "[ddm]\np = 5\nlambda = 2.0\nkappa = 0.5\nalpha = 0.3\nomega_threshold = 1e-3\n",
+      "t.toml");
+  EXPECT_DOUBLE_EQ(scenario.cor.sigma, 0.2);
+  EXPECT_DOUBLE_EQ(scenario.cor.subdivision_threshold, 0.1);
+  EXPECT_EQ(scenario.ddm.iterations, 5);
+  EXPECT_DOUBLE_EQ(scenario.ddm.lambda, 2.0);
+  EXPECT_DOUBLE_EQ(scenario.ddm.kappa, 0.5);
+  EXPECT_DOUBLE_EQ(scenario.ddm.alpha, 0.3);
+  EXPECT_DOUBLE_EQ(scenario.ddm.omega_threshold, 1e-3);
+  // Each bad value names its key.
+  for (const auto& [text, key] : std::vector<std::pair<std::string, std::string>>{
+           {"[cor]\nsigma = 0.0\n", "cor.sigma"},
+           {"[cor]\nsubdivision_threshold = -1.0\n", "cor.subdivision_threshold"},
+           {"[ddm]\np = 0\n", "ddm.p"},
+           {"[ddm]\nlambda = -1.0\n", "ddm.lambda"},
+           {"[ddm]\nlambda = 1.0\nkappa = 2.0\n", "ddm.kappa"},
+           {"[ddm]\nalpha = 1.0\n", "ddm.alpha"},
+           {"[ddm]\nomega_threshold = 0.5\n", "ddm.omega_threshold"},
+           {"[ddm]\nsmoothness = 1.0\n", "smoothness"}}) {
+    try {
+      parse_scenario(text, "t.toml");
+      ADD_FAILURE() << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -321,6 +321,52 @@ TEST(Claims, CuspNeedsACreaseAndNoPairsBeyondTheReference) {
   EXPECT_EQ(evaluate_claims(report, {claim})[0].outcome, CheckOutcome::kFail);
 }
 
+TEST(Claims, VolumeLikeNeedsTheOthersVolumeAndNoMorePairs) {
+  ClaimSpec claim;
+  claim.id = "cor_twist_like_dqs";
+  claim.kind = ClaimKind::kVolumeLike;
+  claim.methods = {"cor"};
+  claim.against = "dqs";
+  claim.max_loss = 0.005;
+  auto frame = [](double volume, double pairs) {
+    return Metrics{{"volume_ratio", volume}, {"self_intersections", pairs}};
+  };
+  Report report;
+  report.runs = {sweep("arm", "dqs", "twist", {{0.0, frame(1.0, 0.0)}, {90.0, frame(0.998, 2.0)}}),
+                 sweep("arm", "cor", "twist", {{0.0, frame(1.0, 0.0)}, {90.0, frame(0.995, 2.0)}})};
+  const CheckRecord holds = evaluate_claims(report, {claim})[0];
+  EXPECT_EQ(holds.outcome, CheckOutcome::kPass) << holds.message;
+  EXPECT_NEAR(*holds.margin, 0.005 - 0.003, 1e-12);
+  report.runs[1].frames[1].metrics["volume_ratio"] = 0.99;  // 0.8 % from DQS's
+  EXPECT_EQ(evaluate_claims(report, {claim})[0].outcome, CheckOutcome::kFail);
+  report.runs[1].frames[1].metrics["volume_ratio"] = 0.998;
+  report.runs[1].frames[1].metrics["self_intersections"] = 3.0;  // one pair more
+  const CheckRecord more = evaluate_claims(report, {claim})[0];
+  EXPECT_EQ(more.outcome, CheckOutcome::kFail);
+  EXPECT_NE(more.message.find("at most 1 self-intersecting pairs more than dqs"), std::string::npos)
+      << more.message;
+}
+
+TEST(Claims, SmootherJointNeedsASmallerFoldAtEveryFrame) {
+  ClaimSpec claim;
+  claim.id = "ddm_smoother_joint";
+  claim.kind = ClaimKind::kSmootherJoint;
+  claim.methods = {"ddm"};
+  claim.against = "lbs";
+  auto fold = [](double deg) { return Metrics{{"max_dihedral_deg", deg}}; };
+  Report report;
+  report.runs = {sweep("cylinder", "lbs", "bend", {{60.0, fold(40.0)}, {120.0, fold(80.0)}}),
+                 sweep("cylinder", "ddm", "bend", {{60.0, fold(30.0)}, {120.0, fold(75.0)}})};
+  const CheckRecord holds = evaluate_claims(report, {claim})[0];
+  EXPECT_EQ(holds.outcome, CheckOutcome::kPass) << holds.message;
+  EXPECT_NEAR(*holds.margin, 5.0, 1e-12);
+  report.runs[1].frames[1].metrics["max_dihedral_deg"] = 81.0;
+  const CheckRecord red = evaluate_claims(report, {claim})[0];
+  EXPECT_EQ(red.outcome, CheckOutcome::kFail);
+  EXPECT_NE(red.message.find("by at least -1.00 deg (at bend @ 120 deg"), std::string::npos)
+      << red.message;
+}
+
 TEST(Claims, AClaimOfAnAnimationASceneLacksIsNotAboutThatScene) {
   ClaimSpec claim = volume_claim();
   claim.range.animations = {"twist"};
