@@ -1,5 +1,5 @@
 #pragma once
-// Skinning with Optimized Centers of Rotation (Le and Hodgins 2016, sec. 5):
+// Skinning with Optimized Centers of Rotation (Le and Hodgins 2016, the runtime skinning):
 //   v' = R(q_i) (v - p*_i) + M_i p*_i,
 // q_i the normalised blend of the bones' rotation quaternions, each sign-aligned with the
 // first influence's (DQS's hemisphere rule); M_i = sum_j w_ij S_j, the LBS matrix; p*_i the

@@ -2,7 +2,7 @@
 // The rotation nearest a 3x3 matrix C in the sense of Procrustes: the R in SO(3) maximising
 // tr(R^T C). With C = U S V^T (SVD) it is U diag(1, 1, det(U V^T)) V^T, i.e. U V^T with the
 // reflection fixed: the rotation Direct Delta Mush fits to each vertex every frame (Le and
-// Lewis 2019, the runtime of sec. 3).
+// Lewis 2019, the per-frame fit).
 //
 // Computed without the SVD, by Newton's method on SO(3) from a guess R. With A = C R^T,
 // rotating the guess by exp([d]x) changes the objective to second order by
