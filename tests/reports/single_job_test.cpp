@@ -96,7 +96,7 @@ TEST(SingleJob, BadFrameOrSceneIsAClearError) {
   EXPECT_EQ(ccm_suite({"deform", "--method", "xyz", "--out", "x.ply"}).exit_code, kExitUsage);
 }
 
-TEST(RigShortcut, RunsAllFourMethodsOnAnExportedRig) {
+TEST(RigShortcut, RunsEveryBaseMethodOnAnExportedRig) {
   const fs::path folder = fresh_folder();
   CylinderParams params;
   params.rings = 16;
@@ -110,7 +110,8 @@ TEST(RigShortcut, RunsAllFourMethodsOnAnExportedRig) {
   const auto result = ccm_suite({"--quiet", "run", "--rig", file.string(), "--out", out.string()});
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const Report report = read_report_folder(out);
-  ASSERT_EQ(report.runs.size(), 4u);
+  // lbs, dqs, psd, ccm, cor, ddm (base_method_names()).
+  ASSERT_EQ(report.runs.size(), 6u);
   for (const RunRecord& run : report.runs) {
     EXPECT_EQ(run.scene, "tube");
     EXPECT_GE(run.frames.size(), 2u);
