@@ -191,9 +191,11 @@ namespace ccm::reports {
 namespace {
 
 TEST(Scenario, CorAndDdmSettingsAreReadAndRangeChecked) {
+  const std::string kScene = "[[scene]]\nname = \"c\"\nkind = \"cylinder\"\n";
   const Scenario scenario = parse_scenario(
-      "methods = [\"cor\", \"ddm\"]\n[cor]\nsigma = 0.2\nsubdivision_threshold = 0.1\n"
-      "[ddm]\np = 5\nlambda = 2.0\nkappa = 0.5\nalpha = 0.3\nomega_threshold = 1e-3\n",
+      "methods = [\"cor\", \"ddm\"]\n" + kScene +
+          "[cor]\nsigma = 0.2\nsubdivision_threshold = 0.1\n"
+          "[ddm]\np = 5\nlambda = 2.0\nkappa = 0.5\nalpha = 0.3\nomega_threshold = 1e-3\n",
       "t.toml");
   EXPECT_DOUBLE_EQ(scenario.cor.sigma, 0.2);
   EXPECT_DOUBLE_EQ(scenario.cor.subdivision_threshold, 0.1);
@@ -213,7 +215,7 @@ TEST(Scenario, CorAndDdmSettingsAreReadAndRangeChecked) {
            {"[ddm]\nomega_threshold = 0.5\n", "ddm.omega_threshold"},
            {"[ddm]\nsmoothness = 1.0\n", "smoothness"}}) {
     try {
-      parse_scenario(text, "t.toml");
+      parse_scenario(kScene + text, "t.toml");
       ADD_FAILURE() << text;
     } catch (const ScenarioError& e) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
