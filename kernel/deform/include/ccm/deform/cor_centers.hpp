@@ -1,7 +1,7 @@
 #pragma once
 // The optimized centres of rotation of Le and Hodgins ("Real-time Skeletal Skinning with
-// Optimized Centers of Rotation", SIGGRAPH 2016, sec. 4): per vertex i with two or more
-// influences,
+// Optimized Centers of Rotation", SIGGRAPH 2016, the precomputation): per vertex i with two
+// or more influences,
 //   p*_i = sum_t s(w_i, w_t) A_t c_t / sum_t s(w_i, w_t) A_t,
 // the similarity-weighted average of the centroids c_t of the triangles (area A_t, weights
 // w_t = the mean of their corners' weights), with the similarity
