@@ -131,10 +131,17 @@ std::vector<ReferenceFrame> ReferenceProvider::elastic(const std::vector<Pose>& 
     if (!built_) {
       built_ = true;
       try {
+        // The mesher (TetGen, a child process) answers the same watch: a signal or the
+        // budget stops it too.
         const Clock::time_point mesh_start = Clock::now();
-        elastic_ = std::make_unique<validators::ElasticReference>(rig, options);
+        elastic_ =
+            std::make_unique<validators::ElasticReference>(rig, options, [&watch] { watch(); });
         cost_.mesh_s += seconds_since(mesh_start);
         build_warnings_.merge(elastic_->warnings());
+      } catch (const ReferenceBudgetExceeded& exceeded) {
+        // Not built within this clip's budget: the next clip may try again.
+        built_ = false;
+        return over_budget(poses.size(), exceeded.what());
       } catch (const InputError& error) {
         problem_ = fmt::format("no reference: {}", error.what());
         build_warnings_.add("reference_unavailable", problem_);

@@ -1,6 +1,9 @@
 // The elastic reference's contact: at a bending joint, the material on either side of the
-// plane bisecting the two bones stays on its side, by a stiff one-sided quadratic penalty in
-// the energy Newton minimises (piecewise quadratic, so Newton's steps stay exact on it).
+// plane bisecting the two bones stays on its side, by a stiff one-sided cubic penalty in the
+// energy Newton minimises. Cubic, not quadratic: its Hessian grows from zero as a vertex
+// enters the gap, so it is continuous where the contact set changes, and Newton converges
+// there instead of cycling between a vertex pressed and released (a quadratic penalty's
+// Hessian jumps: Newton stalled past 100 degrees).
 // Built once per rig (the sets); the planes and the penalty per load step.
 #include <cmath>
 #include <utility>
@@ -74,7 +77,8 @@ double ElasticReference::State::contact_energy(const std::vector<Plane>& planes,
       const double d = c.tet_side[k] * (x[v] - planes[j].point).dot(planes[j].normal);
       const double depth = c.tet_gap[k] - d;
       if (depth > 0.0)
-        energy += 0.5 * options.contact_stiffness * vertex_stiffness[v] * depth * depth;
+        energy += options.contact_stiffness * vertex_stiffness[v] * depth * depth * depth /
+                  (3.0 * penalty_length());
     }
   }
   return energy;
@@ -93,9 +97,9 @@ void ElasticReference::State::add_contact_derivatives(const std::vector<Plane>& 
       const double d = c.tet_side[k] * (x[v] - planes[j].point).dot(n);
       const double depth = c.tet_gap[k] - d;
       if (!(depth > 0.0)) continue;
-      const double stiffness = options.contact_stiffness * vertex_stiffness[v];
-      gradient[v] -= stiffness * depth * c.tet_side[k] * n;
-      hessian[v] += stiffness * n * n.transpose();
+      const double stiffness = options.contact_stiffness * vertex_stiffness[v] / penalty_length();
+      gradient[v] -= stiffness * depth * depth * c.tet_side[k] * n;
+      hessian[v] += 2.0 * stiffness * depth * n * n.transpose();
     }
   }
 }

@@ -71,6 +71,11 @@ struct ElasticReference::State {
   // surface, the surface vertices) it constrains.
   void build_contact_sets();
   std::vector<Plane> planes(std::span<const Mat34> skinning) const;
+  // The length over which the cubic penalty's stiffness grows to `contact_stiffness` times a
+  // vertex's own: the contact gap (or a hundredth of the limb radius if the gap is 0).
+  double penalty_length() const {
+    return (options.contact_gap > 0.0 ? options.contact_gap : 0.01) * scale;
+  }
   // The contact penalty at `x`: its energy, and (when given) its gradient and the diagonal
   // 3x3 Hessian blocks it adds, per tet vertex.
   double contact_energy(const std::vector<Plane>& planes, const std::vector<Vec3>& x) const;

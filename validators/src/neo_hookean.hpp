@@ -9,12 +9,11 @@
 // It is zero and stress-free at F = R, grows without bound as J -> 0 (a tet cannot invert
 // on a finite energy), and has the small-strain Lame moduli mu and lambda, so the Poisson
 // ratio nu gives lambda / mu = 2 nu / (1 - 2 nu).
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 
 namespace ccm::validators::elastic {
@@ -66,9 +65,6 @@ struct NeoHookean {
     const Eigen::SelfAdjointEigenSolver<Matrix9> eigen(h);
     const Vector9 values = eigen.eigenvalues();
     if (values.minCoeff() >= 0.0) return h;
-    static const bool kAbs = std::getenv("CCM_ABS") != nullptr;  // PROBE
-    if (kAbs)
-      return eigen.eigenvectors() * values.cwiseAbs().asDiagonal() * eigen.eigenvectors().transpose();
     return eigen.eigenvectors() * values.cwiseMax(0.0).asDiagonal() *
            eigen.eigenvectors().transpose();
   }
