@@ -18,3 +18,9 @@ target_compile_definitions(ccm_validators PRIVATE CGAL_EIGEN3_ENABLED)
 add_executable(ccm-validation-timing tools/validation_timing.cpp)
 target_link_libraries(ccm-validation-timing PRIVATE ccm_validators TBB::tbb fmt::fmt)
 ccm_target_defaults(ccm-validation-timing)
+
+# The suite's side of the FEniCSx anchor (tests/anchor, the ctest labelled anchor): the
+# default cylinder's elastic reference at chosen bend angles, written as JSON.
+add_executable(ccm-reference-export tools/reference_export.cpp)
+target_link_libraries(ccm-reference-export PRIVATE ccm_validators fmt::fmt)
+ccm_target_defaults(ccm-reference-export)
