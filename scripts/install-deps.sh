@@ -18,7 +18,9 @@ build_pkgs=(
 )
 # assimp-testmodels: real skinned files (X, Collada, glTF 2.0, MD5, ...) for trying `--rig`.
 # slurm-wlm, munge, python3: the single-node Slurm cluster of tests/slurm/local_cluster_test.sh.
-test_pkgs=(chromium assimp-testmodels slurm-wlm munge python3)
+# python3-dolfinx, python3-gmsh, python3-scipy: the FEniCSx anchor of the elastic reference
+# (tests/anchor, ctest label anchor; Debian's /usr/bin/python3 imports them).
+test_pkgs=(chromium assimp-testmodels slurm-wlm munge python3 python3-dolfinx python3-gmsh python3-scipy)
 bench_pkgs=(libbenchmark-tools python3-scipy)
 # make fuzz: clang with libFuzzer and the sanitizer runtimes, llvm-symbolizer for the traces.
 fuzz_pkgs=(clang libclang-rt-14-dev llvm)

@@ -78,6 +78,19 @@ if(TARGET ccm-suite AND NOT CCM_SANITIZE)
     SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS slurm)
 endif()
 
+# The FEniCSx anchor of the elastic reference (issue 26, docs/validators.md): the default
+# cylinder's reference at 30 and 60 degrees against an independent P2 solve of the same model,
+# shape distance RMS <= 0.03 and max <= 0.10 limb radii. Exit 77 (skipped) only when Debian's
+# python3 cannot import dolfinx (scripts/install-deps.sh test installs it). Not in the
+# sanitizer build: it checks the reference's numbers, which the validators' tests cover there.
+if(TARGET ccm-reference-export AND NOT CCM_SANITIZE)
+  add_test(NAME anchor_fenics_cylinder_bend
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/anchor/run_anchor.sh
+            $<TARGET_FILE:ccm-reference-export> ${CMAKE_CURRENT_BINARY_DIR}/anchor)
+  set_tests_properties(anchor_fenics_cylinder_bend PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS anchor)
+endif()
+
 # The sanitizer build checks that its sanitizers catch what they should (tests/sanitizers).
 if(CCM_SANITIZE)
   add_subdirectory(sanitizers)

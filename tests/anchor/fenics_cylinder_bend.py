@@ -56,6 +56,10 @@ def parse_args():
     return ap.parse_args()
 
 
+class StepFailed(RuntimeError):
+    """A load step Newton could not finish: the caller halves the step."""
+
+
 def rotation_z(phi):
     c, s = math.cos(phi), math.sin(phi)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
@@ -262,7 +266,7 @@ def main():
 
     def newton(label):
         e = total_energy()
-        for it in range(60):
+        for it in range(25):
             A.zeroEntries()
             fpetsc.assemble_matrix(A, jacobian, bcs=bcs)
             A.assemble()
@@ -274,7 +278,7 @@ def main():
             b.scale(-1.0)
             ksp.solve(b, dU)
             if ksp.getConvergedReason() < 0:
-                raise RuntimeError(f"{label}: linear solve failed ({ksp.getConvergedReason()})")
+                raise StepFailed(f"{label}: linear solve failed ({ksp.getConvergedReason()})")
             stats["linear_iterations"] += ksp.getIterationNumber()
             stats["newton_iterations"] += 1
             decrement = dU.dot(b)  # -R . dU: twice the energy a full step would release
@@ -291,38 +295,63 @@ def main():
                 step *= 0.5
                 stats["line_search_halvings"] += 1
                 if step < 1e-6:
-                    raise RuntimeError(f"{label}: line search failed (decrement {decrement:.2e})")
+                    raise StepFailed(f"{label}: line search failed (decrement {decrement:.2e})")
             e = e_new
             if verbose:
                 print(f"    Newton {it + 1}: decrement {decrement:.3e}, step {step:g}, "
                       f"{ksp.getIterationNumber()} linear iterations", flush=True)
-        raise RuntimeError(f"{label}: Newton did not converge in 60 iterations")
+        raise StepFailed(f"{label}: Newton did not converge in 25 iterations")
 
     results = []
     target_angles = sorted(set(args.angles))
     theta = 0.0  # bend angle solved so far, degrees
+    u_done = u.x.array.copy()
+    previous = None  # (angle, solution) of the load step before, for the secant predictor
+    step_now = args.step
     t_solve = 0.0
     load_steps = 0
+    stats["step_halvings"] = 0
+    w_blend = np.clip((jx - X[:, 0]) / (jx - core_end), 0.0, 1.0)[:, None]
     for target in target_angles:
         t0 = time.perf_counter()
-        n_steps = max(1, math.ceil((target - theta) / args.step - 1e-9))
-        for k in range(1, n_steps + 1):
-            new_theta = theta + (target - theta) * k / n_steps if k < n_steps else target
-            prev = theta if k == 1 else theta + (target - theta) * (k - 1) / n_steps
-            # Warm start: turn the previous deformed positions by the increment, fully at the
-            # core, not at all at the plane, linearly in x between.
-            dphi = -math.radians(new_theta - prev) / 2.0
-            w = np.clip((jx - X[:, 0]) / (jx - core_end), 0.0, 1.0)[:, None]
-            pos = X + u.x.array.reshape(-1, 3)
-            turned = (pos - joint) @ rotation_z(dphi).T + joint
-            u.x.array[:] = (pos + w * (turned - pos) - X).ravel()
+        while theta < target - 1e-12:
+            new_theta = min(target, theta + step_now)
+            if target - new_theta < 1e-3 * args.step:
+                new_theta = target
+            if previous is None:
+                # First step: turn the bind positions by the increment, fully at the core,
+                # not at all at the plane, linearly in x between.
+                dphi = -math.radians(new_theta - theta) / 2.0
+                pos = X + u_done.reshape(-1, 3)
+                turned = (pos - joint) @ rotation_z(dphi).T + joint
+                u.x.array[:] = (pos + w_blend * (turned - pos) - X).ravel()
+            else:
+                # Secant predictor from the last two solved steps.
+                a = (new_theta - theta) / (theta - previous[0])
+                u.x.array[:] = u_done + a * (u_done - previous[1])
             set_core(-math.radians(new_theta) / 2.0)
             fem.set_bc(u.vector, bcs)
-            its, dec = newton(f"bend {new_theta:.3f}")
+            try:
+                its, dec = newton(f"bend {new_theta:.3f}")
+            except StepFailed as e:
+                # Halve the load step and try again from the last solution.
+                stats["step_halvings"] += 1
+                step_now /= 2.0
+                print(f"  load step to {new_theta:7.3f} deg failed ({e}); step {step_now:g} deg",
+                      flush=True)
+                if step_now < 0.05:
+                    raise RuntimeError(f"load steps below 0.05 degrees at {theta} degrees")
+                u.x.array[:] = u_done
+                continue
+            previous = (theta, u_done)
+            theta = new_theta
+            u_done = u.x.array.copy()
             load_steps += 1
+            step_now = min(args.step, 1.5 * step_now)
             print(f"  load step to {new_theta:7.3f} deg: {its} Newton iterations, "
                   f"decrement {dec:.2e}", flush=True)
         theta = target
+        u.x.array[:] = u_done
         dt = time.perf_counter() - t0
         t_solve += dt
         # Positions in the suite's frame: turn the whole half by +theta/2 about the joint.
@@ -333,8 +362,6 @@ def main():
         vol = fem.assemble_scalar(volume_form)
         tvol = fem.assemble_scalar(tissue_volume_form)
         outer_x = pos[used, 0]
-        # Local J: the smallest at the quadrature points is not exposed; the smallest det F
-        # at the P2 nodes is a coarse check that no element inverted.
         results.append({
             "angle_deg": theta,
             "vertices": pos_suite.tolist(),
