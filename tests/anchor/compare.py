@@ -14,6 +14,7 @@ Exit status: 0 when every angle's "both" RMS <= --rms and max <= --max, 1 when o
 
 usage: compare.py --suite export.json --fenics fenics.json [--rms 0.03] [--max 0.10]
        compare.py --fenics fine.json --fenics-b coarse.json      (mesh convergence)
+       compare.py --self-test                                    (the distances' own check)
 """
 import argparse
 import json
@@ -62,11 +63,28 @@ class Surface:
     """Exact nearest-triangle distances: candidates from the triangles' bounding spheres."""
 
     def __init__(self, v, t):
+        # Triangles much larger than the typical one (the caps' fans) are split in four, the
+        # same surface, so that the bound below (the largest centroid-to-corner reach) is tight.
+        while True:
+            a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
+            cen = (a + b + c) / 3.0
+            reach = np.max(np.stack([np.linalg.norm(x - cen, axis=1) for x in (a, b, c)]), axis=0)
+            big = reach > 2.0 * np.median(reach)
+            if not big.any():
+                break
+            tb = t[big]
+            n = len(v)
+            k = len(tb)
+            mids = np.concatenate([(v[tb[:, 0]] + v[tb[:, 1]]) / 2, (v[tb[:, 1]] + v[tb[:, 2]]) / 2,
+                                   (v[tb[:, 2]] + v[tb[:, 0]]) / 2])
+            ab, bc, ca = n + np.arange(k), n + k + np.arange(k), n + 2 * k + np.arange(k)
+            v = np.concatenate([v, mids])
+            t = np.concatenate([t[~big], np.stack([tb[:, 0], ab, ca], 1),
+                                np.stack([ab, tb[:, 1], bc], 1), np.stack([ca, bc, tb[:, 2]], 1),
+                                np.stack([ab, bc, ca], 1)])
         self.v, self.t = v, t
-        a, b, c = v[t[:, 0]], v[t[:, 1]], v[t[:, 2]]
-        self.centroids = (a + b + c) / 3.0
-        self.reach = np.max(np.stack([np.linalg.norm(x - self.centroids, axis=1)
-                                      for x in (a, b, c)]), axis=0).max()
+        self.centroids = cen
+        self.reach = reach.max()
         self.tree = cKDTree(self.centroids)
         self.vtree = cKDTree(v[np.unique(t)])
 
@@ -140,7 +158,58 @@ def compare_half(a_v, a_t, a_half, b_v, b_t, b_half, point, normal, r):
     return out[0][:2], out[1][:2], (both_rms, max(out[0][1], out[1][1]))
 
 
+def self_test():
+    """The distance code against answers known without it: a brute force over every triangle,
+    and a half tube against the same half tube grown radially by d (distance d both ways)."""
+    rng = np.random.default_rng(7)
+    v = rng.normal(size=(80, 3))
+    t = rng.integers(0, 80, size=(200, 3))
+    t = t[(t[:, 0] != t[:, 1]) & (t[:, 1] != t[:, 2]) & (t[:, 0] != t[:, 2])]
+    t = np.concatenate([t, [[0, 1, 2]]])
+    v[2] = v[0] + 30.0 * (v[1] - v[0])  # one long sliver: the split-in-four path
+    p = rng.normal(size=(400, 3)) * 2.0
+    tree = Surface(v, t).distance(p)
+    P, T = np.repeat(p, len(t), 0), np.tile(t, (len(p), 1))
+    brute = point_triangle_distance(P, v[T[:, 0]], v[T[:, 1]], v[T[:, 2]]).reshape(len(p), -1)
+    err_tree = np.abs(tree - brute.min(axis=1)).max()
+    # Dense sampling of one triangle never comes closer than the exact distance.
+    a, b, c = v[t[0, 0]], v[t[0, 1]], v[t[0, 2]]
+    uv = rng.random((100000, 2))
+    flip = uv.sum(axis=1) > 1
+    uv[flip] = 1 - uv[flip]
+    dense_pts = a + uv[:, :1] * (b - a) + uv[:, 1:] * (c - a)
+    q = p[:30]
+    dense = np.array([np.linalg.norm(dense_pts - x, axis=1).min() for x in q])
+    one = np.repeat(np.array([a, b, c])[None], len(q), 0)
+    exact = point_triangle_distance(q, one[:, 0], one[:, 1], one[:, 2])
+    # Half tubes (x <= 2, the bisector x = 2) of radius 0.5 and 0.5 + d, 96 x 64 quads.
+    def tube(radius):
+        xs, th = np.linspace(0.0, 2.0, 97), np.linspace(0.0, 2 * math.pi, 65)[:-1]
+        X, TH = np.meshgrid(xs, th, indexing="ij")
+        verts = np.stack([X.ravel(), radius * np.sin(TH).ravel(), radius * np.cos(TH).ravel()], 1)
+        i, j = np.meshgrid(np.arange(96), np.arange(64), indexing="ij")
+        a0, b0 = i * 64 + j, i * 64 + (j + 1) % 64
+        a1, b1 = a0 + 64, b0 + 64
+        tris = np.concatenate([np.stack([a0, a1, b0], -1).reshape(-1, 3),
+                               np.stack([a1, b1, b0], -1).reshape(-1, 3)])
+        return verts, tris
+    d = 0.02
+    (v0, t0), (v1, t1) = tube(0.5), tube(0.5 + d)
+    point, normal = np.array([2.0, 0, 0]), np.array([1.0, 0, 0])
+    ab, ba, both = compare_half(v0, t0, True, v1, t1, True, point, normal, 0.5)
+    # Chords sit inside the circle by at most r (1 - cos(pi / 64)) = 0.0006: the distances
+    # are d / r = 0.04 to within that.
+    known = all(abs(x - d / 0.5) < 0.0015 for x in (ab[0], ab[1], ba[0], ba[1], both[0], both[1]))
+    ok = err_tree < 1e-12 and bool((exact <= dense + 1e-12).all()) and known
+    print(f"self-test: tree vs brute force {err_tree:.1e}, exact <= dense sampling "
+          f"{bool((exact <= dense + 1e-12).all())}, grown tube {ab[0]:.4f} {ab[1]:.4f} "
+          f"{ba[0]:.4f} {ba[1]:.4f} (known {d / 0.5:.4f}): {'ok' if ok else 'FAILED'}")
+    return 0 if ok else 1
+
+
 def main():
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--suite", help="ccm-reference-export's JSON")
     ap.add_argument("--fenics", required=True, help="fenics_cylinder_bend.py's JSON")

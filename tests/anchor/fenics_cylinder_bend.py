@@ -20,8 +20,8 @@ previous solution by the step's increment (fully at the core, not at all at the 
 CG + GAMG (rigid-body near-nullspace) or MUMPS for the Newton systems.
 
 Output (JSON): per angle, the deformed outer surface of the solved half in the suite's frame
-(parent bone fixed, child turned by theta): each boundary P2 triangle split in four at its
-edge nodes; the bisector plane; volume change; Newton and timing figures.
+(parent bone fixed, child turned by theta): each boundary P2 triangle split along its
+quadratic map sampled at --subdiv steps per edge; the bisector plane; volume change; Newton and timing figures.
 
 usage: fenics_cylinder_bend.py --params export.json --out fenics.json [--h 0.2] [--angles 30 60]
 """
@@ -52,6 +52,8 @@ def parse_args():
                     help="Newton's linear solver: CG + GAMG or MUMPS LU")
     ap.add_argument("--tol", type=float, default=1e-12,
                     help="converged when Newton's decrement is below this x mu x volume")
+    ap.add_argument("--subdiv", type=int, default=4,
+                    help="the written surface: each P2 triangle sampled this many steps per edge")
     ap.add_argument("--verbose", action="store_true", help="print every Newton iteration")
     return ap.parse_args()
 
@@ -205,12 +207,27 @@ def main():
         tri_nodes.append(verts + edges)
     tri_nodes = np.array(tri_nodes, dtype=np.int64)
     used = np.unique(tri_nodes)
-    renumber = -np.ones(X.shape[0], dtype=np.int64)
-    renumber[used] = np.arange(used.size)
-    t6 = renumber[tri_nodes]
-    a_, b_, c_, bc_, ca_, ab_ = (t6[:, k] for k in range(6))
-    sub_triangles = np.concatenate([np.stack([a_, ab_, ca_], 1), np.stack([ab_, b_, bc_], 1),
-                                    np.stack([ca_, bc_, c_], 1), np.stack([ab_, bc_, ca_], 1)])
+    # Each P2 boundary triangle is exactly quadratic (quadratic geometry, P2 displacement):
+    # sampled on a lattice of `subdiv` steps per edge, split into subdiv^2 flat triangles.
+    n_sub = args.subdiv
+    lattice = [(i, j) for i in range(n_sub + 1) for j in range(n_sub + 1 - i)]
+    index = {ij: k for k, ij in enumerate(lattice)}
+    l1 = np.array([i for i, _ in lattice], dtype=float) / n_sub
+    l2 = np.array([j for _, j in lattice], dtype=float) / n_sub
+    l0 = 1.0 - l1 - l2
+    shape = np.stack([l0 * (2 * l0 - 1), l1 * (2 * l1 - 1), l2 * (2 * l2 - 1), 4 * l1 * l2,
+                      4 * l2 * l0, 4 * l0 * l1], 1)  # nodes a, b, c, bc, ca, ab
+    local = []
+    for i in range(n_sub):
+        for j in range(n_sub - i):
+            local.append((index[(i, j)], index[(i + 1, j)], index[(i, j + 1)]))
+            if i + j + 1 < n_sub:
+                local.append((index[(i + 1, j)], index[(i + 1, j + 1)], index[(i, j + 1)]))
+    local = np.array(local, dtype=np.int64)
+    sub_triangles = (np.arange(len(tri_nodes))[:, None, None] * len(lattice) + local[None]).reshape(-1, 3)
+
+    def outer_surface(pos):
+        return np.einsum("pk,fkd->fpd", shape, pos[tri_nodes]).reshape(-1, 3)
 
     # Near-nullspace (rigid-body modes) for GAMG.
     A = fpetsc.create_matrix(jacobian)
@@ -357,7 +374,7 @@ def main():
         # Positions in the suite's frame: turn the whole half by +theta/2 about the joint.
         pos = X + u.x.array.reshape(-1, 3)
         to_suite = rotation_z(math.radians(theta) / 2.0)
-        pos_suite = (pos[used] - joint) @ to_suite.T + joint
+        pos_suite = (outer_surface(pos) - joint) @ to_suite.T + joint
         normal = to_suite @ np.array([1.0, 0.0, 0.0])
         vol = fem.assemble_scalar(volume_form)
         tvol = fem.assemble_scalar(tissue_volume_form)

@@ -16,6 +16,7 @@ if ! "$py" -c "import dolfinx, gmsh, scipy" 2>/dev/null; then
   exit 77
 fi
 mkdir -p "$out"
+"$py" "$here/compare.py" --self-test
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 # FFCx's compiled forms go to the build tree, not the user's ~/.cache/fenics.
 export XDG_CACHE_HOME="$out/cache"
