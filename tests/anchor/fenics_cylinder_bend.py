@@ -277,7 +277,8 @@ def main():
         return fem.assemble_scalar(energy)
 
     tol = args.tol * mu * tissue_volume0
-    stats = {"newton_iterations": 0, "linear_iterations": 0, "line_search_halvings": 0}
+    stats = {"newton_iterations": 0, "linear_iterations": 0, "line_search_halvings": 0,
+             "linear_s": 0.0}
 
     verbose = args.verbose
 
@@ -293,7 +294,9 @@ def main():
             b.ghostUpdate(addv=PETSc.InsertMode.ADD, mode=PETSc.ScatterMode.REVERSE)
             fpetsc.set_bc(b, bcs, x0=u.vector, scale=-1.0)
             b.scale(-1.0)
+            t_lin = time.perf_counter()
             ksp.solve(b, dU)
+            stats["linear_s"] += time.perf_counter() - t_lin
             if ksp.getConvergedReason() < 0:
                 raise StepFailed(f"{label}: linear solve failed ({ksp.getConvergedReason()})")
             stats["linear_iterations"] += ksp.getIterationNumber()
@@ -417,7 +420,7 @@ def main():
     print(f"mesh: h {args.h} / {h_far / r:.3g} radii, {n_cells} tets, {n_dofs} dofs "
           f"({t_mesh:.1f} s); {load_steps} load steps, {stats['newton_iterations']} Newton "
           f"iterations, {stats['linear_iterations']} {args.solver} iterations, solve "
-          f"{t_solve:.1f} s, total {out['total_s']:.1f} s")
+          f"{t_solve:.1f} s (linear solves {stats['linear_s']:.1f} s), total {out['total_s']:.1f} s")
 
 
 if __name__ == "__main__":
