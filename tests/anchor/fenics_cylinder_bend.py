@@ -116,7 +116,9 @@ def build_mesh(x0, x1, jx, r, core_r, core_end, h_near, h_far):
 
 def main():
     args = parse_args()
-    logging.getLogger().setLevel(logging.WARNING)  # FFCx's JIT logs every compile at INFO
+    # FFCx's JIT compiles through setuptools, which logs every step at INFO on the root logger
+    # (and sets its level itself).
+    logging.disable(logging.INFO)
     t_start = time.perf_counter()
     with open(args.params) as f:
         params = json.load(f)
