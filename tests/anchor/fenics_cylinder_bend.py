@@ -6,8 +6,8 @@ Model (the one of validators/src/elastic_*.cpp, built here from nothing of the s
 numbers the exporter writes):
   - a solid cylinder of radius r (the limb radius) along +x from the bind surface's x range,
     the joint at x = jx; the child bone turns about +z around the joint;
-  - rigid bone cores: radius core_radius x r about the axis, ending core_stop x r short of the
-    joint (the parent's core is x in [x0, jx - core_stop r]);
+  - rigid bone cores: radius core_radius x r about the axis, ending core_stop x the joint's
+    bind radius (r here) short of the joint (the parent's core is x in [x0, jx - core_stop r]);
   - compressible Neo-Hookean tissue, Psi = mu/2 (I1 - 3) - mu ln J + lambda/2 (ln J)^2,
     lambda / mu = 2 nu / (1 - 2 nu); quasi-static, no gravity, the cores' motion as Dirichlet
     data;
@@ -136,7 +136,8 @@ def main():
         raise SystemExit("the bind surface is not a cylinder of the limb radius")
     nu = float(model["poisson_ratio"])
     core_r = float(model["core_radius"]) * r
-    core_end = jx - float(model["core_stop"]) * r
+    # core_stop is in units of the joint's bind radius (the limb radius on this cylinder).
+    core_end = jx - float(model["core_stop"]) * float(params.get("joint_bind_radius", r))
     mu = 1.0  # the shape does not depend on the stiffness's scale (Dirichlet data only)
     lam = 2.0 * mu * nu / (1.0 - 2.0 * nu)
 

@@ -117,7 +117,8 @@ int run(int argc, char** argv) {
   std::string out = "{";
   out += fmt::format("\"scene\":\"{}\",\"limb_radius\":{},\"joint_centre\":{},", scene.name,
                      num(rig.limb_radius), vec3(joint.centre));
-  out += fmt::format("\"parent_bone\":{},\"child_bone\":{},", joint.parent_bone, joint.child_bone);
+  out += fmt::format("\"joint_bind_radius\":{},\"parent_bone\":{},\"child_bone\":{},",
+                     num(joint.bind_radius), joint.parent_bone, joint.child_bone);
   out += "\"bind_surface\":{\"vertices\":" + points(rig.bind_mesh.positions) + ",\"triangles\":[";
   for (std::size_t t = 0; t < rig.bind_mesh.triangles.size(); ++t) {
     const auto& tri = rig.bind_mesh.triangles[t];
