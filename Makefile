@@ -6,7 +6,7 @@ REPORT_DIR ?= out/report
 CMAKE_FLAGS ?=
 SANITIZE_BUILD_DIR ?= build-sanitize
 
-.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test test-slurm test-sanitize bench bench-compare fuzz format clean
+.PHONY: all deps deps-test deps-bench deps-fuzz configure build report test test-slurm test-anchor test-sanitize bench bench-compare fuzz format clean
 
 all: build
 
@@ -45,6 +45,12 @@ test: deps-test
 test-slurm: deps-test
 	$(MAKE) build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -L slurm
+
+# Only the FEniCSx anchor of the elastic reference (tests/anchor, docs/validators.md; part of
+# `make test` as well): the default cylinder's reference against a P2 solve, a few minutes.
+test-anchor: deps-test
+	$(MAKE) build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -L anchor
 
 # Every test again on an ASan + UBSan build of the whole project (cmake/CcmSanitizers.cmake):
 # any sanitizer finding fails its test. Its own folder: the flags differ from build/'s.

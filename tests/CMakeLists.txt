@@ -82,7 +82,8 @@ endif()
 # cylinder's reference at 30 and 60 degrees against an independent P2 solve of the same model,
 # shape distance RMS <= 0.03 and max <= 0.10 limb radii. Exit 77 (skipped) only when Debian's
 # python3 cannot import dolfinx (scripts/install-deps.sh test installs it). Not in the
-# sanitizer build: it checks the reference's numbers, which the validators' tests cover there.
+# sanitizer build: minutes of Python around one exporter run, whose code the sanitized
+# validators' tests already run.
 if(TARGET ccm-reference-export AND NOT CCM_SANITIZE)
   add_test(NAME anchor_fenics_cylinder_bend
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/anchor/run_anchor.sh
