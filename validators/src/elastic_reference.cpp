@@ -206,8 +206,20 @@ class NewtonSystem {
   // One Newton direction at x: returns false if the Hessian cannot be factored. `step` gets
   // the move per free vertex, `decrement` = -g . step (the energy a full step of the local
   // quadratic model releases, doubled).
+  //
+  // Per-tet projection keeps every step a descent, but where the tissue buckles (the inner
+  // elbow past 100 degrees) it changes tets the whole is stable without, and Newton slows to
+  // a crawl. So near the solution (`exact_first`) the exact Hessian is tried first, and the
+  // projected one only where the exact one is not positive definite.
   bool direction(const std::vector<Vec3>& x, const std::vector<Plane>& planes,
-                 std::vector<Vec3>& step, double& decrement) {
+                 std::vector<Vec3>& step, double& decrement, bool exact_first) {
+    if (exact_first && assemble_and_solve(x, planes, step, decrement, false)) return true;
+    return assemble_and_solve(x, planes, step, decrement, true);
+  }
+
+ private:
+  bool assemble_and_solve(const std::vector<Vec3>& x, const std::vector<Plane>& planes,
+                          std::vector<Vec3>& step, double& decrement, bool project) {
     tbb::parallel_for(std::size_t{0}, active_tets_.size(), [&](std::size_t e) {
       const Eigen::Matrix3d F = deformation(x, e);
       const std::array<Vec3, 4> h = shape_gradients(e);
@@ -220,7 +232,7 @@ class NewtonSystem {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) B(i + 3 * j, 3 * a + i) = h[a][j];
       }
-      element_hessian_[e] = volume * B.transpose() * s_.material.projected_hessian(F) * B;
+      element_hessian_[e] = volume * B.transpose() * s_.material.hessian(F, project) * B;
     });
     const std::size_t nv = x.size();
     std::vector<Vec3> gradient(nv, Vec3::Zero());
@@ -244,6 +256,7 @@ class NewtonSystem {
         for (int j = 0; j <= i; ++j) values[diagonal_[k][3 * i + j]] += contact[v](i, j);
     }
     solver_.factorize(hessian_);
+    if (!project && solver_.info() != Eigen::Success) return false;
     if (solver_.info() != Eigen::Success) {
       // Singular (every eigenvalue of some region clamped): a small Levenberg shift.
       double mean = 0.0;
@@ -260,10 +273,11 @@ class NewtonSystem {
     step.resize(unknowns());
     for (std::size_t k = 0; k < unknowns(); ++k)
       step[k] = dx.segment<3>(static_cast<Eigen::Index>(3 * k));
-    return std::isfinite(decrement);
+    // The exact Hessian can be positive definite and still give an ascent on a non-convex
+    // patch: only a descent is kept.
+    return std::isfinite(decrement) && (project ? decrement >= 0.0 : decrement > 0.0);
   }
 
- private:
   std::array<Vec3, 4> shape_gradients(std::size_t e) const {
     const Eigen::Matrix3d& B = s_.rest_inverse[active_tets_[e]];
     return {-(B.row(0) + B.row(1) + B.row(2)).transpose(), B.row(0).transpose(),
@@ -363,10 +377,12 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses,
       frame.residual = 0.0;
       return true;
     }
+    bool near = false;  // the last decrement was small: try the exact Hessian
     for (unsigned it = 0; it < s.options.max_iterations; ++it) {
       if (check_stop) check_stop();
       double decrement = 0.0;
-      if (!system.direction(x, planes, step, decrement)) return false;
+      if (!system.direction(x, planes, step, decrement, near)) return false;
+      near = 0.5 * decrement / energy_scale < 1e-6;
       ++frame.iterations;
       frame.residual = 0.5 * std::max(decrement, 0.0) / energy_scale;
       if (frame.residual < tolerance) return true;

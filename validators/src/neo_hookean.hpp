@@ -43,10 +43,11 @@ struct NeoHookean {
     return mu * F + (lambda * log_j - mu) * F.inverse().transpose();
   }
 
-  // d vec(P) / d vec(F) (column-major vec), projected onto the positive semi-definite cone
-  // (negative eigenvalues clamped to zero), so that every Newton step descends.
+  // d vec(P) / d vec(F) (column-major vec), when `project` projected onto the positive
+  // semi-definite cone (negative eigenvalues clamped to zero), so that every Newton step
+  // descends.
   //   dP = mu dF + (mu - lambda ln J) F^-T dF^T F^-T + lambda tr(F^-1 dF) F^-T
-  Matrix9 projected_hessian(const Eigen::Matrix3d& F) const {
+  Matrix9 hessian(const Eigen::Matrix3d& F, bool project) const {
     const double log_j = std::log(F.determinant());
     const Eigen::Matrix3d G = F.inverse().transpose();  // F^-T
     const Eigen::Map<const Vector9> g(G.data());
@@ -57,6 +58,7 @@ struct NeoHookean {
       for (int j = 0; j < 3; ++j)
         for (int k = 0; k < 3; ++k)
           for (int l = 0; l < 3; ++l) h(i + 3 * j, l + 3 * k) += c * G(i, k) * G(l, j);
+    if (!project) return h;
     // Most tets (stretched little, rotated freely) are already semi-definite: a pivoted
     // LDLT's pivots say so for a tenth of the eigensolver's cost. (At F = R the rotational
     // modes have eigenvalue 0 exactly, which rounding may show as a tiny negative pivot.)

@@ -105,7 +105,7 @@ struct ReferenceSettings {
   // cache key. Defaults are ElasticOptions' own.
   double core_radius = 0.4;
   double core_stop = 0.6;
-  double poisson_ratio = 0.45;
+  double poisson_ratio = 0.49;
   double contact_gap = 0.01;
   double contact_reach = 3.0;
   double contact_stiffness = 1000.0;

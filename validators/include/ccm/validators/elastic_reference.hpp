@@ -37,7 +37,7 @@ struct ElasticOptions {
   double facet_distance = 0.03;
   double core_radius = 0.4;     // bone core: distance to the axis < this x the local radius
   double core_stop = 0.6;       // cores end this x the joint's bind radius short of a joint
-  double poisson_ratio = 0.45;  // the tissue's small-strain Poisson ratio, in [0, 0.5)
+  double poisson_ratio = 0.49;  // the tissue's small-strain Poisson ratio, in [0, 0.5)
   double contact_gap = 0.01;    // limb radii each side keeps from a bisector plane
   double contact_reach = 3.0;   // contact applies within this x (bind radius + region)
   // The contact penalty's stiffness against the tissue's own (per vertex, its stiffness in
