@@ -305,7 +305,7 @@ namespace {
 
 // Found by fuzz_rig_import: a mutated ASCII FBX (made from the suite's own FBX seed) on which
 // Assimp 5.2's FBX converter fails ai_assert(out_idx != nullptr) and aborts the process. The
-// import reads FBX files once in a child process first, so the abort becomes an error.
+// import runs in a child process, so the abort becomes an error naming the file.
 TEST(FuzzRegression, FbxThatAbortsAssimpIsAnInputErrorNotACrash) {
   const std::filesystem::path file =
       std::filesystem::path(CCM_SOURCE_DIR) / "tests/kernel/data/fbx_converter_abort.fbx";
@@ -315,8 +315,24 @@ TEST(FuzzRegression, FbxThatAbortsAssimpIsAnInputErrorNotACrash) {
     FAIL() << "accepted";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), ::testing::HasSubstr("fbx_converter_abort.fbx"));
-    // "crashed" (killed by its signal) or "failed abnormally" (a sanitizer ended the child).
-    EXPECT_THAT(error.what(), ::testing::HasSubstr("the FBX file is malformed"));
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("the importer died on this file: signal "));
+  }
+}
+
+// Found by fuzz_rig_import (issue 32): a 12.9 KB malformed Collada file that the Collada
+// guards let through; Assimp 5.2's Collada importer then corrupts the heap (glibc aborts with
+// "munmap_chunk(): invalid pointer", signal 6; under ASan a SEGV inside libassimp). Nothing
+// of ours can name the defect: the child process dies instead of the suite.
+TEST(FuzzRegression, ColladaThatCrashesAssimpIsAnInputErrorNotACrash) {
+  const std::filesystem::path file =
+      std::filesystem::path(CCM_SOURCE_DIR) / "tests/kernel/data/collada_importer_abort.dae";
+  ASSERT_TRUE(std::filesystem::exists(file));
+  try {
+    import_and_complete_rig(file);
+    FAIL() << "accepted";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), ::testing::HasSubstr("collada_importer_abort.dae: the importer "
+                                                   "died on this file: signal "));
   }
 }
 

@@ -1,5 +1,6 @@
-// import_rig_scene: refuse what Assimp cannot survive, read the file, then convert its parts
-// (rig_import_steps.hpp) into a scene.
+// import_rig_scene: refuse what Assimp is known not to survive, then, in a child process
+// (child_process_call.hpp), read the file and convert its parts (rig_import_steps.hpp) into a
+// scene that comes back as bytes (import_result_wire.hpp).
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
@@ -9,9 +10,10 @@
 #include <ccm/io/rig_import.hpp>
 #include <cmath>
 
+#include "child_process_call.hpp"
 #include "collada_file_check.hpp"
 #include "gltf_file_check.hpp"
-#include "isolated_import_probe.hpp"
+#include "import_result_wire.hpp"
 #include "mesh_file_check.hpp"
 #include "rig_import_steps.hpp"
 
@@ -28,14 +30,17 @@ void check_import_request(const fs::path& file, const RigImportOptions& options)
     throw InputError(fmt::format("{}: frame rate must be positive", source));
   if (!(options.scale > 0.0) || !std::isfinite(options.scale))
     throw InputError(fmt::format("{}: scale must be positive", source));
+  if (!(options.child_time_limit_s > 0.0) || !std::isfinite(options.child_time_limit_s))
+    throw InputError(fmt::format("{}: the importer's time limit must be positive", source));
 }
 
 // Triangulate, and split point/line primitives off so that they can be skipped. Vertex
 // welding is done by the import, where the skinning is known.
 constexpr unsigned kAssimpFlags = aiProcess_Triangulate | aiProcess_SortByPType;
 
-// Assimp trusts what a file declares; these refuse, with a message, files it would allocate
-// for without bound, read out of bounds or abort the process on.
+// Assimp trusts what a file declares; these refuse, with a message naming the problem, files
+// it would allocate for without bound, read out of bounds or abort the process on. What they
+// do not know still only costs the child process.
 void reject_files_assimp_cannot_survive(const fs::path& file) {
   // OBJ, OFF, PLY and STL headers are checked against the file's size before Assimp
   // allocates for the counts they declare.
@@ -44,8 +49,6 @@ void reject_files_assimp_cannot_survive(const fs::path& file) {
   detail::check_collada_file(file);
   // glTF accessors and buffer views must fit their buffers (Assimp copies past them).
   detail::check_gltf_file(file);
-  // FBX files Assimp would abort on are refused after a read in a child process.
-  detail::probe_fbx_import_in_child(file, kAssimpFlags);
 }
 
 // The scene lives as long as the importer: the caller keeps the importer.
@@ -69,13 +72,10 @@ Skeleton skeleton_of(std::vector<Bone> bones, const std::string& source) {
   }
 }
 
-}  // namespace
-
-Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
+// Assimp's read and the conversion: what runs in the child.
+Scene read_and_convert(const fs::path& file, const RigImportOptions& options,
                        WarningLog* warnings) {
   const std::string source = file.string();
-  check_import_request(file, options);
-  reject_files_assimp_cannot_survive(file);
   Assimp::Importer importer;
   const aiScene& ai = read_with_assimp(file, importer);
 
@@ -95,6 +95,25 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
       SkinWeights::from_lists(geometry.influences, nodes.size(), options.weights, source, warnings);
   scene.animations = detail::convert_animations(ai, nodes, bind, options, source);
   return scene;
+}
+
+}  // namespace
+
+Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
+                       WarningLog* warnings) {
+  check_import_request(file, options);
+  reject_files_assimp_cannot_survive(file);
+  if (!options.isolate) return read_and_convert(file, options, warnings);
+  const std::string source = file.string();
+  const detail::ChildLimits limits{.memory_mib = options.child_memory_limit_mib,
+                                   .time_s = options.child_time_limit_s};
+  const std::string memory_note =
+      fmt::format(" (limit: {} MiB more than the process had)", limits.memory_mib);
+  const std::string outcome = detail::call_in_child_process(file, limits, [&] {
+    return detail::encode_import_outcome(
+        [&](WarningLog* log) { return read_and_convert(file, options, log); }, source, memory_note);
+  });
+  return detail::decode_import_outcome(outcome, source, warnings);
 }
 
 Scene import_and_complete_rig(const fs::path& file, const RigImportOptions& import_options,

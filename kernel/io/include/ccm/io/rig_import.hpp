@@ -21,13 +21,25 @@ struct RigImportOptions {
   // Weld coincident vertices whose influences agree (closes UV and normal seams, so that
   // volumes can be measured). Off keeps the file's vertices one for one.
   bool weld_vertices = true;
+  // The file is parsed and converted in a forked child process (Assimp is a large parser we
+  // do not own: a file that crashes it, or makes it exhaust memory or time, must cost one
+  // InputError, not the process). The child may map this much memory beyond what the
+  // process had when it forked (0: no limit), and take this long (wall clock) before it is
+  // killed.
+  std::size_t child_memory_limit_mib = 8192;
+  double child_time_limit_s = 120.0;
+  // Off only to measure the child's cost or to debug the importer in one process: a file
+  // that crashes Assimp then takes the process down with it.
+  bool isolate = true;
 };
 
 // The mesh (triangulated; coincident vertices welded only where their skinning agrees), the
 // bone hierarchy with its bind (offset) matrices, per-vertex weights and the file's clips
 // sampled at the frame rate (none when the file has none). The rig has no joints and no CCM
 // layout yet, and its limb radius is the default.
-// Throws InputError naming the file when it is missing or unreadable, has no mesh (or none
+// Throws InputError naming the file when the importer's child process dies on it ("the
+// importer died on this file: signal 6 ..."), runs out of its memory or time, when it is
+// missing or unreadable, has no mesh (or none
 // called `mesh_name`), an empty mesh, a non-finite clip key, or bad weights under
 // WeightPolicy::kStrict. Counted warnings: "weights_normalised", "bind_mismatch" (meshes that
 // disagree on a bone's bind), "bone_without_node" (a bone no node of the hierarchy carries:

@@ -1,0 +1,82 @@
+// A file that crashes Assimp (tests/kernel/data/collada_importer_abort.dae, found by
+// fuzz_rig_import) costs one InputError, never the process: `deform --rig` and `run --rig`
+// exit 3 with one line naming the file and the signal, and in a rig library that scene
+// fails with its reason while the good rigs beside it run and the report is written.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <ccm/io/rig_export.hpp>
+#include <ccm/reports/report_json.hpp>
+#include <ccm/scenes/cylinder_scene.hpp>
+
+#include "report_test_support.hpp"
+
+namespace ccm::reports {
+namespace {
+
+using testing::ccm_suite;
+using testing::fresh_folder;
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const fs::path kCrashingFile =
+    fs::path(CCM_SOURCE_DIR) / "tests/kernel/data/collada_importer_abort.dae";
+
+// What every command says about the file: its name, then how the importer died.
+const std::string kDied = kCrashingFile.string() + ": the importer died on this file: signal ";
+
+std::size_t lines_of(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(ImporterCrash, DeformRigExitsThreeWithOneLineNamingTheFileAndTheSignal) {
+  const fs::path folder = fresh_folder();
+  const auto result = ccm_suite({"deform", "--rig", kCrashingFile.string(), "--method", "lbs",
+                                 "--out", (folder / "x.obj").string()});
+  EXPECT_EQ(result.exit_code, kExitBadInput) << result.err;
+  EXPECT_THAT(result.err, HasSubstr(kDied));
+  EXPECT_EQ(lines_of(result.err), 1u) << result.err;
+  EXPECT_FALSE(fs::exists(folder / "x.obj"));
+}
+
+TEST(ImporterCrash, RunRigExitsThreeNamingTheFileAndTheSignal) {
+  const fs::path folder = fresh_folder();
+  const auto result = ccm_suite({"--quiet", "run", "--rig", kCrashingFile.string(), "--out",
+                                 (folder / "out").string(), "--no-images"});
+  EXPECT_EQ(result.exit_code, kExitBadInput) << result.err;
+  EXPECT_THAT(result.err, HasSubstr(kDied));
+}
+
+TEST(ImporterCrash, InARigLibraryThatSceneFailsWithItsReasonAndTheOthersRun) {
+  const fs::path folder = fresh_folder();
+  for (int rings : {8, 10}) {
+    CylinderParams params;
+    params.rings = rings;
+    params.segments = 8;
+    params.bend_last_deg = 90.0;
+    params.bend_step_deg = 45.0;
+    export_rig_scene(folder / ("lib/tube_" + std::to_string(rings) + ".glb"),
+                     make_cylinder_scene(params), Overwrite::kNo);
+  }
+  fs::copy_file(kCrashingFile, folder / "lib/crashing.dae");
+  testing::write_text(folder / "library.toml",
+                      "methods = [\"lbs\"]\n"
+                      "[[scene]]\nkind = \"rig_library\"\nfolder = \"lib\"\n"
+                      "[reference]\ncell_size = 0.5\n[images]\nwidth = 32\nheight = 32\n");
+  const auto run = ccm_suite({"--quiet", "run", "--scenario", (folder / "library.toml").string(),
+                              "--out", (folder / "report").string()});
+  EXPECT_EQ(run.exit_code, kExitFramesFailed) << run.err;
+  const Report report = read_report_folder(folder / "report");
+  ASSERT_EQ(report.failed_scenes.size(), 1u);
+  EXPECT_EQ(report.failed_scenes[0].scene, "crashing");
+  EXPECT_THAT(report.failed_scenes[0].reason,
+              HasSubstr("crashing.dae: the importer died on this file: signal "));
+  std::vector<std::string> scenes;
+  for (const RunRecord& r : report.runs)
+    if (scenes.empty() || scenes.back() != r.scene) scenes.push_back(r.scene);
+  EXPECT_EQ(scenes, (std::vector<std::string>{"tube_10", "tube_8"}));
+}
+
+}  // namespace
+}  // namespace ccm::reports
