@@ -322,7 +322,11 @@ TEST(FuzzRegression, FbxThatAbortsAssimpIsAnInputErrorNotACrash) {
 // Found by fuzz_rig_import (issue 32): a 12.9 KB malformed Collada file that the Collada
 // guards let through; Assimp 5.2's Collada importer then corrupts the heap (glibc aborts with
 // "munmap_chunk(): invalid pointer", signal 6; under ASan a SEGV inside libassimp). Nothing
-// of ours can name the defect: the child process dies instead of the suite.
+// of ours can name the defect: the child process dies instead of the suite. Whether the
+// corruption kills the child depends on the heap it inherits: as the first import of a
+// process (ctest runs each test alone) it dies by a signal; after other imports in the same
+// process Assimp may instead report "Unable to resolve library reference". Either is an
+// InputError naming the file; the command-line tests (ImporterCrash.*) run the real program.
 TEST(FuzzRegression, ColladaThatCrashesAssimpIsAnInputErrorNotACrash) {
   const std::filesystem::path file =
       std::filesystem::path(CCM_SOURCE_DIR) / "tests/kernel/data/collada_importer_abort.dae";
@@ -331,8 +335,11 @@ TEST(FuzzRegression, ColladaThatCrashesAssimpIsAnInputErrorNotACrash) {
     import_and_complete_rig(file);
     FAIL() << "accepted";
   } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), ::testing::HasSubstr("collada_importer_abort.dae: the importer "
-                                                   "died on this file: signal "));
+    const std::string message = error.what();
+    EXPECT_THAT(message, HasSubstr(file.string() + ": "));
+    EXPECT_TRUE(message.find(": the importer died on this file: signal ") != std::string::npos ||
+                message.find(": Assimp cannot read it") != std::string::npos)
+        << message;
   }
 }
 

@@ -41,7 +41,7 @@ fs::path scratch_folder(const std::string& test) {
 }
 
 // A real character from Debian's assimp-testmodels (installed by the test dependencies):
-// 3,600 vertices after welding, 29 bones, one clip.
+// 2,633 vertices after welding, with bones and a clip.
 const fs::path kCharacter = "/usr/share/assimp/models/X/BCN_Epileptic.X";
 
 RigImportOptions in_process() {
@@ -110,7 +110,7 @@ TEST(IsolatedImport, TheCharacterComesBackAsAnImportInThisProcessGivesIt) {
     for (int i = 0; i < 3; ++i) log->add("degenerate_triangles_dropped", "earlier");
   const Scene isolated = import_rig_scene(kCharacter, {}, &isolated_log);
   const Scene local = import_rig_scene(kCharacter, in_process(), &in_process_log);
-  EXPECT_GE(isolated.rig.bind_mesh.vertex_count(), 3000u);
+  EXPECT_EQ(isolated.rig.bind_mesh.vertex_count(), 2633u);
   EXPECT_GE(isolated.rig.skeleton.bone_count(), 20u);
   ASSERT_FALSE(isolated.animations.empty());
   expect_same_scene(isolated, local);
@@ -170,13 +170,16 @@ TEST(IsolatedImport, AnErrorOfTheImportComesBackWithItsMessage) {
 }
 
 TEST(IsolatedImport, AChildKilledByASignalIsAnInputErrorNamingTheFileAndTheSignal) {
-  const fs::path file = fs::path(CCM_SOURCE_DIR) / "tests/kernel/data/collada_importer_abort.dae";
+  // Assimp 5.2's FBX converter fails an ai_assert on this file and aborts (signal 6; under
+  // a sanitizer the same abort).
+  const fs::path file = fs::path(CCM_SOURCE_DIR) / "tests/kernel/data/fbx_converter_abort.fbx";
   try {
     import_rig_scene(file);
     FAIL() << "accepted";
   } catch (const InputError& e) {
     const std::string message = e.what();
-    EXPECT_THAT(message, HasSubstr(file.string() + ": the importer died on this file: signal "));
+    EXPECT_THAT(message,
+                HasSubstr(file.string() + ": the importer died on this file: signal 6 (Aborted)"));
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   }
   // ... and the child is reaped: no zombie left behind.
@@ -204,24 +207,32 @@ TEST(IsolatedImport, AChildOutOfItsMemoryIsAnInputError) {
 #ifdef CCM_TEST_UNDER_ASAN
   GTEST_SKIP() << "no address-space limit under AddressSanitizer";
 #endif
-  if (!fs::exists(kCharacter)) GTEST_SKIP() << kCharacter << " missing (assimp-testmodels)";
+  // A 100,000-vertex tube: its import needs far more than 1 MiB of new address space (and
+  // more than the free heap earlier tests of this process may leave for the child to reuse).
+  const fs::path dir = scratch_folder("memory");
+  CylinderParams params;
+  params.rings = 500;
+  params.segments = 200;
+  const fs::path file = dir / "big.glb";
+  export_rig_scene(file, make_cylinder_scene(params), Overwrite::kNo);
   RigImportOptions options;
-  options.child_memory_limit_mib = 1;  // the character's import needs tens of MiB
+  options.child_memory_limit_mib = 1;
   try {
-    import_rig_scene(kCharacter, options);
+    import_rig_scene(file, options);
     FAIL() << "imported within 1 MiB";
   } catch (const InputError& e) {
     // Where the allocation fails decides the words: Assimp's own bad_alloc report, ours, or
     // the runtime's abort. Each names the file.
     const std::string message = e.what();
-    EXPECT_THAT(message, HasSubstr(kCharacter.string() + ": ")) << message;
+    EXPECT_THAT(message, HasSubstr(file.string() + ": ")) << message;
     EXPECT_TRUE(message.find("memory") != std::string::npos ||
                 message.find("bad_alloc") != std::string::npos ||
                 message.find("died on this file") != std::string::npos)
         << message;
   }
-  // The limit is the child's: this process still imports it.
-  EXPECT_GT(import_rig_scene(kCharacter).rig.bind_mesh.vertex_count(), 0u);
+  // The limit is the child's: with the default one the same file imports.
+  EXPECT_EQ(import_rig_scene(file).rig.bind_mesh.vertex_count(), 100002u);
+  fs::remove_all(dir);
 }
 
 TEST(IsolatedImport, ImportsOnParallelThreadsEachGetTheirOwnScene) {

@@ -1,21 +1,24 @@
 // A file that crashes Assimp (tests/kernel/data/collada_importer_abort.dae, found by
 // fuzz_rig_import) costs one InputError, never the process: `deform --rig` and `run --rig`
 // exit 3 with one line naming the file and the signal, and in a rig library that scene
-// fails with its reason while the good rigs beside it run and the report is written.
+// fails with its reason while the good rigs beside it run and the report is written. The
+// real program runs (CCM_SUITE_BINARY): whether Assimp's heap corruption kills its child
+// depends on the heap the child inherits, and a fresh program is what a user runs.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <ccm/io/rig_export.hpp>
 #include <ccm/reports/report_json.hpp>
 #include <ccm/scenes/cylinder_scene.hpp>
+#include <cstdlib>
 
 #include "report_test_support.hpp"
 
 namespace ccm::reports {
 namespace {
 
-using testing::ccm_suite;
 using testing::fresh_folder;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
@@ -30,10 +33,23 @@ std::size_t lines_of(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
 }
 
+// The real ccm-suite with `args`, its stderr in `folder`/stderr.txt.
+testing::CommandResult run_program(const fs::path& folder, const std::vector<std::string>& args) {
+  std::string command = "'" + std::string(CCM_SUITE_BINARY) + "'";
+  for (const std::string& arg : args) command += " '" + arg + "'";
+  const fs::path err = folder / "stderr.txt";
+  command += " >/dev/null 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(command.c_str());
+  testing::CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.err = testing::read_text(err);
+  return result;
+}
+
 TEST(ImporterCrash, DeformRigExitsThreeWithOneLineNamingTheFileAndTheSignal) {
   const fs::path folder = fresh_folder();
-  const auto result = ccm_suite({"deform", "--rig", kCrashingFile.string(), "--method", "lbs",
-                                 "--out", (folder / "x.obj").string()});
+  const auto result = run_program(folder, {"deform", "--rig", kCrashingFile.string(), "--method",
+                                           "lbs", "--out", (folder / "x.obj").string()});
   EXPECT_EQ(result.exit_code, kExitBadInput) << result.err;
   EXPECT_THAT(result.err, HasSubstr(kDied));
   EXPECT_EQ(lines_of(result.err), 1u) << result.err;
@@ -42,8 +58,8 @@ TEST(ImporterCrash, DeformRigExitsThreeWithOneLineNamingTheFileAndTheSignal) {
 
 TEST(ImporterCrash, RunRigExitsThreeNamingTheFileAndTheSignal) {
   const fs::path folder = fresh_folder();
-  const auto result = ccm_suite({"--quiet", "run", "--rig", kCrashingFile.string(), "--out",
-                                 (folder / "out").string(), "--no-images"});
+  const auto result = run_program(folder, {"--quiet", "run", "--rig", kCrashingFile.string(),
+                                           "--out", (folder / "out").string(), "--no-images"});
   EXPECT_EQ(result.exit_code, kExitBadInput) << result.err;
   EXPECT_THAT(result.err, HasSubstr(kDied));
 }
@@ -64,8 +80,9 @@ TEST(ImporterCrash, InARigLibraryThatSceneFailsWithItsReasonAndTheOthersRun) {
                       "methods = [\"lbs\"]\n"
                       "[[scene]]\nkind = \"rig_library\"\nfolder = \"lib\"\n"
                       "[reference]\ncell_size = 0.5\n[images]\nwidth = 32\nheight = 32\n");
-  const auto run = ccm_suite({"--quiet", "run", "--scenario", (folder / "library.toml").string(),
-                              "--out", (folder / "report").string()});
+  const auto run =
+      run_program(folder, {"--quiet", "run", "--scenario", (folder / "library.toml").string(),
+                           "--out", (folder / "report").string()});
   EXPECT_EQ(run.exit_code, kExitFramesFailed) << run.err;
   const Report report = read_report_folder(folder / "report");
   ASSERT_EQ(report.failed_scenes.size(), 1u);

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <new>
 #include <utility>
 
 // AddressSanitizer reserves terabytes of shadow address space, so RLIMIT_AS cannot be used
@@ -41,6 +42,7 @@ constexpr int kResultFd = 3;
 // Exit statuses of the child itself (no sanitizer uses them).
 constexpr int kWorkThrew = 70;
 constexpr int kWriteFailed = 71;
+constexpr int kOutOfMemory = 72;  // even the work's own report of it could not be made
 // How much of the child's stderr is kept to quote its last line.
 constexpr std::size_t kStderrTail = 4096;
 
@@ -142,6 +144,8 @@ void keep_only_own_descriptors(int result_fd, int stderr_fd) {
   std::string bytes;
   try {
     bytes = work();
+  } catch (const std::bad_alloc&) {
+    ::_exit(kOutOfMemory);
   } catch (...) {
     ::_exit(kWorkThrew);
   }
@@ -256,8 +260,13 @@ std::string call_in_child_process(const std::filesystem::path& file, const Child
     throw InputError(fmt::format("{}: the importer died on this file: {}{}", source,
                                  describe_signal(WTERMSIG(status)), last_words(out.stderr_tail)));
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (code == kOutOfMemory)
+    throw InputError(
+        fmt::format("{}: the importer ran out of memory on this file (limit: {} MiB "
+                    "more than the process had)",
+                    source, limits.memory_mib));
   if (code != 0) {
-    if (kSanitized && code != kWorkThrew)
+    if (kSanitized && code != kWorkThrew && code != kWriteFailed)
       throw LogicError(
           fmt::format("{}: the importer's child process exited with status {} and "
                       "no result: a sanitizer finding in it (its report is above)",

@@ -144,7 +144,8 @@ void replay_warnings(Reader& r, WarningLog* into) {
     for (std::size_t i = 0; i < left; ++i) into->add(kind, {});
 }
 
-void put_scene(Writer& w, const Scene& scene) {
+void put_scene(Writer& w, const ImportedScene& imported) {
+  const Scene& scene = imported.scene;
   w.put_string(scene.name);
   const Rig& rig = scene.rig;
   w.put_string(rig.name);
@@ -158,8 +159,8 @@ void put_scene(Writer& w, const Scene& scene) {
     w.put_affine(bone.local_bind);
   }
   w.put_size(rig.weights.bone_count());
-  w.put_array(rig.weights.offsets());
-  w.put_array(rig.weights.influences());
+  w.put_size(imported.influences.size());
+  for (const std::vector<Influence>& list : imported.influences) w.put_array(list);
   w.put_array(rig.layout.kind);
   w.put_size(rig.layout.chains.size());
   for (const SplineChain& chain : rig.layout.chains) {
@@ -192,8 +193,9 @@ void put_scene(Writer& w, const Scene& scene) {
   }
 }
 
-// Rebuilt through the public constructors: the skeleton recomputes its world binds (the same
-// arithmetic on the same bits), the weights are already normalised and pass strict checking.
+// Rebuilt through the public constructors: the skeleton recomputes its world binds and the
+// weights are normalised from the same lists (the same arithmetic on the same bits); both
+// passed their checks in the child, and the warnings they counted come with the rest.
 Scene get_scene(Reader& r, const std::string& source) {
   Scene scene;
   scene.name = r.get_string();
@@ -210,18 +212,11 @@ Scene get_scene(Reader& r, const std::string& source) {
   }
   rig.skeleton = Skeleton(std::move(bones));
   const std::size_t weight_bones = r.get_size(0);
-  const auto offsets = r.get_array<std::uint32_t>();
-  const auto influences = r.get_array<Influence>();
-  if (!offsets.empty()) {
-    if (offsets.front() != 0 || offsets.back() != influences.size()) r.malformed();
-    std::vector<std::vector<Influence>> lists(offsets.size() - 1);
-    for (std::size_t v = 0; v + 1 < offsets.size(); ++v) {
-      if (offsets[v] > offsets[v + 1]) r.malformed();
-      lists[v].assign(influences.begin() + offsets[v], influences.begin() + offsets[v + 1]);
-    }
+  std::vector<std::vector<Influence>> lists(r.get_size(8));
+  for (std::vector<Influence>& list : lists) list = r.get_array<Influence>();
+  if (!lists.empty())
     rig.weights =
-        SkinWeights::from_lists(lists, weight_bones, WeightPolicy::kStrict, source, nullptr);
-  }
+        SkinWeights::from_lists(lists, weight_bones, WeightPolicy::kNormalise, source, nullptr);
   rig.layout.kind = r.get_array<ClusterKind>();
   rig.layout.chains.resize(r.get_size(8 + 4));
   for (SplineChain& chain : rig.layout.chains) {
@@ -264,15 +259,15 @@ std::string encode_error(Outcome outcome, const std::string& message) {
 
 }  // namespace
 
-std::string encode_import_outcome(const std::function<Scene(WarningLog*)>& import,
+std::string encode_import_outcome(const std::function<ImportedScene(WarningLog*)>& import,
                                   const std::string& source, const std::string& memory_note) {
   // The most derived kinds first: the parent throws the same type again.
   try {
     WarningLog log;
-    const Scene scene = import(&log);
+    const ImportedScene imported = import(&log);
     Writer w;
     w.put(Outcome::kScene);
-    put_scene(w, scene);
+    put_scene(w, imported);
     put_warnings(w, log);
     return w.take();
   } catch (const MeshError& e) {

@@ -73,8 +73,8 @@ Skeleton skeleton_of(std::vector<Bone> bones, const std::string& source) {
 }
 
 // Assimp's read and the conversion: what runs in the child.
-Scene read_and_convert(const fs::path& file, const RigImportOptions& options,
-                       WarningLog* warnings) {
+detail::ImportedScene read_and_convert(const fs::path& file, const RigImportOptions& options,
+                                       WarningLog* warnings) {
   const std::string source = file.string();
   Assimp::Importer importer;
   const aiScene& ai = read_with_assimp(file, importer);
@@ -85,7 +85,8 @@ Scene read_and_convert(const fs::path& file, const RigImportOptions& options,
   detail::SkinnedGeometry geometry =
       detail::convert_skinned_geometry(ai, meshes, nodes, options, source, warnings);
 
-  Scene scene;
+  detail::ImportedScene imported;
+  Scene& scene = imported.scene;
   scene.name = file.stem().string();
   Rig& rig = scene.rig;
   rig.name = scene.name;
@@ -94,7 +95,8 @@ Scene read_and_convert(const fs::path& file, const RigImportOptions& options,
   rig.weights =
       SkinWeights::from_lists(geometry.influences, nodes.size(), options.weights, source, warnings);
   scene.animations = detail::convert_animations(ai, nodes, bind, options, source);
-  return scene;
+  imported.influences = std::move(geometry.influences);
+  return imported;
 }
 
 }  // namespace
@@ -103,7 +105,7 @@ Scene import_rig_scene(const fs::path& file, const RigImportOptions& options,
                        WarningLog* warnings) {
   check_import_request(file, options);
   reject_files_assimp_cannot_survive(file);
-  if (!options.isolate) return read_and_convert(file, options, warnings);
+  if (!options.isolate) return read_and_convert(file, options, warnings).scene;
   const std::string source = file.string();
   const detail::ChildLimits limits{.memory_mib = options.child_memory_limit_mib,
                                    .time_s = options.child_time_limit_s};
