@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <ccm/core/errors.hpp>
 #include <ccm/io/rig_export.hpp>
@@ -207,14 +208,24 @@ TEST(IsolatedImport, AChildOutOfItsMemoryIsAnInputError) {
 #ifdef CCM_TEST_UNDER_ASAN
   GTEST_SKIP() << "no address-space limit under AddressSanitizer";
 #endif
-  // A 100,000-vertex tube: its import needs far more than 1 MiB of new address space (and
-  // more than the free heap earlier tests of this process may leave for the child to reuse).
+  // A 100,000-vertex tube: its import needs far more than 1 MiB of new address space. The
+  // limit counts address space, and the child may reuse this process's free heap, so the
+  // file is written by a child of the test (exporting it here would leave the heap an import
+  // of it fits in).
   const fs::path dir = scratch_folder("memory");
-  CylinderParams params;
-  params.rings = 500;
-  params.segments = 200;
   const fs::path file = dir / "big.glb";
-  export_rig_scene(file, make_cylinder_scene(params), Overwrite::kNo);
+  const pid_t writer = ::fork();
+  ASSERT_GE(writer, 0);
+  if (writer == 0) {
+    CylinderParams params;
+    params.rings = 500;
+    params.segments = 200;
+    export_rig_scene(file, make_cylinder_scene(params), Overwrite::kNo);
+    ::_exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(writer, &status, 0), writer);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
   RigImportOptions options;
   options.child_memory_limit_mib = 1;
   try {
