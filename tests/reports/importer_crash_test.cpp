@@ -4,6 +4,7 @@
 // fails with its reason while the good rigs beside it run and the report is written. The
 // real program runs (CCM_SUITE_BINARY): whether Assimp's heap corruption kills its child
 // depends on the heap the child inherits, and a fresh program is what a user runs.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -35,10 +36,11 @@ std::size_t lines_of(const std::string& text) {
 
 // The real ccm-suite with `args`, its stderr in `folder`/stderr.txt.
 testing::CommandResult run_program(const fs::path& folder, const std::vector<std::string>& args) {
-  std::string command = "'" + std::string(CCM_SUITE_BINARY) + "'";
-  for (const std::string& arg : args) command += " '" + arg + "'";
+  // Formatted, not concatenated: GCC 12 warns (-Wrestrict, falsely) on " " + std::string.
   const fs::path err = folder / "stderr.txt";
-  command += " >/dev/null 2>'" + err.string() + "' </dev/null";
+  std::string command = fmt::format("'{}'", CCM_SUITE_BINARY);
+  for (const std::string& arg : args) command += fmt::format(" '{}'", arg);
+  command += fmt::format(" >/dev/null 2>'{}' </dev/null", err.string());
   const int status = std::system(command.c_str());
   testing::CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
