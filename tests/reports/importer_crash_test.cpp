@@ -17,6 +17,14 @@
 
 #include "report_test_support.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define CCM_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CCM_TEST_UNDER_ASAN 1
+#endif
+#endif
+
 namespace ccm::reports {
 namespace {
 
@@ -29,6 +37,20 @@ const fs::path kCrashingFile =
 
 // What every command says about the file: its name, then how the importer died.
 const std::string kDied = kCrashingFile.string() + ": the importer died on this file: signal ";
+
+// Under AddressSanitizer Assimp's heap corruption lands in ASan's allocator instead of
+// glibc's and need not kill the child (the clang fuzz build reads on and reports "Unable to
+// resolve library reference"); the child's stderr is not captured there either. So in a
+// sanitizer build the message may be Assimp's own error, and only the file is required.
+void expect_importer_verdict(const std::string& err) {
+#ifdef CCM_TEST_UNDER_ASAN
+  if (err.find(kDied) == std::string::npos) {
+    EXPECT_THAT(err, HasSubstr(kCrashingFile.string() + ": Assimp cannot read it"));
+    return;
+  }
+#endif
+  EXPECT_THAT(err, HasSubstr(kDied));
+}
 
 std::size_t lines_of(const std::string& text) {
   return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
@@ -53,8 +75,10 @@ TEST(ImporterCrash, DeformRigExitsThreeWithOneLineNamingTheFileAndTheSignal) {
   const auto result = run_program(folder, {"deform", "--rig", kCrashingFile.string(), "--method",
                                            "lbs", "--out", (folder / "x.obj").string()});
   EXPECT_EQ(result.exit_code, kExitBadInput) << result.err;
-  EXPECT_THAT(result.err, HasSubstr(kDied));
+  expect_importer_verdict(result.err);
+#ifndef CCM_TEST_UNDER_ASAN
   EXPECT_EQ(lines_of(result.err), 1u) << result.err;
+#endif
   EXPECT_FALSE(fs::exists(folder / "x.obj"));
 }
 
@@ -63,7 +87,7 @@ TEST(ImporterCrash, RunRigExitsThreeNamingTheFileAndTheSignal) {
   const auto result = run_program(folder, {"--quiet", "run", "--rig", kCrashingFile.string(),
                                            "--out", (folder / "out").string(), "--no-images"});
   EXPECT_EQ(result.exit_code, kExitBadInput) << result.err;
-  EXPECT_THAT(result.err, HasSubstr(kDied));
+  expect_importer_verdict(result.err);
 }
 
 TEST(ImporterCrash, InARigLibraryThatSceneFailsWithItsReasonAndTheOthersRun) {
@@ -89,8 +113,12 @@ TEST(ImporterCrash, InARigLibraryThatSceneFailsWithItsReasonAndTheOthersRun) {
   const Report report = read_report_folder(folder / "report");
   ASSERT_EQ(report.failed_scenes.size(), 1u);
   EXPECT_EQ(report.failed_scenes[0].scene, "crashing");
+#ifdef CCM_TEST_UNDER_ASAN
+  EXPECT_THAT(report.failed_scenes[0].reason, HasSubstr("crashing.dae: "));
+#else
   EXPECT_THAT(report.failed_scenes[0].reason,
               HasSubstr("crashing.dae: the importer died on this file: signal "));
+#endif
   std::vector<std::string> scenes;
   for (const RunRecord& r : report.runs)
     if (scenes.empty() || scenes.back() != r.scene) scenes.push_back(r.scene);
