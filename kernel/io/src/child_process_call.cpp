@@ -43,6 +43,7 @@ constexpr int kResultFd = 3;
 constexpr int kWorkThrew = 70;
 constexpr int kWriteFailed = 71;
 constexpr int kOutOfMemory = 72;  // even the work's own report of it could not be made
+constexpr std::size_t kResultPipeBytes = 1 << 20;
 // How much of the child's stderr is kept to quote its last line.
 constexpr std::size_t kStderrTail = 4096;
 
@@ -197,7 +198,6 @@ ChildOutput read_child_output(int result_fd, int stderr_fd, double time_s) {
   ChildOutput out;
   bool result_open = true;
   bool stderr_open = stderr_fd >= 0;
-  char buffer[65536];
   while (result_open || stderr_open) {
     const auto left =
         std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
@@ -216,15 +216,19 @@ ChildOutput read_child_output(int result_fd, int stderr_fd, double time_s) {
     }
     for (nfds_t i = 0; ready > 0 && i < count; ++i) {
       if (fds[i].revents == 0) continue;
-      const ssize_t n = ::read(fds[i].fd, buffer, sizeof buffer);
-      if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
       const bool is_result = fds[i].fd == result_fd;
+      // Read straight onto the end of what arrived, a pipe's worth at a time.
+      std::string& into = is_result ? out.result : out.stderr_tail;
+      const std::size_t had = into.size();
+      const std::size_t chunk = is_result ? kResultPipeBytes : kStderrTail;
+      into.resize(had + chunk);
+      const ssize_t n = ::read(fds[i].fd, into.data() + had, chunk);
+      into.resize(had + static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
+      if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
       if (n <= 0) {
         (is_result ? result_open : stderr_open) = false;
         continue;
       }
-      std::string& into = is_result ? out.result : out.stderr_tail;
-      into.append(buffer, static_cast<std::size_t>(n));
       if (!is_result && into.size() > 2 * kStderrTail) into.erase(0, into.size() - kStderrTail);
     }
   }
@@ -237,6 +241,10 @@ std::string call_in_child_process(const std::filesystem::path& file, const Child
                                   const std::function<std::string()>& work) {
   const std::string source = file.string();
   Pipe result = make_pipe(file);
+  // A scene is about a megabyte (a clip is frames x bones matrices): a 1 MiB pipe (Linux's
+  // default largest) moves it in one or two reads instead of one per 64 KiB, each of which
+  // waits for the child to be scheduled again. Best effort.
+  ::fcntl(result.write.get(), F_SETPIPE_SZ, static_cast<int>(kResultPipeBytes));
   Pipe errors;
   if (!kSanitized) errors = make_pipe(file);
   const pid_t parent = ::getpid();
