@@ -1,7 +1,8 @@
 // The cost of importing a rig in a forked child process (the default, kernel/io/src/
 // child_process_call.cpp) against the same import in this process: a real 3.6k-vertex
-// character from Debian's assimp-testmodels. Wall time, since the child's CPU time is not
-// this process's. The difference is the isolation's overhead (docs/rigs.md).
+// character from Debian's assimp-testmodels (BCN_Epileptic.X: 2,633 vertices after welding). Wall
+// time, since the child's CPU time is not this process's. The difference is the isolation's
+// overhead (docs/rigs.md).
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
