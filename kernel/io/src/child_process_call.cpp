@@ -254,7 +254,15 @@ std::string call_in_child_process(const std::filesystem::path& file, const Child
   result.write.reset();
   errors.write.reset();
 
-  ChildOutput out = read_child_output(result.read.get(), errors.read.get(), limits.time_s);
+  ChildOutput out;
+  try {
+    out = read_child_output(result.read.get(), errors.read.get(), limits.time_s);
+  } catch (...) {
+    // This process could not take the result (out of memory itself): no child outlives it.
+    ::kill(child, SIGKILL);
+    reap(child);
+    throw;
+  }
   if (out.timed_out) {
     ::kill(child, SIGKILL);
     reap(child);
