@@ -11,6 +11,7 @@ build_pkgs=(
   libeigen3-dev libopenmesh-dev libtbb-dev libassimp-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   tetgen  # the elastic reference's volume mesh (run as a child process)
+  libsuitesparse-dev  # CHOLMOD: the elastic reference's Newton systems
   libembree-dev libopenimageio-dev openimageio-tools fonts-dejavu-core
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -7,10 +7,15 @@ if(NOT TARGET CGAL::TBB_support)
   message(FATAL_ERROR "validators: CGAL::TBB_support unavailable (oneTBB not found?)")
 endif()
 
+# The elastic reference's Newton systems: CHOLMOD (SuiteSparse) through Eigen.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+
 ccm_folder_library(ccm_validators)
 target_link_libraries(ccm_validators
   PUBLIC ccm_kernel
-  PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb)
+  PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb ${CHOLMOD_LIBRARY})
+target_include_directories(ccm_validators SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
 # Surface_mesh_deformation's default sparse solver and closest-rotation traits are Eigen's.
 target_compile_definitions(ccm_validators PRIVATE CGAL_EIGEN3_ENABLED)
 

@@ -65,7 +65,9 @@ TEST(ReportRun, SmokeReportValidatesAndHoldsEverySceneMethodAndFrame) {
       const std::optional<double> shape = frame.metrics.at("surface_distance_max");
       const std::optional<double> vertex = frame.metrics.at("max_to_reference");
       ASSERT_EQ(shape.has_value(), vertex.has_value()) << run.key();
-      if (shape) EXPECT_LE(*shape, *vertex + 1e-12) << run.key();
+      if (shape) {
+        EXPECT_LE(*shape, *vertex + 1e-12) << run.key();
+      }
       ASSERT_EQ(frame.images.count("side"), 1u) << run.key();
       EXPECT_TRUE(fs::exists(out / frame.images.at("side"))) << frame.images.at("side");
       EXPECT_GE(frame.frame_ms, 0.0);
