@@ -135,18 +135,32 @@ TEST(ReferenceStage, SoftWeightedRigRunsToCompletionWithNullReferenceMetrics) {
     for (const auto& [name, count] : report.warnings)
       if (name.find("reference_unavailable") != std::string::npos) unavailable += count;
     EXPECT_EQ(unavailable > 0, !expect_reference) << kind;
+    std::size_t with_reference = 0;
     for (const RunRecord& r : report.runs)
       for (const FrameRecord& frame : r.frames) {
         EXPECT_FALSE(frame.failed()) << kind << " " << frame.error;
         EXPECT_TRUE(frame.metrics.at("volume_ratio").has_value()) << kind;
-        EXPECT_EQ(frame.metrics.at("rms_to_reference").has_value(), expect_reference) << kind;
-        EXPECT_EQ(frame.metrics.at("reference_volume_ratio").has_value(), expect_reference) << kind;
+        const bool has = frame.metrics.at("reference_volume_ratio").has_value();
+        EXPECT_EQ(frame.metrics.at("rms_to_reference").has_value(), has) << kind;
+        if (has) ++with_reference;
+        // The elastic one past the bend its soft joint carries (docs/validators.md) is null
+        // as not converged, never silently kept.
+        if (expect_reference && !has) {
+          EXPECT_THAT(frame.null_reasons.at("reference_volume_ratio"),
+                      HasSubstr("did not converge"));
+        }
+        if (!expect_reference) {
+          EXPECT_FALSE(has) << kind;
+        }
         if (!expect_reference) {
           EXPECT_THAT(frame.null_reasons.at("rms_to_reference"), HasSubstr("no reference"));
           EXPECT_THAT(frame.null_reasons.at("reference_volume_ratio"),
                       HasSubstr("nothing to anchor"));
         }
       }
+    if (expect_reference) {
+      EXPECT_GT(with_reference, 0u);
+    }
   }
 }
 

@@ -43,6 +43,11 @@ max_loss = 0.02
 [checks.distance_to_reference]
 enabled = false
 
+# CCM's sample from the DQS pose: this test is about the gate, not about the reference (from
+# the Neo-Hookean reference, whose soft elbow thins, CCM loses 3 % at 120 degrees here).
+[samples]
+source = "dqs"
+
 [[checks.expected]]
 check = "volume"
 method = "lbs"

@@ -432,9 +432,10 @@ TEST(VerdictScenario, DefaultScenarioHasTheClaimsAndRelativeChecks) {
   const Scenario scenario = default_scenario();
   std::set<std::string> ids;
   for (const ClaimSpec& claim : scenario.claims) ids.insert(claim.id);
-  EXPECT_EQ(ids, (std::set<std::string>{"volume_kept", "four_vertex_sample", "lbs_collapses",
-                                        "lbs_collapses_arm", "cusp", "ccm_twist_volume",
-                                        "dqs_twist_volume"}));
+  EXPECT_EQ(
+      ids, (std::set<std::string>{"volume_kept", "four_vertex_sample", "lbs_collapses",
+                                  "lbs_collapses_arm", "cusp", "ccm_twist_volume",
+                                  "dqs_twist_volume", "cor_twist_like_dqs", "ddm_smoother_joint"}));
   EXPECT_TRUE(scenario.checks.volume_loss_vs_lbs.max.has_value());
   EXPECT_TRUE(scenario.checks.self_intersections_vs_reference.max.has_value());
   EXPECT_FALSE(scenario.checks.self_intersection_frames.max.has_value());

@@ -78,7 +78,9 @@ TEST(ElasticReference, CoresAreThinAndStopShortOfTheJoint) {
     if (core[i] < 0) continue;
     const double along = (X[i] - joint.centre).dot(joint.limb_axis);
     const double radial = (X[i] - joint.centre - along * joint.limb_axis).norm();
-    EXPECT_LT(radial, 0.4 * rig.limb_radius) << i;
+    // The local radius is the axis distance plus the depth to the nearest skin vertex,
+    // which the 16-sided section puts up to 2 % beyond the true radius.
+    EXPECT_LT(radial, 0.4 * 1.02 * rig.limb_radius) << i;
     EXPECT_GE(std::abs(along), 0.6 * joint.bind_radius) << i;
     EXPECT_EQ(core[i], along < 0.0 ? joint.parent_bone : joint.child_bone) << i;
     widest = std::max(widest, radial);

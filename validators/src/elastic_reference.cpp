@@ -408,6 +408,9 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses,
     return false;
   };
 
+  // Once a pose is out of reach, the poses after it (further along the same bend, as a rule)
+  // get one try each, without halving: they would spend the budget failing the same way.
+  bool out_of_reach = false;
   for (const Pose& pose : poses) {
     ElasticFrame frame;
     double largest = 0.0;
@@ -442,17 +445,23 @@ std::vector<ElasticFrame> ElasticReference::solve(std::span<const Pose> poses,
       }
       x = saved;
       fraction *= 0.5;
-      // Below a quarter of a degree, or past its share of iterations, this pose is out of
-      // the solver's reach (the soft joint kinks): it gives up rather than eat the budget.
-      if (fraction * largest < 0.25 || frame.iterations > 8 * s.options.max_iterations) {
+      // After six halvings (a 64th of the step: 0.16 degrees of a 10-degree one), or past
+      // its share of iterations, this pose is out of the solver's reach (the soft joint
+      // kinks): it gives up rather than eat the budget.
+      if (out_of_reach || fraction < base / 64.0 ||
+          frame.iterations > 16 * s.options.max_iterations) {
         // Give up on this pose: keep the last converged shape, placed by this pose's bones.
         warm_start(previous_skinning, rig.skeleton.skinning_matrices(pose), x);
         previous_skinning = rig.skeleton.skinning_matrices(pose);
         converged = false;
+        out_of_reach = true;
+        // Not converged, whatever the last decrement said (0 if no iteration ran).
+        frame.residual = std::max(frame.residual, 1.0);
         break;
       }
     }
     frame.converged = converged && frame.residual < s.options.tolerance;
+    if (frame.converged) out_of_reach = false;
     previous = pose;
 
     frame.positions.resize(rig.bind_mesh.vertex_count());

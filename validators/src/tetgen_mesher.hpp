@@ -16,8 +16,10 @@
 namespace ccm::validators::detail {
 
 struct TetgenOptions {
-  double radius_edge_ratio = 1.4;  // -q: quality bound of every tet (TetGen's default 2.0)
-  double max_volume = 0.0;         // -a: largest tet volume; 0 for none
+  // -q: quality bound of every tet (TetGen's default). 1.4 grades more slowly from the skin
+  // inwards: 45 % more tets on the default cylinder for the same skin.
+  double radius_edge_ratio = 2.0;
+  double max_volume = 0.0;  // -a: largest tet volume; 0 for none
 };
 
 // `surface` must be closed and manifold. `check_stop`, when given, is called every few

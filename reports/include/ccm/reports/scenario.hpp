@@ -100,7 +100,7 @@ struct ReferenceSettings {
   // included, before its frames are left without reference (reason "reference_budget"; the
   // methods still run). Elastic and surface ARAP; not part of the cache key.
   double budget_s = 120.0;
-  double cell_size = 0.3;  // kind = "elastic": tet size, limb radii
+  double cell_size = 0.5;  // kind = "elastic": largest tet, limb radii
   // kind = "elastic": the solver's settings (ElasticOptions documents each), part of the
   // cache key. Defaults are ElasticOptions' own.
   double core_radius = 0.4;

@@ -31,7 +31,7 @@ struct ReferenceError : InputError {
 struct ElasticOptions {
   // Largest tet size inside the tissue, limb radii (TetGen's volume bound is that of a
   // regular tet of this edge); near the skin the tets follow the bind mesh's own edges.
-  double cell_size = 0.3;
+  double cell_size = 0.5;
   // The Mesh_3 fallback (a surface TetGen refuses, e.g. one that intersects itself): how far
   // the tet boundary may stray from the surface, limb radii.
   double facet_distance = 0.03;
