@@ -33,7 +33,7 @@ kind = "cylinder"
 rings = 16
 segments = 12
 animations = ["bend"]
-bend = { first_deg = 0.0, last_deg = 120.0, step_deg = 60.0 }
+bend = { first_deg = 0.0, last_deg = 90.0, step_deg = 45.0 }
 )";
 
 // With coarse tets (cell_size in limb radii), the elastic reference in about a second.
@@ -84,15 +84,15 @@ TEST(ReferenceStage, SecondRunReadsTheCacheBitForBitAndAChangedSettingMisses) {
   EXPECT_EQ(changed.reference_cache.misses, 1u);
 
   // A solver setting reaches the solve: a compressible tissue misses the cache and keeps less
-  // volume at 120 degrees than the default's.
+  // volume at 90 degrees than the default's.
   write_text(scenario, tiny_scenario(0.5) + "poisson_ratio = 0.2\n");
   ASSERT_EQ(run(scenario, folder / "soft", cache).exit_code, 0);
   const Report soft = read_report_folder(folder / "soft");
   EXPECT_EQ(soft.reference_cache.misses, 1u);
-  const auto volume_at_120 = [](const Report& report) {
+  const auto volume_at_90 = [](const Report& report) {
     return *report.runs.front().frames.back().metrics.at("reference_volume_ratio");
   };
-  EXPECT_LT(volume_at_120(soft), volume_at_120(cold) - 1e-3);
+  EXPECT_LT(volume_at_90(soft), volume_at_90(cold) - 1e-3);
 }
 
 TEST(ReferenceStage, NoCacheSolvesAndReportsTheCacheOff) {

@@ -141,8 +141,8 @@ TEST(Scenario, ReferenceKeysAreChecked) {
                "must be \"elastic\", \"surface_arap\" or \"meshes\"");
   expect_error(std::string(kScene) + "[reference]\ncell_size = 0.01\n", 4, "reference.cell_size",
                "must lie in [0.05, 2]");
-  expect_error(std::string(kScene) + "[reference]\ncore_radius = 0.6\n", 4,
-               "reference.core_radius", "must lie in (0, 0.5]");
+  expect_error(std::string(kScene) + "[reference]\ncore_radius = 0.6\n", 4, "reference.core_radius",
+               "must lie in (0, 0.5]");
   expect_error(std::string(kScene) + "[reference]\npoisson_ratio = 0.5\n", 4,
                "reference.poisson_ratio", "must lie in [0, 0.495]");
   expect_error(std::string(kScene) + "[reference]\nmax_step_deg = 0.1\n", 4,

@@ -119,7 +119,10 @@ class SweepReport : public ::testing::Test {
     text = text.substr(0, text.find("[[scene]]\nname = \"arm\""));
     const std::string from = "last_deg = 120.0, step_deg = 60.0";
     text.replace(text.find(from), from.size(), "last_deg = 150.0, step_deg = 10.0");
-    text += "[reference]\ncell_size = 0.5\n[images]\nwidth = 96\nheight = 96\n";
+    // The sheet needs a reference at every column through 150 degrees: the surface ARAP one
+    // (the elastic reference's soft elbow does not converge past 120, docs/validators.md).
+    text = text.substr(0, text.find("[reference]"));
+    text += "[reference]\nkind = \"surface_arap\"\n[images]\nwidth = 96\nheight = 96\n";
     write_text(folder_ / "sweep.toml", text);
     const testing::CommandResult result =
         ccm_suite({"--quiet", "run", "--scenario", (folder_ / "sweep.toml").string(), "--out",

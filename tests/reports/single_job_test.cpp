@@ -70,7 +70,9 @@ TEST(SingleJob, ReferenceMethodIsTheShapeTheDistancesAreMeasuredTo) {
   const nlohmann::json lbs = metrics("lbs");
   EXPECT_EQ(reference["rms_to_reference"].get<double>(), 0.0);
   EXPECT_GT(lbs["rms_to_reference"].get<double>(), 0.01);
-  EXPECT_NEAR(reference["volume_ratio"].get<double>(), 1.0, 0.01);
+  // The smoke scenario's tissue has Poisson ratio 0.47 (smoke.toml): 1.5 % of the volume at
+  // 120 degrees; the default 0.49 keeps it within 1 % (docs/validators.md).
+  EXPECT_NEAR(reference["volume_ratio"].get<double>(), 1.0, 0.02);
   EXPECT_GT(reference["volume_ratio"].get<double>(), lbs["volume_ratio"].get<double>());
 
   const fs::path out = fresh_folder() / "reference_120.ply";
