@@ -1,7 +1,7 @@
 #pragma once
 // The default reference shapes: soft tissue on rigid bones. The bones are rigid cores of
 // 0.4 of the local limb radius that stop 0.6 joint radii short of each joint; the rest is a
-// compressible Neo-Hookean solid (Poisson ratio 0.45 by default), solved quasi-statically
+// compressible Neo-Hookean solid (Poisson ratio a setting), solved quasi-statically
 // by Newton's method with a line search, load-stepped and warm-started frame to frame, with
 // contact at bending joints (each side stays on its side of the plane bisecting the two
 // bones), so the inner elbow creases instead of passing through itself. The volume mesh is
