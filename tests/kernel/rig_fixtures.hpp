@@ -1,6 +1,7 @@
 #pragma once
 // Small hand-built rigs shared by the kernel tests.
 #include <ccm/core/rig.hpp>
+#include <ccm/core/skin_weights.hpp>
 #include <ccm/deform/deformer.hpp>
 #include <cmath>
 
@@ -24,6 +25,20 @@ inline Rig joint_ring_rig(double joint_x = 1.0, double r = 0.5) {
 }
 
 // The pose bending `bone` (the elbow by default) about +z by `deg` degrees, others at rest.
+// One triangle, two bones, the joint at (1, 0, 0): v0 = (0, 0, 0) on bone a, v1 = (2, 0, 0)
+// on bone b, v2 = (1, 1, 0) half and half (the hand-worked CoR and DDM cases).
+inline Rig strip_rig() {
+  Rig rig;
+  rig.name = "strip";
+  rig.bind_mesh.positions = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 1, 0)};
+  rig.bind_mesh.triangles = {{0, 1, 2}};
+  rig.skeleton = Skeleton(
+      {Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine(Eigen::Translation3d(1, 0, 0))}});
+  const std::vector<std::vector<Influence>> w{{{0, 1.0}}, {{1, 1.0}}, {{0, 0.5}, {1, 0.5}}};
+  rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "strip");
+  return rig;
+}
+
 inline Pose bend(const Rig& rig, double deg, int bone = 1) {
   Pose p = Pose::identity(rig.skeleton.bone_count());
   p.local[bone] = Affine(Eigen::AngleAxisd(deg * M_PI / 180.0, Vec3::UnitZ()));

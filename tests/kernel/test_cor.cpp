@@ -22,19 +22,7 @@ namespace {
 using testing::enclosed_volume;
 using testing::max_distance;
 
-// One triangle, two bones, the joint at (1, 0, 0):
-//   v0 = (0, 0, 0) on bone a, v1 = (2, 0, 0) on bone b, v2 = (1, 1, 0) half and half.
-Rig strip_rig() {
-  Rig rig;
-  rig.name = "strip";
-  rig.bind_mesh.positions = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 1, 0)};
-  rig.bind_mesh.triangles = {{0, 1, 2}};
-  rig.skeleton = Skeleton(
-      {Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine(Eigen::Translation3d(1, 0, 0))}});
-  const std::vector<std::vector<Influence>> w{{{0, 1.0}}, {{1, 1.0}}, {{0, 0.5}, {1, 0.5}}};
-  rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "strip");
-  return rig;
-}
+using testing::strip_rig;
 
 TEST(CorCenters, StripByHand) {
   // The triangle's mean weights are (1 + 0 + 0.5) / 3 = 0.5 on both bones, so it is similar

@@ -22,18 +22,7 @@ namespace {
 using testing::enclosed_volume;
 using testing::max_distance;
 
-// One triangle: v0 = (0,0,0) on bone a, v1 = (2,0,0) on bone b, v2 = (1,1,0) half and half.
-Rig strip_rig() {
-  Rig rig;
-  rig.name = "strip";
-  rig.bind_mesh.positions = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(1, 1, 0)};
-  rig.bind_mesh.triangles = {{0, 1, 2}};
-  rig.skeleton = Skeleton(
-      {Bone{"a", -1, Affine::Identity()}, Bone{"b", 0, Affine(Eigen::Translation3d(1, 0, 0))}});
-  const std::vector<std::vector<Influence>> w{{{0, 1.0}}, {{1, 1.0}}, {{0, 0.5}, {1, 0.5}}};
-  rig.weights = SkinWeights::from_lists(w, 2, WeightPolicy::kStrict, "strip");
-  return rig;
-}
+using testing::strip_rig;
 
 Eigen::Matrix4d full(const DirectDeltaMush::OmegaEntry& e) {
   Eigen::Matrix4d m;
